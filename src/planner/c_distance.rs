@@ -1,0 +1,59 @@
+//! The C-distance li (Fig. 4, Prop. 4).
+
+use super::perception::PerceivedObstacle;
+use crate::Vec2;
+
+/// C-distance `li`: the distance from the robot's centre along the unit direction `e(Vi)` to
+/// the enlarged sensed boundary (a ray cast); `f64::INFINITY` where the ray misses, 0 where the
+/// robot's centre is already inside the enlargement. Prop. 4: `γ+ γ- < 0 ⇔ 0 < li < ∞`.
+pub fn c_distance(obstacle: &PerceivedObstacle, relative_direction: Vec2) -> f64 {
+    if obstacle.inside {
+        return 0.0;
+    }
+    obstacle
+        .elements
+        .iter()
+        .filter_map(|e| e.ray_cast(relative_direction, obstacle.enlarge_m))
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sensing::{tangent_cones, SensedElement};
+    use crate::Vec2;
+    use std::f64::consts::TAU;
+
+    fn disc_at(x: f64, y: f64) -> PerceivedObstacle {
+        let els = vec![SensedElement::Arc { center: Vec2::new(x, y), radius_m: 0.4, start_rad: 0.0, span_rad: TAU }];
+        let g = &tangent_cones(&els, 0.35)[0];
+        PerceivedObstacle {
+            name: "O1".into(),
+            part: 0,
+            is_static: true,
+            velocity: Vec2::ZERO,
+            acceleration: Vec2::ZERO,
+            cone_center_rad: g.center_rad,
+            cone_half_width_rad: g.half_width_rad,
+            inside: g.inside,
+            distance_m: g.distance_m,
+            enlarge_m: 0.35,
+            elements: els,
+        }
+    }
+
+    #[test]
+    fn prop4_finite_exactly_on_collision_course() {
+        let o = disc_at(2.0, 0.3);
+        for k in 0..720 {
+            let dir_rad = -1.0 + k as f64 * (2.0 / 720.0);
+            let (gp, gm) = crate::planner::tangent_angles(o.cone_center_rad, o.cone_half_width_rad, dir_rad);
+            let li = c_distance(&o, crate::geometry::unit(dir_rad));
+            if gp * gm < -1e-9 {
+                assert!(li.is_finite() && li > 0.0, "inside the cone at {dir_rad}: li {li}");
+            } else if gp * gm > 1e-9 {
+                assert!(li.is_infinite(), "outside the cone at {dir_rad}: li {li}");
+            }
+        }
+    }
+}

@@ -1,0 +1,116 @@
+//! Stationary points of the evaluation function on the constraint circle: the candidates where
+//! the minimiser lies on the circle's arc (ALGORITHM.md section 6), found exactly from the
+//! Lagrange (secular) equation.
+
+use super::objective::Objective;
+use crate::Vec2;
+
+/// Bisection for a sign change of `f` on the open interval `(lo, hi)`, given the sign of `f`
+/// near `lo`; only interior points are evaluated, so the ends may be poles.
+fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, lo_positive: bool) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if (f(mid) > 0.0) == lo_positive {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Every stationary point of `J` restricted to the circle `|p| = radius` (up to four, plus
+/// harmless extra circle points in degenerate cases). With `J = wx (x - a)² + wy (y - b)²`,
+/// Lagrange gives `p(μ) = (wx a / (wx + μ), wy b / (wy + μ))` with `|p(μ)| = radius`; the
+/// secular function is monotone left and right of its two poles and convex between them, so
+/// each root is bracketed and found by bisection to machine precision.
+pub fn circle_stationary_points(objective: &Objective, radius: f64) -> Vec<Vec2> {
+    let (wx, wy) = (objective.weight_x, objective.weight_y);
+    let (a, b) = (objective.target.x, objective.target.y);
+    let r = radius;
+    let mut out = Vec::with_capacity(6);
+    if r <= 0.0 {
+        out.push(Vec2::ZERO);
+        return out;
+    }
+    let cx = wx * a;
+    let cy = wy * b;
+    if cx == 0.0 || cy == 0.0 || wx == wy {
+        // Degenerate cases: the axis points, the radial projection, and the pole solutions.
+        out.extend([Vec2::new(r, 0.0), Vec2::new(-r, 0.0), Vec2::new(0.0, r), Vec2::new(0.0, -r)]);
+        let t = objective.target;
+        if t.length() > 0.0 {
+            out.push(t * (r / t.length()));
+            out.push(-t * (r / t.length()));
+        }
+        if wx != wy {
+            if cy == 0.0 {
+                let x = wx * a / (wx - wy);
+                if x.abs() <= r {
+                    let y = (r * r - x * x).sqrt();
+                    out.extend([Vec2::new(x, y), Vec2::new(x, -y)]);
+                }
+            }
+            if cx == 0.0 {
+                let y = wy * b / (wy - wx);
+                if y.abs() <= r {
+                    let x = (r * r - y * y).sqrt();
+                    out.extend([Vec2::new(x, y), Vec2::new(-x, y)]);
+                }
+            }
+        }
+        return out;
+    }
+    let point = |mu: f64| Vec2::new(cx / (wx + mu), cy / (wy + mu));
+    let f = |mu: f64| point(mu).length_squared() - r * r;
+    let (k_lo, c_lo, k_hi, c_hi) = if wx < wy { (wx, cx, wy, cy) } else { (wy, cy, wx, cx) };
+    let c_norm = (cx * cx + cy * cy).sqrt();
+    // Right of both poles: f falls from +∞ to -r².
+    let lo = -k_lo + c_lo.abs() / (2.0 * r);
+    let hi = -k_lo + 2.0 * c_norm / r;
+    out.push(point(bisect(f, lo.min(hi), hi, true)));
+    // Left of both poles: f rises from -r² to +∞.
+    let hi = -k_hi - c_hi.abs() / (2.0 * r);
+    let lo = -k_hi - 2.0 * c_norm / r;
+    out.push(point(bisect(f, lo, hi.max(lo), false)));
+    // Between the poles f is convex with +∞ at both ends: find its minimum, then two roots.
+    let df = |mu: f64| -2.0 * c_hi * c_hi / (k_hi + mu).powi(3) - 2.0 * c_lo * c_lo / (k_lo + mu).powi(3);
+    let m = bisect(df, -k_hi, -k_lo, false);
+    if f(m) < 0.0 {
+        out.push(point(bisect(f, -k_hi, m, true)));
+        out.push(point(bisect(f, m, -k_lo, false)));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute_min(obj: &Objective, r: f64) -> (f64, Vec2) {
+        (0..200_000)
+            .map(|k| {
+                let t = k as f64 * std::f64::consts::TAU / 200_000.0;
+                let p = Vec2::new(t.cos(), t.sin()) * r;
+                (obj.eval(p), p)
+            })
+            .fold((f64::INFINITY, Vec2::ZERO), |a, b| if b.0 < a.0 { b } else { a })
+    }
+
+    #[test]
+    fn stationary_points_lie_on_the_circle_and_hold_the_minimum() {
+        for &(a, b) in &[(0.05, 0.3), (-0.02, 0.01), (0.5, -0.7), (0.0, 0.2), (0.03, 0.0), (0.001, 0.0001)] {
+            let obj = Objective { weight_x: 0.8, weight_y: 1.0, target: Vec2::new(a, b) };
+            let pts = circle_stationary_points(&obj, 0.05);
+            for p in &pts {
+                assert!((p.length() - 0.05).abs() < 1e-12, "on the circle: {p}");
+            }
+            let best = pts.iter().map(|p| obj.eval(*p)).fold(f64::INFINITY, f64::min);
+            let (brute, at) = brute_min(&obj, 0.05);
+            assert!(best <= brute + 1e-12, "target ({a}, {b}): exact {best} vs grid {brute} at {at}");
+        }
+    }
+}

@@ -1,0 +1,143 @@
+//! One planning step: perception in, decision point and acceleration (15) out.
+
+use super::c_distance::c_distance;
+use super::collision_condition::on_collision_course;
+use super::constraint::{constraint_circle_radius, speed_cap_x, FeasibleSet};
+use super::dead_band::dead_band;
+use super::decision_line::DangerousBand;
+use super::objective::{goal_guidance, Objective};
+use super::obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
+use super::perception::Perception;
+use super::psi_bound::psi_bound;
+use super::record::{CandidateRecord, DecisionRecord, GoalRecord, ObstacleRecord, WeightsRecord};
+use super::redesigned_angle::redesigned_tangent_angle;
+use super::relative_motion::{relative_angle_alpha, relative_velocity};
+use super::solver::{solve, DecisionSet};
+use super::stopping_distance::stopping_distance;
+use super::tangent_angles::tangent_angles;
+use crate::geometry::{angle_of, perp, unit};
+use crate::scenario::{LowSpeedModel, PlannerParams};
+use crate::Vec2;
+
+/// Below this speed the robot counts as at rest and plans with the virtual velocity
+/// `T1 amax e(G - R)` (Sec. 3.3, "let Vr = 0.05 e(G - R)").
+pub const VIRTUAL_SPEED_THRESHOLD_MPS: f64 = 1e-9;
+
+/// Relative speeds below this are treated as zero when taking a direction.
+const ZERO_RELATIVE_SPEED_MPS: f64 = 1e-12;
+
+/// A planning step's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decision {
+    /// The desired acceleration (15), world frame, held for the period.
+    pub acceleration: Vec2,
+    /// Which set the point came from.
+    pub set: DecisionSet,
+    /// Everything computed on the way.
+    pub record: DecisionRecord,
+}
+
+/// BDMP (44)-(50): builds the decision-making space from the perception and picks the optimal
+/// decision point exactly. Pure and deterministic.
+pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
+    let t1 = params.period_s;
+    let amax = perception.max_accel_mps2;
+    let radius = constraint_circle_radius(t1, amax);
+    let to_goal = perception.goal - perception.position;
+    let actual_speed = perception.velocity.length();
+    let virtual_velocity = actual_speed < VIRTUAL_SPEED_THRESHOLD_MPS;
+    let v = if virtual_velocity { to_goal.normalize_or(Vec2::X) * radius } else { perception.velocity };
+    let speed = v.length();
+    let heading = angle_of(v);
+    let e_v = unit(heading);
+    let n_v = perp(e_v);
+
+    let goal = goal_guidance(to_goal, v, perception.max_speed_mps, radius);
+    let objective = Objective::new(params.k1, params.k2, &goal);
+    let omega = FeasibleSet { radius, speed_cap_x: speed_cap_x(perception.max_speed_mps, speed) };
+
+    let mut constraints = Vec::with_capacity(perception.obstacles.len());
+    let mut records = Vec::with_capacity(perception.obstacles.len());
+    for o in &perception.obstacles {
+        let vi_vec = relative_velocity(v, o.velocity);
+        let vi = vi_vec.length();
+        let gamma_i = if vi > ZERO_RELATIVE_SPEED_MPS { angle_of(vi_vec) } else { heading };
+        let alpha = relative_angle_alpha(gamma_i, heading);
+        let (gamma_plus, gamma_minus) = tangent_angles(o.cone_center_rad, o.cone_half_width_rad, gamma_i);
+        let e_vi = unit(gamma_i);
+        let li = c_distance(o, e_vi);
+        let li0 = stopping_distance(vi, amax, o.acceleration.dot(e_vi));
+        let dl_plus = redesigned_tangent_angle(dead_band(gamma_plus, params.dead_band_rad), li, li0, params.ks);
+        let dl_minus = redesigned_tangent_angle(dead_band(gamma_minus, params.dead_band_rad), li, li0, params.ks);
+        let band = DangerousBand::new(alpha, vi, dl_plus, dl_minus);
+        // Ψ needs a distance to stop within. Off a collision course the ray misses (li = ∞);
+        // there the distance to the enlarged boundary is used instead, so that a decision that
+        // turns into the obstacle is only "safe" if stopping is still possible (the paper
+        // defines li on a collision course only).
+        let li_psi = if li.is_finite() { li } else { (o.distance_m - o.enlarge_m).max(0.0) };
+        let bound = psi_bound(vi, li_psi, amax, t1);
+        let psi_direction = unit(alpha);
+        let use_cone = params.low_speed_model == LowSpeedModel::Cone && vi < 2.0 * radius;
+        let considered = !o.is_static || o.distance_m < params.static_range_m;
+        if considered {
+            constraints.push(ObstacleConstraint {
+                band,
+                cone: use_cone.then(|| ExactCone::new(alpha, vi, dl_plus, dl_minus)),
+                safe: bound.map(|b| SafePart { direction: psi_direction, bound: b }),
+            });
+        }
+        let finite = |x: f64| x.is_finite().then_some(x);
+        records.push(ObstacleRecord {
+            name: o.name.clone(),
+            part: o.part,
+            is_static: o.is_static,
+            considered,
+            distance_m: o.distance_m,
+            relative_speed_mps: vi,
+            alpha_rad: alpha,
+            gamma_plus_rad: gamma_plus,
+            gamma_minus_rad: gamma_minus,
+            on_collision_course: on_collision_course(gamma_plus, gamma_minus),
+            c_distance_m: finite(li),
+            stop_distance_m: finite(li0),
+            dl_gamma_plus_rad: dl_plus,
+            dl_gamma_minus_rad: dl_minus,
+            normal: band.normal.to_array(),
+            offset_plus: band.hi,
+            offset_minus: band.lo,
+            psi_direction: bound.map(|_| psi_direction.to_array()),
+            psi_bound: bound.map(|b| b.min(f64::MAX)),
+            model: if use_cone { "cone" } else { "band" },
+        });
+    }
+
+    let emergency = Vec2::new(-radius.min(actual_speed), 0.0);
+    let solution = solve(&objective, &omega, &constraints, emergency);
+    let p = solution.point;
+    let acceleration = (e_v * p.x + n_v * p.y) / t1;
+    let record = DecisionRecord {
+        robot: perception.robot.clone(),
+        time_s: perception.time_s,
+        position: perception.position.to_array(),
+        velocity: perception.velocity.to_array(),
+        speed_mps: speed,
+        heading_rad: heading,
+        virtual_velocity,
+        constraint_radius: radius,
+        speed_cap_x: omega.speed_cap_x,
+        goal: GoalRecord {
+            gamma_d_rad: goal.gamma_d_rad,
+            gamma0: goal.gamma0,
+            xg: goal.xg,
+            target: objective.target.to_array(),
+        },
+        weights: WeightsRecord { k1: params.k1, k2: params.k2 },
+        obstacles: records,
+        candidates: solution.candidates.iter().map(|(q, s)| CandidateRecord { point: q.to_array(), set: *s }).collect(),
+        set: solution.set,
+        decision: p.to_array(),
+        cost: solution.cost,
+        acceleration_mps2: acceleration.to_array(),
+    };
+    Decision { acceleration, set: solution.set, record }
+}

@@ -1,0 +1,38 @@
+//! The BDMP planner (ALGORITHM.md sections 1-7): a pure function from a robot's perception to
+//! its decision point and acceleration. Each equation lives in a function named after it.
+
+mod c_distance;
+mod circle_stationary;
+mod collision_condition;
+mod constraint;
+mod dead_band;
+mod decide;
+mod decision_line;
+mod objective;
+mod obstacle_constraint;
+mod perception;
+mod psi_bound;
+mod record;
+mod redesigned_angle;
+mod relative_motion;
+mod solver;
+mod stopping_distance;
+mod tangent_angles;
+
+pub use c_distance::c_distance;
+pub use circle_stationary::circle_stationary_points;
+pub use collision_condition::on_collision_course;
+pub use constraint::{constraint_circle_radius, speed_cap_x, FeasibleSet};
+pub use dead_band::dead_band;
+pub use decide::{decide, Decision, VIRTUAL_SPEED_THRESHOLD_MPS};
+pub use decision_line::{decision_line, normal_point, DangerousBand, DecisionLine};
+pub use objective::{goal_guidance, objective_eq47, GoalTerms, Objective};
+pub use obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
+pub use perception::{PerceivedObstacle, Perception};
+pub use psi_bound::psi_bound;
+pub use record::{CandidateRecord, DecisionRecord, GoalRecord, ObstacleRecord, WeightsRecord};
+pub use redesigned_angle::redesigned_tangent_angle;
+pub use relative_motion::{relative_angle_alpha, relative_velocity};
+pub use solver::{solve, DecisionSet, Solution};
+pub use stopping_distance::stopping_distance;
+pub use tangent_angles::tangent_angles;

@@ -1,0 +1,156 @@
+//! One obstacle's constraint in the decision-making space: its dangerous region (the band (28),
+//! or the exact cone of ALGORITHM.md section 6b at low relative speed) and its safe part Ψi.
+
+use super::decision_line::{DangerousBand, DecisionLine};
+use crate::geometry::{angle_of, perp, unit, wrap_angle};
+use crate::Vec2;
+use std::f64::consts::PI;
+
+/// Tolerance (m/s) within which a point on a boundary line counts as on its allowed side.
+pub(crate) const LINE_EPS: f64 = 1e-12;
+/// Angular tolerance for the exact cone's boundary rays.
+const ANGLE_EPS: f64 = 1e-9;
+
+/// The exact cone (ALGORITHM.md section 6b): `Vi + Δv` must point outside the directions
+/// `(αi + γ̄i-, αi + γ̄i+)`, in the decision frame. Its boundary: two rays from the apex
+/// `-Vi (cos αi, sin αi)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExactCone {
+    /// The relative velocity in the decision frame, `Vi (cos αi, sin αi)`.
+    pub relative_velocity: Vec2,
+    /// The centre direction `αi + (γ̄+ + γ̄-) / 2`.
+    pub center_rad: f64,
+    /// The half-opening `(γ̄+ - γ̄-) / 2` (π or more blocks every direction).
+    pub half_width_rad: f64,
+}
+
+impl ExactCone {
+    /// The cone for relative velocity `Vi` at angle `αi`, and redesigned angles `γ̄±`.
+    pub fn new(alpha_rad: f64, relative_speed_mps: f64, gamma_plus_rad: f64, gamma_minus_rad: f64) -> Self {
+        ExactCone {
+            relative_velocity: unit(alpha_rad) * relative_speed_mps,
+            center_rad: alpha_rad + 0.5 * (gamma_plus_rad + gamma_minus_rad),
+            half_width_rad: 0.5 * (gamma_plus_rad - gamma_minus_rad),
+        }
+    }
+
+    /// The apex `-Vi (cos αi, sin αi)`: the decision that cancels the relative velocity.
+    pub fn apex(&self) -> Vec2 {
+        -self.relative_velocity
+    }
+
+    /// Whether `Vi + p` points strictly inside the cone.
+    pub fn contains(&self, p: Vec2) -> bool {
+        if self.half_width_rad >= PI {
+            return true;
+        }
+        let w = self.relative_velocity + p;
+        if w.length_squared() <= 1e-30 {
+            return false;
+        }
+        wrap_angle(angle_of(w) - self.center_rad).abs() < self.half_width_rad - ANGLE_EPS
+    }
+
+    /// The lines through the two boundary rays (none when the cone is every direction).
+    pub fn lines(&self) -> Vec<DecisionLine> {
+        if self.half_width_rad >= PI {
+            return Vec::new();
+        }
+        let apex = self.apex();
+        [self.center_rad + self.half_width_rad, self.center_rad - self.half_width_rad]
+            .iter()
+            .map(|&a| {
+                let normal = perp(unit(a));
+                DecisionLine { normal, offset: normal.dot(apex) }
+            })
+            .collect()
+    }
+}
+
+/// The safe part Ψi (37): the points of the dangerous region with `direction · p <= bound`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SafePart {
+    /// `e(Vi)` in the decision frame, `(cos αi, sin αi)`.
+    pub direction: Vec2,
+    /// The bound of (35)-(38).
+    pub bound: f64,
+}
+
+/// One considered obstacle's constraint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleConstraint {
+    /// The dangerous band (28) between DLi- and DLi+.
+    pub band: DangerousBand,
+    /// The exact cone, where the low-speed model replaced the band.
+    pub cone: Option<ExactCone>,
+    /// Ψi; `None` where no point of the dangerous region is safe.
+    pub safe: Option<SafePart>,
+}
+
+impl ObstacleConstraint {
+    /// Whether `p` lies in the dangerous region Di.
+    pub fn in_danger(&self, p: Vec2) -> bool {
+        match &self.cone {
+            Some(cone) => cone.contains(p),
+            None => self.band.contains(p, LINE_EPS),
+        }
+    }
+
+    /// `p ∈ U_avoid^i = R² \ Di` (39).
+    pub fn allows_avoid(&self, p: Vec2) -> bool {
+        !self.in_danger(p)
+    }
+
+    /// `p ∈ U_safe^i = R² \ (Di \ Ψi)` (39).
+    pub fn allows_safe(&self, p: Vec2) -> bool {
+        !self.in_danger(p) || self.safe.is_some_and(|s| s.direction.dot(p) <= s.bound + LINE_EPS)
+    }
+
+    /// The boundary lines that can hold the minimiser: the DLs (or cone rays) and the Ψ line.
+    pub fn boundary_lines(&self, out: &mut Vec<DecisionLine>) {
+        match &self.cone {
+            Some(cone) => out.extend(cone.lines()),
+            None => out.extend(self.band.lines()),
+        }
+        if let Some(s) = self.safe {
+            if s.bound.is_finite() {
+                out.push(DecisionLine { normal: s.direction, offset: s.bound });
+            }
+        }
+    }
+
+    /// Points that can hold the minimiser besides line crossings: the cone's apex.
+    pub fn boundary_points(&self) -> Option<Vec2> {
+        self.cone.map(|c| c.apex())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cone_blocks_velocity_changes_that_aim_inside() {
+        // Slow relative velocity 0.04 along +x, cone ±0.3 rad about it.
+        let cone = ExactCone::new(0.0, 0.04, 0.3, -0.3);
+        assert!(cone.contains(Vec2::new(0.01, 0.0)), "still heading in");
+        assert!(!cone.contains(Vec2::new(0.0, 0.05)), "turned 51° away");
+        assert!(!cone.contains(Vec2::new(-0.04, 0.0)), "relative velocity cancelled");
+        assert!(!cone.contains(Vec2::new(-0.05, 0.0)), "backing off");
+        for l in cone.lines() {
+            assert!(l.side(cone.apex()).abs() < 1e-15, "rays pass through the apex");
+        }
+    }
+
+    #[test]
+    fn band_model_with_psi() {
+        let c = ObstacleConstraint {
+            band: DangerousBand::new(0.0, 0.5, 0.6, -0.6),
+            cone: None,
+            safe: Some(SafePart { direction: Vec2::X, bound: -0.01 }),
+        };
+        let p = Vec2::new(-0.02, 0.0);
+        assert!(!c.allows_avoid(p) && c.allows_safe(p), "braking point is in Ψ");
+        assert!(!c.allows_safe(Vec2::new(0.0, 0.0)), "coasting is not safe");
+    }
+}

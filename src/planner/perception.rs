@@ -1,0 +1,53 @@
+//! What the planner is given: the robot's own state and what its sensors saw, all local
+//! except the goal direction (ALGORITHM.md section 2).
+
+use crate::sensing::SensedElement;
+use crate::Vec2;
+
+/// One sensed obstacle piece (one tangent cone), as one robot perceives it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PerceivedObstacle {
+    /// The obstacle's (or other robot's) name.
+    pub name: String,
+    /// Which cone of that obstacle (0 unless its sensed boundary splits into pieces).
+    pub part: usize,
+    /// Whether the obstacle is static (static ones count only within the static range).
+    pub is_static: bool,
+    /// Its measured velocity vOi (world frame).
+    pub velocity: Vec2,
+    /// Its acceleration aOi (taken as zero within a period by the simulator).
+    pub acceleration: Vec2,
+    /// Direction of the centre of the tangent cone of the enlarged sensed piece (world angle).
+    pub cone_center_rad: f64,
+    /// Half-opening of that cone (π: every direction).
+    pub cone_half_width_rad: f64,
+    /// The robot's centre is inside the enlargement.
+    pub inside: bool,
+    /// Distance from the robot's centre to the true sensed boundary.
+    pub distance_m: f64,
+    /// The enlargement: robot radius plus margin.
+    pub enlarge_m: f64,
+    /// The sensed boundary pieces, relative to the robot's centre.
+    pub elements: Vec<SensedElement>,
+}
+
+/// Everything one planning step knows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Perception {
+    /// The robot's name.
+    pub robot: String,
+    /// Simulated time of the perception.
+    pub time_s: f64,
+    /// The robot's position (used only for the goal direction and the record).
+    pub position: Vec2,
+    /// The robot's measured velocity.
+    pub velocity: Vec2,
+    /// The goal.
+    pub goal: Vec2,
+    /// Vmax.
+    pub max_speed_mps: f64,
+    /// amax.
+    pub max_accel_mps2: f64,
+    /// The sensed obstacle pieces, in a fixed order (obstacles, then robots, by index).
+    pub obstacles: Vec<PerceivedObstacle>,
+}

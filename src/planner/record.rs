@@ -1,0 +1,120 @@
+//! The decision record: everything one planning step computed, as `bdmp decide` prints it and
+//! the renderer's decision panel draws it.
+
+use super::solver::DecisionSet;
+use serde::Serialize;
+
+/// The goal terms of the record.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GoalRecord {
+    /// γd, rad.
+    pub gamma_d_rad: f64,
+    /// γ0 = Vr γd (the GG line y = γ0).
+    pub gamma0: f64,
+    /// The speed demand xg.
+    pub xg: f64,
+    /// J's unconstrained minimiser.
+    pub target: [f64; 2],
+}
+
+/// The weights of (47).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WeightsRecord {
+    /// k1.
+    pub k1: f64,
+    /// k2.
+    pub k2: f64,
+}
+
+/// One perceived obstacle piece in the record.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObstacleRecord {
+    /// Obstacle or robot name.
+    pub name: String,
+    /// Which cone of it (0 unless its sensed boundary splits into pieces).
+    pub part: usize,
+    /// Whether it is static.
+    pub is_static: bool,
+    /// Whether it takes part in the decision (static ones only within the static range).
+    pub considered: bool,
+    /// Distance from the robot's centre to its true sensed boundary, m.
+    pub distance_m: f64,
+    /// Vi.
+    pub relative_speed_mps: f64,
+    /// αi.
+    pub alpha_rad: f64,
+    /// γi+ as sensed (before the dead band).
+    pub gamma_plus_rad: f64,
+    /// γi- as sensed.
+    pub gamma_minus_rad: f64,
+    /// Collision condition (1) on the sensed angles.
+    pub on_collision_course: bool,
+    /// li (`null`: the ray misses).
+    pub c_distance_m: Option<f64>,
+    /// li0 (`null`: infinite).
+    pub stop_distance_m: Option<f64>,
+    /// γ̄i+ of the DLs (dead band, then (41)).
+    pub dl_gamma_plus_rad: f64,
+    /// γ̄i- of the DLs.
+    pub dl_gamma_minus_rad: f64,
+    /// The band's unit normal `(-sin αi, cos αi)`.
+    pub normal: [f64; 2],
+    /// `Vi γ̄i+`.
+    pub offset_plus: f64,
+    /// `Vi γ̄i-`.
+    pub offset_minus: f64,
+    /// `e(Vi)` in the decision frame (`null` with `psi_bound`).
+    pub psi_direction: Option<[f64; 2]>,
+    /// Ψ: `psi_direction · p <= psi_bound` (`null`: no safe part; a very large value: all).
+    pub psi_bound: Option<f64>,
+    /// `band` or `cone` (ALGORITHM.md section 6b).
+    pub model: &'static str,
+}
+
+/// One enumerated candidate inside Ωfea.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CandidateRecord {
+    /// The point.
+    pub point: [f64; 2],
+    /// `avoid`, `safe`, or `null` (in neither set).
+    pub set: Option<DecisionSet>,
+}
+
+/// The decision record of one robot at one planning step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DecisionRecord {
+    /// The robot.
+    pub robot: String,
+    /// Simulated time.
+    pub time_s: f64,
+    /// The robot's position (world).
+    pub position: [f64; 2],
+    /// The robot's measured velocity (world).
+    pub velocity: [f64; 2],
+    /// Vr used for planning.
+    pub speed_mps: f64,
+    /// θr used for planning (world angle of the decision frame's x axis).
+    pub heading_rad: f64,
+    /// Whether the robot was at rest and planned with `0.05 e(G - R)` (Sec. 3.3).
+    pub virtual_velocity: bool,
+    /// T1 amax, the constraint circle's radius (29a).
+    pub constraint_radius: f64,
+    /// Vmax - Vr, the speed cap (29b).
+    pub speed_cap_x: f64,
+    /// The goal terms.
+    pub goal: GoalRecord,
+    /// The weights.
+    pub weights: WeightsRecord,
+    /// Every sensed obstacle piece.
+    pub obstacles: Vec<ObstacleRecord>,
+    /// The enumerated candidates inside Ωfea.
+    pub candidates: Vec<CandidateRecord>,
+    /// `avoid`, `safe` or `emergency`.
+    pub set: DecisionSet,
+    /// The decision point (x, y), m/s.
+    pub decision: [f64; 2],
+    /// J at the decision point.
+    pub cost: f64,
+    /// The desired acceleration (15), world frame.
+    pub acceleration_mps2: [f64; 2],
+}

@@ -1,0 +1,58 @@
+//! Loading a scenario file: TOML parse, then validation, with every problem located.
+
+use super::error::{Problem, ScenarioError};
+use super::locate::{line_column, path_string, SourceIndex};
+use super::model::Scenario;
+use super::validate::validate;
+use std::path::{Path, PathBuf};
+
+/// Reads, parses and validates a scenario file.
+pub fn load_file(path: &Path) -> Result<Scenario, ScenarioError> {
+    let source =
+        std::fs::read_to_string(path).map_err(|source| ScenarioError::Read { file: path.to_path_buf(), source })?;
+    parse_str(&source, path)
+}
+
+/// Parses and validates scenario text; `file` is used in messages only.
+pub fn parse_str(source: &str, file: &Path) -> Result<Scenario, ScenarioError> {
+    let index = SourceIndex::new(source);
+    let scenario: Scenario = match toml::from_str(source) {
+        Ok(s) => s,
+        Err(e) => {
+            let offset = e.span().map_or(0, |s| s.start);
+            let (line, column) = line_column(source, offset);
+            let key = path_string(&index.path_at(offset));
+            let message = e.message().trim().to_string();
+            let hint = hint_for(&message);
+            return Err(invalid(file, vec![Problem { key, line, column, message, hint }]));
+        }
+    };
+    let problems = validate(&scenario, &index);
+    if problems.is_empty() {
+        Ok(scenario)
+    } else {
+        Err(invalid(file, problems))
+    }
+}
+
+fn invalid(file: &Path, problems: Vec<Problem>) -> ScenarioError {
+    ScenarioError::Invalid { file: PathBuf::from(file), problems }
+}
+
+fn hint_for(message: &str) -> String {
+    let m = message.to_ascii_lowercase();
+    let hint = if m.contains("unknown field") {
+        "remove this key or correct its spelling (the README lists every key)"
+    } else if m.contains("unknown variant") {
+        "use one of the values listed in the message"
+    } else if m.contains("missing field") {
+        "add the missing key"
+    } else if m.contains("invalid type") || m.contains("invalid length") {
+        "give a value of the type the message asks for (numbers like 1.0, points like [x, y])"
+    } else if m.contains("duplicate key") {
+        "keep one of the two definitions"
+    } else {
+        "fix the TOML syntax at this position"
+    };
+    hint.to_string()
+}

@@ -1,0 +1,14 @@
+//! Scenario files: the TOML model, loading with located errors, and validation.
+
+mod error;
+mod load;
+mod locate;
+mod model;
+mod validate;
+
+pub use error::{Problem, ScenarioError};
+pub use load::{load_file, parse_str};
+pub use model::{
+    ControlParams, LowSpeedModel, ObstacleSpec, PathMode, PathSpec, PlannerParams, RenderSpec, RobotSpec, Scenario,
+    SensorParams, ShapeSpec,
+};

@@ -1,0 +1,264 @@
+//! The scenario model: serde structs with `deny_unknown_fields` and the paper's values
+//! (ALGORITHM.md section 8) as defaults.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole scene: robots, obstacles and the settings of planner, sensor and controller.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Output folder name (`out/<name>/`).
+    pub name: String,
+    /// Free text shown in summaries.
+    #[serde(default)]
+    pub description: String,
+    /// Simulated time after which the run stops, unless every robot is at its goal first.
+    #[serde(default = "default_duration_s")]
+    pub duration_s: f64,
+    /// A robot whose centre is this close to its goal has reached it.
+    #[serde(default = "default_goal_tolerance_m")]
+    pub goal_tolerance_m: f64,
+    /// The planner's settings (ALGORITHM.md sections 4-6).
+    #[serde(default)]
+    pub planner: PlannerParams,
+    /// The range sensor.
+    #[serde(default)]
+    pub sensor: SensorParams,
+    /// The tracking controller and its control rate (ALGORITHM.md section 7).
+    #[serde(default)]
+    pub control: ControlParams,
+    /// The robots; at least one.
+    #[serde(default)]
+    pub robots: Vec<RobotSpec>,
+    /// The obstacles, static or moving.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// Drawing settings, used by the renderer only.
+    #[serde(default)]
+    pub render: RenderSpec,
+}
+
+fn default_duration_s() -> f64 {
+    60.0
+}
+fn default_goal_tolerance_m() -> f64 {
+    0.05
+}
+
+/// Which feasibility test the planner uses for an obstacle of low relative speed
+/// (ALGORITHM.md section 6b).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum LowSpeedModel {
+    /// The exact cone of directions when the relative speed is below `2 T1 amax` (default).
+    #[default]
+    Cone,
+    /// The paper to the letter: always the first-order dangerous band (28).
+    Band,
+}
+
+/// The planner's settings. Defaults are the paper's (Sec. 4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerParams {
+    /// Planning period T1 in seconds.
+    pub period_s: f64,
+    /// Weight k1 of (47).
+    pub k1: f64,
+    /// Weight k2 of (47).
+    pub k2: f64,
+    /// Gain ks of the redesigned tangent angles (41).
+    pub ks: f64,
+    /// Dead band δ: a tangent angle with |γ| <= δ is set to 0 (Sec. 4).
+    pub dead_band_rad: f64,
+    /// Static obstacles are considered only when closer than this to the robot's centre.
+    pub static_range_m: f64,
+    /// Safety margin added to the robot radius when obstacles are enlarged (Sec. 3.1).
+    pub margin_m: f64,
+    /// Low relative speed model (ALGORITHM.md section 6b).
+    pub low_speed_model: LowSpeedModel,
+}
+
+impl Default for PlannerParams {
+    fn default() -> Self {
+        Self {
+            period_s: 0.1,
+            k1: 0.8,
+            k2: 0.2,
+            ks: 100.0,
+            dead_band_rad: 0.02,
+            static_range_m: 1.0,
+            margin_m: 0.05,
+            low_speed_model: LowSpeedModel::Cone,
+        }
+    }
+}
+
+/// The range sensor (8 sonars and a camera in the paper).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorParams {
+    /// Sensing range about the robot's centre.
+    pub range_m: f64,
+}
+
+impl Default for SensorParams {
+    fn default() -> Self {
+        Self { range_m: 1.5 }
+    }
+}
+
+/// The computed-torque tracking controller (13), (17c)-(17d).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControlParams {
+    /// Control steps per planning period (the control rate is `substeps / period_s`).
+    pub substeps: u32,
+    /// Velocity-error gain K2 of (17c), 1/s.
+    pub velocity_gain_per_s: f64,
+    /// Position-error gain K3 of (17c), 1/s².
+    pub position_gain_per_s2: f64,
+}
+
+impl Default for ControlParams {
+    fn default() -> Self {
+        Self { substeps: 10, velocity_gain_per_s: 10.0, position_gain_per_s2: 25.0 }
+    }
+}
+
+/// One omni-directional robot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// Unique name.
+    pub name: String,
+    /// Start position, m.
+    pub start: [f64; 2],
+    /// Goal position, m.
+    pub goal: [f64; 2],
+    /// Initial velocity, m/s.
+    #[serde(default)]
+    pub velocity: [f64; 2],
+    /// Body radius (paper: diameter 0.6 m).
+    #[serde(default = "default_radius_m")]
+    pub radius_m: f64,
+    /// Vmax.
+    #[serde(default = "default_max_speed_mps")]
+    pub max_speed_mps: f64,
+    /// amax.
+    #[serde(default = "default_max_accel_mps2")]
+    pub max_accel_mps2: f64,
+    /// True mass m of (12).
+    #[serde(default = "default_mass_kg")]
+    pub mass_kg: f64,
+    /// The controller's estimate of the mass (model error); default: the true mass.
+    #[serde(default)]
+    pub mass_estimate_kg: Option<f64>,
+    /// True viscous friction coefficient of (12), N·s/m.
+    #[serde(default = "default_friction_nspm")]
+    pub friction_nspm: f64,
+    /// The controller's estimate of the friction; default: the true value.
+    #[serde(default)]
+    pub friction_estimate_nspm: Option<f64>,
+}
+
+fn default_radius_m() -> f64 {
+    0.3
+}
+fn default_max_speed_mps() -> f64 {
+    0.5
+}
+fn default_max_accel_mps2() -> f64 {
+    0.5
+}
+fn default_mass_kg() -> f64 {
+    50.0
+}
+fn default_friction_nspm() -> f64 {
+    5.0
+}
+
+/// The shape of an obstacle, relative to its `position`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "lowercase")]
+pub enum ShapeSpec {
+    /// A disc.
+    Circle {
+        /// Radius, m.
+        radius_m: f64,
+    },
+    /// A closed simple polygon, convex or not.
+    Polygon(Vec<[f64; 2]>),
+    /// An open chain of segments (a wall).
+    Polyline(Vec<[f64; 2]>),
+}
+
+/// How a path obstacle runs through its waypoints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum PathMode {
+    /// There and back again, for ever.
+    #[default]
+    Pingpong,
+    /// Around the closed loop `position, waypoints..., position`, for ever.
+    Loop,
+    /// Once to the last waypoint, then stop.
+    Once,
+}
+
+/// A waypoint path: the obstacle moves from `position` through `waypoints` at `speed_mps`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PathSpec {
+    /// Positions of the shape's origin after `position`.
+    pub waypoints: Vec<[f64; 2]>,
+    /// Speed along the path (paper: 0.35 m/s).
+    #[serde(default = "default_obstacle_speed_mps")]
+    pub speed_mps: f64,
+    /// What happens at the ends.
+    #[serde(default)]
+    pub mode: PathMode,
+}
+
+fn default_obstacle_speed_mps() -> f64 {
+    0.35
+}
+
+/// One obstacle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    /// Unique name.
+    pub name: String,
+    /// The shape, in coordinates relative to `position`.
+    pub shape: ShapeSpec,
+    /// Where the shape's origin is at t = 0.
+    #[serde(default)]
+    pub position: [f64; 2],
+    /// Constant velocity (ignored when `path` is given).
+    #[serde(default)]
+    pub velocity: [f64; 2],
+    /// A waypoint path (overrides `velocity`).
+    #[serde(default)]
+    pub path: Option<PathSpec>,
+}
+
+/// Drawing settings (the renderer reads them; the simulation ignores them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RenderSpec {
+    /// World view bounds `[xmin, xmax, ymin, ymax]`; default: fit everything.
+    pub view: Option<[f64; 4]>,
+    /// The robot whose decision space is drawn; default: the first.
+    pub focus: Option<String>,
+    /// Time between numbered snapshots in the paper-style figure.
+    pub snapshot_every_s: f64,
+    /// Frame size `[width, height]` in pixels.
+    pub size: [u32; 2],
+}
+
+impl Default for RenderSpec {
+    fn default() -> Self {
+        Self { view: None, focus: None, snapshot_every_s: 2.0, size: [1600, 800] }
+    }
+}

@@ -1,0 +1,212 @@
+//! A piece of sensed boundary in robot-local coordinates, its distance, its enlarged angular
+//! extent and ray casts against its enlargement.
+
+use crate::geometry::{angle_of, closest_point_on_segment, unit, wrap_angle};
+use crate::Vec2;
+use parry2d_f64::query::{Ray, RayCast};
+use parry2d_f64::shape::{Ball, Capsule};
+use std::f64::consts::TAU;
+
+/// One sensed piece of an obstacle's boundary, relative to the robot's centre.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SensedElement {
+    /// A straight piece.
+    Segment {
+        /// First end.
+        a: Vec2,
+        /// Second end.
+        b: Vec2,
+    },
+    /// A piece of a circle: angles about `center`, from `start_rad` anticlockwise over
+    /// `span_rad` (2π: the whole circle).
+    Arc {
+        /// Circle centre.
+        center: Vec2,
+        /// Circle radius.
+        radius_m: f64,
+        /// Start angle about the centre.
+        start_rad: f64,
+        /// Angular length, in (0, 2π].
+        span_rad: f64,
+    },
+}
+
+/// The angular extent, seen from the robot's centre, of an element enlarged by `rho`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Extent {
+    /// Directions `[start, start + width]`.
+    Cone {
+        /// First direction (world angle).
+        start_rad: f64,
+        /// Angular width.
+        width_rad: f64,
+    },
+    /// The robot's centre is inside the enlargement; the nearest boundary point is in this
+    /// direction.
+    Inside {
+        /// Direction of the nearest boundary point.
+        toward_rad: f64,
+    },
+}
+
+impl SensedElement {
+    fn arc_contains_angle(start_rad: f64, span_rad: f64, angle_rad: f64) -> bool {
+        span_rad >= TAU || (angle_rad - start_rad).rem_euclid(TAU) <= span_rad
+    }
+
+    fn arc_ends(center: Vec2, radius_m: f64, start_rad: f64, span_rad: f64) -> [Vec2; 2] {
+        [center + unit(start_rad) * radius_m, center + unit(start_rad + span_rad) * radius_m]
+    }
+
+    /// The element's point nearest to the robot's centre (the origin).
+    pub fn nearest_point(&self) -> Vec2 {
+        match *self {
+            SensedElement::Segment { a, b } => closest_point_on_segment(Vec2::ZERO, a, b),
+            SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+                let toward = angle_of(-center);
+                if Self::arc_contains_angle(start_rad, span_rad, toward) {
+                    center + unit(toward) * radius_m
+                } else {
+                    let [e0, e1] = Self::arc_ends(center, radius_m, start_rad, span_rad);
+                    if e0.length_squared() <= e1.length_squared() {
+                        e0
+                    } else {
+                        e1
+                    }
+                }
+            }
+        }
+    }
+
+    /// Distance from the robot's centre to the (true, not enlarged) element.
+    pub fn distance(&self) -> f64 {
+        self.nearest_point().length()
+    }
+
+    /// The angular extent of the element enlarged by `rho`: the angular hull of the discs of
+    /// radius `rho` about its points (ALGORITHM.md section 2).
+    pub fn extent(&self, rho: f64) -> Extent {
+        let near = self.nearest_point();
+        if near.length() < rho {
+            return Extent::Inside { toward_rad: angle_of(near) };
+        }
+        let reference = angle_of(near);
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        let mut cap = |p: Vec2| {
+            let o = wrap_angle(angle_of(p) - reference);
+            let w = (rho / p.length()).min(1.0).asin();
+            lo = lo.min(o - w);
+            hi = hi.max(o + w);
+        };
+        match *self {
+            SensedElement::Segment { a, b } => {
+                // A capsule's extreme tangents touch its end discs.
+                cap(a);
+                cap(b);
+            }
+            SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+                if span_rad < TAU {
+                    let [e0, e1] = Self::arc_ends(center, radius_m, start_rad, span_rad);
+                    cap(e0);
+                    cap(e1);
+                }
+                let d = center.length();
+                let big = radius_m + rho;
+                if d > big {
+                    let psi = angle_of(-center);
+                    let beta = (big / d).acos();
+                    for side in [-1.0, 1.0] {
+                        let at = psi + side * beta;
+                        if Self::arc_contains_angle(start_rad, span_rad, at) {
+                            let o = wrap_angle(angle_of(center + unit(at) * big) - reference);
+                            lo = lo.min(o);
+                            hi = hi.max(o);
+                        }
+                    }
+                } else {
+                    return Extent::Inside { toward_rad: reference };
+                }
+            }
+        }
+        Extent::Cone { start_rad: reference + lo, width_rad: (hi - lo).min(TAU) }
+    }
+
+    /// Distance along the unit direction `dir` from the robot's centre to the element
+    /// enlarged by `rho` (`None`: the ray misses).
+    pub fn ray_cast(&self, dir: Vec2, rho: f64) -> Option<f64> {
+        let ray = Ray::new(Vec2::ZERO, dir);
+        match *self {
+            SensedElement::Segment { a, b } => Capsule::new(a, b, rho).cast_local_ray(&ray, f64::MAX, true),
+            SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+                let mut best: Option<f64> = None;
+                let mut take = |t: f64| {
+                    if t >= 0.0 && best.is_none_or(|b| t < b) {
+                        best = Some(t);
+                    }
+                };
+                // Outer boundary of the enlarged arc: the circle of radius R + rho, within the span.
+                let big = radius_m + rho;
+                let f = -center;
+                let bq = f.dot(dir);
+                let cq = f.length_squared() - big * big;
+                let disc = bq * bq - cq;
+                if disc >= 0.0 {
+                    let t = -bq - disc.sqrt();
+                    let hit = dir * t;
+                    if t >= 0.0 && Self::arc_contains_angle(start_rad, span_rad, angle_of(hit - center)) {
+                        take(t);
+                    }
+                }
+                if span_rad < TAU {
+                    for e in Self::arc_ends(center, radius_m, start_rad, span_rad) {
+                        let ball = Ball::new(rho);
+                        let local = Ray::new(-e, dir);
+                        if let Some(t) = ball.cast_local_ray(&local, f64::MAX, true) {
+                            take(t);
+                        }
+                    }
+                }
+                best
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn full_circle_extent_is_the_closed_form_cone() {
+        // A disc of radius 0.4 at distance 2, enlarged by 0.35: half-width asin(0.75 / 2).
+        let el = SensedElement::Arc { center: Vec2::new(2.0, 0.0), radius_m: 0.4, start_rad: 0.0, span_rad: TAU };
+        let Extent::Cone { start_rad, width_rad } = el.extent(0.35) else { panic!("outside") };
+        let w = (0.75f64 / 2.0).asin();
+        assert!((start_rad + w).abs() < 1e-12, "symmetric about the x axis: {start_rad}");
+        assert!((width_rad - 2.0 * w).abs() < 1e-12, "width 2 asin(0.375): {width_rad}");
+    }
+
+    #[test]
+    fn segment_extent_touches_end_discs() {
+        let el = SensedElement::Segment { a: Vec2::new(1.0, -1.0), b: Vec2::new(1.0, 1.0) };
+        let Extent::Cone { start_rad, width_rad } = el.extent(0.3) else { panic!("outside") };
+        let half = std::f64::consts::FRAC_PI_4 + (0.3 / 2f64.sqrt()).asin();
+        assert!((start_rad + half).abs() < 1e-12 && (width_rad - 2.0 * half).abs() < 1e-12, "{start_rad} {width_rad}");
+    }
+
+    #[test]
+    fn ray_cast_hits_enlarged_disc_front() {
+        let el = SensedElement::Arc { center: Vec2::new(2.0, 0.0), radius_m: 0.4, start_rad: 0.0, span_rad: TAU };
+        let t = el.ray_cast(Vec2::X, 0.35).expect("hits");
+        assert!((t - 1.25).abs() < 1e-12, "2 - 0.75 = 1.25, got {t}");
+        assert!(el.ray_cast(Vec2::Y, 0.35).is_none(), "perpendicular ray misses");
+    }
+
+    #[test]
+    fn ray_cast_hits_capsule() {
+        let el = SensedElement::Segment { a: Vec2::new(1.0, -1.0), b: Vec2::new(1.0, 1.0) };
+        let t = el.ray_cast(Vec2::X, 0.3).expect("hits");
+        assert!((t - 0.7).abs() < 1e-9, "wall at 1 less 0.3: {t}");
+    }
+}

@@ -1,0 +1,67 @@
+//! Run metrics (`metrics.json`): per robot, measured on the true motion at the control rate.
+
+use serde::Serialize;
+
+/// Metrics of one robot.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobotMetrics {
+    /// Name.
+    pub name: String,
+    /// Whether it came within the goal tolerance.
+    pub reached_goal: bool,
+    /// When it first did (`null`: never).
+    pub time_to_goal_s: Option<f64>,
+    /// Distance travelled until the goal was reached (or the run ended).
+    pub path_length_m: f64,
+    /// Least clearance between its true disc and any true obstacle or robot within sensor
+    /// range (`null`: nothing ever came within range); negative: overlap.
+    pub min_clearance_m: Option<f64>,
+    /// Number of collision events (a new overlap with an obstacle or robot).
+    pub collisions: u32,
+    /// Largest speed.
+    pub max_speed_mps: f64,
+    /// Largest acceleration (mean over each control step).
+    pub max_accel_mps2: f64,
+    /// Planning periods that ended in the braking emergency.
+    pub emergency_steps: u32,
+    /// Mean |Δq̈d| / T1 over the periods.
+    pub mean_abs_jerk_mps3: f64,
+    /// Sign changes of the heading's turn rate, per period (chattering measure).
+    pub turn_sign_changes: u32,
+}
+
+/// Timing of `decide` calls, microseconds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DecideTiming {
+    /// Median.
+    pub median: f64,
+    /// 99th percentile.
+    pub p99: f64,
+}
+
+/// Metrics of a whole run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Scenario name.
+    pub scenario: String,
+    /// Planner settings used.
+    pub planner: crate::scenario::PlannerParams,
+    /// Simulated time at the end.
+    pub sim_time_s: f64,
+    /// Per robot.
+    pub robots: Vec<RobotMetrics>,
+    /// Wall-clock timing of the planner (varies between runs; not part of determinism).
+    pub decide_time_us: DecideTiming,
+}
+
+impl DecideTiming {
+    /// Median and p99 of samples (zero when empty).
+    pub fn from_samples(mut samples: Vec<f64>) -> Self {
+        if samples.is_empty() {
+            return DecideTiming { median: 0.0, p99: 0.0 };
+        }
+        samples.sort_by(f64::total_cmp);
+        let at = |q: f64| samples[((samples.len() - 1) as f64 * q).round() as usize];
+        DecideTiming { median: at(0.5), p99: at(0.99) }
+    }
+}

@@ -1,0 +1,10 @@
+//! The simulation core: fixed planning periods, a faster control rate, obstacle motion,
+//! collision detection on true shapes, and metrics.
+
+mod metrics;
+mod simulation;
+mod state;
+
+pub use metrics::{DecideTiming, Metrics, RobotMetrics};
+pub use simulation::{PeriodOutput, Simulation};
+pub use state::{ObstacleInstance, RobotState};

@@ -1,0 +1,292 @@
+//! The simulation loop: every period each robot senses, plans (BDMP) and then tracks its
+//! plan at the control rate; obstacles move; clearances are measured on the true shapes.
+
+use super::metrics::{DecideTiming, Metrics, RobotMetrics};
+use super::state::{ObstacleInstance, RobotState};
+use crate::dynamics::{computed_torque, reference_at, tracking_control, PlantState, Reference};
+use crate::planner::{decide, Decision, DecisionSet};
+use crate::scenario::Scenario;
+use crate::sensing::{perceive, ObstacleView, RobotView, SceneView, SpatialGrid};
+use crate::Vec2;
+use std::time::Instant;
+
+/// What one planning period produced.
+#[derive(Debug, Clone)]
+pub struct PeriodOutput {
+    /// Time at the period's start.
+    pub time_s: f64,
+    /// Each robot's position and velocity at the period's start, in scene order.
+    pub start_states: Vec<PlantState>,
+    /// One decision per robot, in scene order.
+    pub decisions: Vec<Decision>,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Accumulator {
+    reached_at_s: Option<f64>,
+    path_length_m: f64,
+    min_clearance_m: Option<f64>,
+    collisions: u32,
+    touching: Vec<u64>,
+    max_speed_mps: f64,
+    max_accel_mps2: f64,
+    emergency_steps: u32,
+    jerk_sum: f64,
+    jerk_count: u32,
+    last_accel: Option<Vec2>,
+    last_turn_sign: f64,
+    turn_sign_changes: u32,
+}
+
+/// A running scene.
+pub struct Simulation {
+    scenario: Scenario,
+    /// Robots, in scene order.
+    pub robots: Vec<RobotState>,
+    /// Obstacles, in scene order.
+    pub obstacles: Vec<ObstacleInstance>,
+    periods: u64,
+    acc: Vec<Accumulator>,
+    decide_us: Vec<f64>,
+    grid_cell_m: f64,
+}
+
+const ROBOT_ID_BASE: u64 = 1 << 40;
+
+impl Simulation {
+    /// A simulation at t = 0 (the scenario must be valid: see [`crate::scenario::load_file`]).
+    pub fn new(scenario: &Scenario) -> Self {
+        let robots: Vec<RobotState> = scenario.robots.iter().map(RobotState::from_spec).collect();
+        let max_radius = robots.iter().map(|r| r.radius_m).fold(0.0, f64::max);
+        let mut sim = Simulation {
+            scenario: scenario.clone(),
+            obstacles: scenario.obstacles.iter().map(ObstacleInstance::from_spec).collect(),
+            acc: vec![Accumulator::default(); robots.len()],
+            robots,
+            periods: 0,
+            decide_us: Vec::new(),
+            grid_cell_m: scenario.sensor.range_m.max(2.0 * max_radius),
+        };
+        sim.measure(0.0, None);
+        sim
+    }
+
+    /// The scenario being run.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Simulated time now.
+    pub fn time_s(&self) -> f64 {
+        self.periods as f64 * self.scenario.planner.period_s
+    }
+
+    /// Whether the run is over: every robot has reached its goal, or the duration is spent.
+    pub fn is_done(&self) -> bool {
+        self.acc.iter().all(|a| a.reached_at_s.is_some()) || self.time_s() >= self.scenario.duration_s - 1e-9
+    }
+
+    /// Obstacle positions and velocities at `t_s`.
+    pub fn obstacle_states(&self, t_s: f64) -> Vec<(Vec2, Vec2)> {
+        self.obstacles.iter().map(|o| o.motion.state_at(t_s)).collect()
+    }
+
+    fn robot_views(&self) -> Vec<RobotView> {
+        self.robots
+            .iter()
+            .map(|r| RobotView {
+                name: r.name.clone(),
+                position: r.state.position,
+                velocity: r.state.velocity,
+                radius_m: r.radius_m,
+                goal: r.goal,
+                max_speed_mps: r.max_speed_mps,
+                max_accel_mps2: r.max_accel_mps2,
+            })
+            .collect()
+    }
+
+    fn robot_grid(&self) -> SpatialGrid {
+        SpatialGrid::build(
+            self.grid_cell_m,
+            self.robots.iter().enumerate().map(|(i, r)| {
+                let e = Vec2::splat(r.radius_m);
+                (i, (r.state.position - e, r.state.position + e))
+            }),
+        )
+    }
+
+    fn obstacle_grid(&self, states: &[(Vec2, Vec2)]) -> SpatialGrid {
+        SpatialGrid::build(
+            self.grid_cell_m,
+            self.obstacles.iter().zip(states).enumerate().map(|(i, (o, s))| (i, o.shape.bounds(s.0))),
+        )
+    }
+
+    /// Senses and plans for every robot at the current time, without advancing.
+    pub fn plan(&mut self) -> PeriodOutput {
+        let t0 = self.time_s();
+        let states = self.obstacle_states(t0);
+        let views: Vec<ObstacleView<'_>> = self
+            .obstacles
+            .iter()
+            .zip(&states)
+            .map(|(o, s)| ObstacleView {
+                name: &o.name,
+                shape: &o.shape,
+                origin: s.0,
+                velocity: s.1,
+                is_static: o.motion.is_static(),
+            })
+            .collect();
+        let robots = self.robot_views();
+        let robot_grid = self.robot_grid();
+        let obstacle_grid = self.obstacle_grid(&states);
+        let scene = SceneView {
+            time_s: t0,
+            robots: &robots,
+            obstacles: &views,
+            robot_grid: &robot_grid,
+            obstacle_grid: &obstacle_grid,
+        };
+        let params = &self.scenario.planner;
+        let mut decisions = Vec::with_capacity(robots.len());
+        for i in 0..robots.len() {
+            let perception = perceive(&scene, i, self.scenario.sensor.range_m, params.margin_m);
+            let started = Instant::now();
+            let d = decide(&perception, params);
+            self.decide_us.push(started.elapsed().as_secs_f64() * 1e6);
+            decisions.push(d);
+        }
+        PeriodOutput { time_s: t0, start_states: self.robots.iter().map(|r| r.state).collect(), decisions }
+    }
+
+    /// One planning period: plan, then track the plans at the control rate.
+    pub fn step_period(&mut self) -> PeriodOutput {
+        let out = self.plan();
+        let t1 = self.scenario.planner.period_s;
+        let t0 = out.time_s;
+        let radius_frac = 0.01;
+        for (i, d) in out.decisions.iter().enumerate() {
+            let r = &mut self.robots[i];
+            r.planned_accel = d.acceleration;
+            let a = &mut self.acc[i];
+            if d.set == DecisionSet::Emergency {
+                a.emergency_steps += 1;
+            }
+            if let Some(last) = a.last_accel {
+                a.jerk_sum += (d.acceleration - last).length() / t1;
+                a.jerk_count += 1;
+            }
+            a.last_accel = Some(d.acceleration);
+            let y = d.record.decision[1];
+            if y.abs() > radius_frac * d.record.constraint_radius {
+                let s = y.signum();
+                if a.last_turn_sign != 0.0 && s != a.last_turn_sign {
+                    a.turn_sign_changes += 1;
+                }
+                a.last_turn_sign = s;
+            }
+        }
+        let references: Vec<Reference> =
+            self.robots.iter().map(|r| Reference { start: r.state, acceleration: r.planned_accel }).collect();
+        let n = self.scenario.control.substeps;
+        let dt = t1 / f64::from(n);
+        let (k2, k3) = (self.scenario.control.velocity_gain_per_s, self.scenario.control.position_gain_per_s2);
+        for k in 0..n {
+            let tau_s = f64::from(k) * dt;
+            let mut before = Vec::with_capacity(self.robots.len());
+            for (r, reference) in self.robots.iter_mut().zip(&references) {
+                let desired = reference_at(reference, tau_s);
+                let u = tracking_control(reference, &desired, &r.state, k2, k3);
+                let torque = computed_torque(&r.estimate, u, r.state.velocity);
+                before.push(r.state);
+                r.state = r.plant.step(r.state, torque, dt);
+            }
+            let t = t0 + f64::from(k + 1) * dt;
+            self.measure(t, Some((&before, dt)));
+        }
+        self.periods += 1;
+        out
+    }
+
+    /// Updates the metrics at time `t_s` (after a control step from `before` of length `dt`).
+    fn measure(&mut self, t_s: f64, step: Option<(&[PlantState], f64)>) {
+        let states = self.obstacle_states(t_s);
+        let obstacle_grid = self.obstacle_grid(&states);
+        let robot_grid = self.robot_grid();
+        let range = self.scenario.sensor.range_m;
+        let tol = self.scenario.goal_tolerance_m;
+        for i in 0..self.robots.len() {
+            let r = &self.robots[i];
+            let p = r.state.position;
+            let mut touching = Vec::new();
+            let mut min_c: Option<f64> = None;
+            for k in obstacle_grid.query(p, range) {
+                let o = &self.obstacles[k];
+                let c = o.shape.signed_distance(states[k].0, p) - r.radius_m;
+                min_c = Some(min_c.map_or(c, |m| m.min(c)));
+                if c < 0.0 {
+                    touching.push(k as u64);
+                }
+            }
+            for j in robot_grid.query(p, range) {
+                if j == i {
+                    continue;
+                }
+                let other = &self.robots[j];
+                let c = (other.state.position - p).length() - r.radius_m - other.radius_m;
+                min_c = Some(min_c.map_or(c, |m| m.min(c)));
+                if c < 0.0 {
+                    touching.push(ROBOT_ID_BASE + j as u64);
+                }
+            }
+            let a = &mut self.acc[i];
+            if let Some(c) = min_c {
+                a.min_clearance_m = Some(a.min_clearance_m.map_or(c, |m| m.min(c)));
+            }
+            a.collisions += touching.iter().filter(|id| a.touching.binary_search(id).is_err()).count() as u32;
+            a.touching = touching;
+            let speed = r.state.velocity.length();
+            a.max_speed_mps = a.max_speed_mps.max(speed);
+            if let Some((before, dt)) = step {
+                let b = before[i];
+                a.max_accel_mps2 = a.max_accel_mps2.max((r.state.velocity - b.velocity).length() / dt);
+                if a.reached_at_s.is_none() {
+                    a.path_length_m += (r.state.position - b.position).length();
+                }
+            }
+            if a.reached_at_s.is_none() && (r.goal - p).length() <= tol {
+                a.reached_at_s = Some(t_s);
+            }
+        }
+    }
+
+    /// The metrics so far.
+    pub fn metrics(&self) -> Metrics {
+        Metrics {
+            scenario: self.scenario.name.clone(),
+            planner: self.scenario.planner.clone(),
+            sim_time_s: self.time_s(),
+            robots: self
+                .robots
+                .iter()
+                .zip(&self.acc)
+                .map(|(r, a)| RobotMetrics {
+                    name: r.name.clone(),
+                    reached_goal: a.reached_at_s.is_some(),
+                    time_to_goal_s: a.reached_at_s,
+                    path_length_m: a.path_length_m,
+                    min_clearance_m: a.min_clearance_m,
+                    collisions: a.collisions,
+                    max_speed_mps: a.max_speed_mps,
+                    max_accel_mps2: a.max_accel_mps2,
+                    emergency_steps: a.emergency_steps,
+                    mean_abs_jerk_mps3: if a.jerk_count > 0 { a.jerk_sum / f64::from(a.jerk_count) } else { 0.0 },
+                    turn_sign_changes: a.turn_sign_changes,
+                })
+                .collect(),
+            decide_time_us: DecideTiming::from_samples(self.decide_us.clone()),
+        }
+    }
+}
