@@ -23,6 +23,10 @@ use crate::Vec2;
 /// `T1 amax e(G - R)` (Sec. 3.3, "let Vr = 0.05 e(G - R)").
 pub const VIRTUAL_SPEED_THRESHOLD_MPS: f64 = 1e-9;
 
+/// A nanometre of slack on the distance Ψ stops within: rounding in the ray cast (about
+/// 1e-11 m) must not turn an exact full-braking decision (`li = li0`) into an emergency.
+pub const PSI_DISTANCE_SLACK_M: f64 = 1e-9;
+
 /// Relative speeds below this are treated as zero when taking a direction.
 const ZERO_RELATIVE_SPEED_MPS: f64 = 1e-12;
 
@@ -57,6 +61,8 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let omega = FeasibleSet { radius, speed_cap_x: speed_cap_x(perception.max_speed_mps, speed) };
 
     let mut constraints = Vec::with_capacity(perception.obstacles.len());
+    // The most urgent considered obstacle on a collision course: least slack `li - li0`.
+    let mut urgent: Option<(f64, Vec2)> = None;
     let mut records = Vec::with_capacity(perception.obstacles.len());
     for o in &perception.obstacles {
         let vi_vec = relative_velocity(v, o.velocity);
@@ -75,15 +81,20 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         // turns into the obstacle is only "safe" if stopping is still possible (the paper
         // defines li on a collision course only).
         let li_psi = if li.is_finite() { li } else { (o.distance_m - o.enlarge_m).max(0.0) };
-        let bound = psi_bound(vi, li_psi, amax, t1);
+        let exact_bound = psi_bound(vi, li_psi, amax, t1);
+        let test_bound = psi_bound(vi, li_psi + PSI_DISTANCE_SLACK_M, amax, t1);
+        let bound = exact_bound.or(test_bound);
         let psi_direction = unit(alpha);
         let use_cone = params.low_speed_model == LowSpeedModel::Cone && vi < 2.0 * radius;
         let considered = !o.is_static || o.distance_m < params.static_range_m;
+        if considered && on_collision_course(gamma_plus, gamma_minus) && urgent.is_none_or(|u| li - li0 < u.0) {
+            urgent = Some((li - li0, relative_velocity(perception.velocity, o.velocity)));
+        }
         if considered {
             constraints.push(ObstacleConstraint {
                 band,
                 cone: use_cone.then(|| ExactCone::new(alpha, vi, dl_plus, dl_minus)),
-                safe: bound.map(|b| SafePart { direction: psi_direction, bound: b }),
+                safe: bound.zip(test_bound).map(|(b, tb)| SafePart { direction: psi_direction, bound: b, test_bound: tb }),
             });
         }
         let finite = |x: f64| x.is_finite().then_some(x);
@@ -111,7 +122,7 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         });
     }
 
-    let emergency = Vec2::new(-radius.min(actual_speed), 0.0);
+    let emergency = emergency_point(urgent.map(|u| u.1), perception.velocity, e_v, radius, omega.speed_cap_x);
     let solution = solve(&objective, &omega, &constraints, emergency);
     let p = solution.point;
     let acceleration = (e_v * p.x + n_v * p.y) / t1;
@@ -140,4 +151,17 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         acceleration_mps2: acceleration.to_array(),
     };
     Decision { acceleration, set: solution.set, record }
+}
+
+/// The braking emergency: full deceleration of the actual relative velocity to the most urgent
+/// obstacle, `-min(T1 amax, |Vi|) e(Vi)`, in the decision frame and kept within the speed cap.
+/// For a static obstacle `Vi = v`, so this is ALGORITHM.md's `(-min(T1 amax, Vr), 0)`; for a
+/// moving one, braking along v alone leaves the robot standing in the obstacle's way, so the
+/// robot brakes relative to the obstacle instead (a project choice, documented in the README).
+/// Without an obstacle on a collision course it brakes along v.
+pub fn emergency_point(urgent_relative_velocity: Option<Vec2>, velocity: Vec2, e_v: Vec2, radius: f64, speed_cap_x: f64) -> Vec2 {
+    let rel = urgent_relative_velocity.unwrap_or(velocity);
+    let world = -rel.normalize_or_zero() * radius.min(rel.length());
+    let p = Vec2::new(world.dot(e_v), perp(e_v).dot(world));
+    Vec2::new(p.x.min(speed_cap_x.max(-radius)), p.y)
 }

@@ -72,8 +72,11 @@ impl ExactCone {
 pub struct SafePart {
     /// `e(Vi)` in the decision frame, `(cos αi, sin αi)`.
     pub direction: Vec2,
-    /// The bound of (35)-(38).
+    /// The bound of (35)-(38): the Ψ line the minimiser can lie on.
     pub bound: f64,
+    /// The bound the membership test uses: `bound` for a C-distance longer by a nanometre, so
+    /// that rounding in the ray cast does not make full braking at `li = li0` unsafe.
+    pub test_bound: f64,
 }
 
 /// One considered obstacle's constraint.
@@ -103,7 +106,7 @@ impl ObstacleConstraint {
 
     /// `p ∈ U_safe^i = R² \ (Di \ Ψi)` (39).
     pub fn allows_safe(&self, p: Vec2) -> bool {
-        !self.in_danger(p) || self.safe.is_some_and(|s| s.direction.dot(p) <= s.bound + LINE_EPS)
+        !self.in_danger(p) || self.safe.is_some_and(|s| s.direction.dot(p) <= s.test_bound + LINE_EPS)
     }
 
     /// The boundary lines that can hold the minimiser: the DLs (or cone rays) and the Ψ line.
@@ -119,9 +122,11 @@ impl ObstacleConstraint {
         }
     }
 
-    /// Points that can hold the minimiser besides line crossings: the cone's apex.
-    pub fn boundary_points(&self) -> Option<Vec2> {
-        self.cone.map(|c| c.apex())
+    /// Points that can hold the minimiser besides line crossings: the cone's apex, and full
+    /// braking along `e(Vi)` at `radius` (the last point of Ψ as its bound nears `-radius`).
+    pub fn boundary_points(&self, radius: f64, out: &mut Vec<Vec2>) {
+        out.extend(self.cone.map(|c| c.apex()));
+        out.extend(self.safe.map(|s| -s.direction * radius));
     }
 }
 
@@ -147,7 +152,7 @@ mod tests {
         let c = ObstacleConstraint {
             band: DangerousBand::new(0.0, 0.5, 0.6, -0.6),
             cone: None,
-            safe: Some(SafePart { direction: Vec2::X, bound: -0.01 }),
+            safe: Some(SafePart { direction: Vec2::X, bound: -0.01, test_bound: -0.01 }),
         };
         let p = Vec2::new(-0.02, 0.0);
         assert!(!c.allows_avoid(p) && c.allows_safe(p), "braking point is in Ψ");

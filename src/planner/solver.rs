@@ -54,9 +54,13 @@ fn line_crossing(l1: &DecisionLine, l2: &DecisionLine) -> Option<Vec2> {
 
 fn line_circle_crossings(line: &DecisionLine, radius: f64, out: &mut Vec<Vec2>) {
     let foot = line.normal * line.offset;
-    let h2 = radius * radius - line.offset * line.offset;
+    let mut h2 = radius * radius - line.offset * line.offset;
     if h2 < 0.0 {
-        return;
+        // A line tangent to the circle up to rounding still touches it.
+        if h2 < -1e-12 * radius * radius {
+            return;
+        }
+        h2 = 0.0;
     }
     let along = Vec2::new(-line.normal.y, line.normal.x) * h2.sqrt();
     out.push(foot + along);
@@ -102,7 +106,9 @@ pub fn solve(
             }
         }
     }
-    points.extend(constraints.iter().filter_map(|c| c.boundary_points()));
+    for c in constraints {
+        c.boundary_points(r, &mut points);
+    }
 
     let mut best_avoid: Option<(f64, Vec2)> = None;
     let mut best_safe: Option<(f64, Vec2)> = None;
@@ -178,7 +184,7 @@ mod tests {
     #[test]
     fn wide_band_falls_back_to_psi_then_emergency() {
         let band = DangerousBand::new(0.0, 0.5, 1.0, -1.0);
-        let safe = ObstacleConstraint { band, cone: None, safe: Some(SafePart { direction: Vec2::X, bound: -0.03 }) };
+        let safe = ObstacleConstraint { band, cone: None, safe: Some(SafePart { direction: Vec2::X, bound: -0.03, test_bound: -0.03 }) };
         let s = solve(
             &obj(Vec2::new(0.05, 0.0)),
             &FeasibleSet { radius: 0.05, speed_cap_x: 0.0 },

@@ -175,7 +175,7 @@ fn default_mass_kg() -> f64 {
     50.0
 }
 fn default_friction_nspm() -> f64 {
-    5.0
+    0.0
 }
 
 /// The shape of an obstacle, relative to its `position`.
