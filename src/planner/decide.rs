@@ -5,7 +5,7 @@ use super::collision_condition::on_collision_course;
 use super::constraint::{constraint_circle_radius, speed_cap_x, FeasibleSet};
 use super::dead_band::dead_band;
 use super::decision_line::DangerousBand;
-use super::objective::{goal_guidance, Objective};
+use super::objective::{goal_guidance, GoalTerms, Objective};
 use super::obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
 use super::perception::Perception;
 use super::psi_bound::psi_bound;
@@ -41,9 +41,30 @@ pub struct Decision {
     pub record: DecisionRecord,
 }
 
-/// BDMP (44)-(50): builds the decision-making space from the perception and picks the optimal
-/// decision point exactly. Pure and deterministic.
-pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
+/// The decision-making space of one robot at one step (Sec. 3.2): objective, Ωfea, every
+/// considered obstacle's constraint, the emergency point, and the record of each obstacle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DecisionSpace {
+    /// J (47)-(50) with the GG speed demand.
+    pub objective: Objective,
+    /// Ωfea (30).
+    pub omega: FeasibleSet,
+    /// One constraint per considered obstacle.
+    pub constraints: Vec<ObstacleConstraint>,
+    /// The braking emergency point.
+    pub emergency: Vec2,
+    /// The planning velocity (the virtual one at rest).
+    pub planning_velocity: Vec2,
+    /// Whether the virtual velocity was used.
+    pub virtual_velocity: bool,
+    /// The goal terms.
+    pub goal: GoalTerms,
+    /// Per perceived obstacle piece, what was computed.
+    pub obstacle_records: Vec<ObstacleRecord>,
+}
+
+/// Builds the decision-making space (sections 1-5 of ALGORITHM.md) from a perception.
+pub fn decision_space(perception: &Perception, params: &PlannerParams) -> DecisionSpace {
     let t1 = params.period_s;
     let amax = perception.max_accel_mps2;
     let radius = constraint_circle_radius(t1, amax);
@@ -54,7 +75,6 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let speed = v.length();
     let heading = angle_of(v);
     let e_v = unit(heading);
-    let n_v = perp(e_v);
 
     let goal = goal_guidance(to_goal, v, perception.max_speed_mps, radius);
     let objective = Objective::new(params.k1, params.k2, &goal);
@@ -123,6 +143,29 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     }
 
     let emergency = emergency_point(urgent.map(|u| u.1), perception.velocity, e_v, radius, omega.speed_cap_x);
+    DecisionSpace {
+        objective,
+        omega,
+        constraints,
+        emergency,
+        planning_velocity: v,
+        virtual_velocity,
+        goal,
+        obstacle_records: records,
+    }
+}
+
+/// BDMP (44)-(50): builds the decision-making space from the perception and picks the optimal
+/// decision point exactly. Pure and deterministic.
+pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
+    let space = decision_space(perception, params);
+    let DecisionSpace { objective, omega, constraints, emergency, planning_velocity: v, virtual_velocity, goal, obstacle_records: records } = space;
+    let t1 = params.period_s;
+    let radius = omega.radius;
+    let speed = v.length();
+    let heading = angle_of(v);
+    let e_v = unit(heading);
+    let n_v = perp(e_v);
     let solution = solve(&objective, &omega, &constraints, emergency);
     let p = solution.point;
     let acceleration = (e_v * p.x + n_v * p.y) / t1;

@@ -101,11 +101,14 @@ fn walk_table(table: &DeTable<'_>, offset: usize, path: &mut Vec<Seg>) {
         }
     }
     if let Some((key, value)) = best {
-        if let DeValue::Array(a) = value.get_ref() {
-            if a.iter().any(|v| v.get_ref().is_table()) {
-                path.push(Seg::Key(key.get_ref().to_string()));
-                walk_value(value.get_ref(), offset, path);
-            }
+        let descend = match value.get_ref() {
+            DeValue::Array(a) => a.iter().any(|v| v.get_ref().is_table()),
+            DeValue::Table(_) => true,
+            _ => false,
+        };
+        if descend {
+            path.push(Seg::Key(key.get_ref().to_string()));
+            walk_value(value.get_ref(), offset, path);
         }
     }
 }

@@ -1,0 +1,120 @@
+//! Scene tests: every robot of each basic scene reaches its goal with no collision and within
+//! its speed and acceleration limits; every scenario file loads; runs are bit-identical; and a
+//! numeric golden pins the trajectory of a fixed scene.
+
+use bdmp::output::{run_to_files, RunOptions};
+use bdmp::scenario::{load_file, Scenario};
+use bdmp::sim::{Metrics, Simulation};
+use std::path::{Path, PathBuf};
+
+fn scenario(name: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(format!("{name}.toml"));
+    load_file(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn run(s: &Scenario) -> Metrics {
+    let mut sim = Simulation::new(s);
+    while !sim.is_done() {
+        sim.step_period();
+    }
+    sim.metrics()
+}
+
+/// Relative tolerance on |v| <= Vmax and |a| <= amax: the speed cap (29b) is linear in x, so a
+/// lateral decision at full speed can exceed Vmax by `sqrt(Vmax² + (T1 amax)²) - Vmax`, 0.5 %
+/// with the paper's values; 1 % covers that and rounding.
+const LIMIT_TOLERANCE: f64 = 0.01;
+
+fn assert_clean_run(name: &str) {
+    let s = scenario(name);
+    let m = run(&s);
+    for (r, spec) in m.robots.iter().zip(&s.robots) {
+        assert!(r.reached_goal, "{name}: {} did not reach its goal in {} s", r.name, s.duration_s);
+        assert_eq!(r.collisions, 0, "{name}: {} collided", r.name);
+        assert!(r.min_clearance_m.is_none_or(|c| c > 0.0), "{name}: {} clearance {:?}", r.name, r.min_clearance_m);
+        assert!(r.max_speed_mps <= spec.max_speed_mps * (1.0 + LIMIT_TOLERANCE), "{name}: {} |v| {}", r.name, r.max_speed_mps);
+        assert!(r.max_accel_mps2 <= spec.max_accel_mps2 * (1.0 + LIMIT_TOLERANCE), "{name}: {} |a| {}", r.name, r.max_accel_mps2);
+    }
+}
+
+#[test]
+fn one_robot_passes_a_disc() {
+    assert_clean_run("single_disc");
+}
+
+#[test]
+fn one_robot_runs_along_a_wall() {
+    assert_clean_run("wall");
+}
+
+#[test]
+fn one_robot_passes_through_a_gap() {
+    assert_clean_run("gap");
+}
+
+#[test]
+fn two_robots_head_on() {
+    assert_clean_run("head_on");
+}
+
+#[test]
+fn robot_crosses_a_moving_obstacle() {
+    assert_clean_run("crossing_mover");
+}
+
+#[test]
+fn single_robot_among_static_obstacles_needs_no_emergency() {
+    // ALGORITHM.md section 9: zero emergencies where the closing speed allows it.
+    for name in ["single_disc", "wall", "gap"] {
+        let m = run(&scenario(name));
+        assert_eq!(m.robots[0].emergency_steps, 0, "{name}: braking emergencies");
+    }
+}
+
+fn scenario_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir).expect("scenarios folder").map(|e| e.expect("entry").path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            scenario_files(&p, out);
+        } else if p.extension().is_some_and(|e| e == "toml") {
+            out.push(p);
+        }
+    }
+}
+
+#[test]
+fn every_scenario_file_loads() {
+    let mut files = Vec::new();
+    scenario_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios"), &mut files);
+    assert!(files.len() >= 5, "the basic scenes are there: {files:?}");
+    for f in files {
+        if let Err(e) = load_file(&f) {
+            panic!("{e}");
+        }
+    }
+}
+
+fn digest_of(name: &str) -> u64 {
+    let dir = std::env::temp_dir().join(format!("bdmp-digest-{name}-{}-{:?}", std::process::id(), std::thread::current().id()));
+    let summary = run_to_files(Simulation::new(&scenario(name)), &dir, RunOptions::default(), |_, _| {}).expect("run");
+    std::fs::remove_dir_all(&dir).expect("clean up");
+    summary.digest
+}
+
+#[test]
+fn runs_are_bit_identical() {
+    assert_eq!(digest_of("crossing_mover"), digest_of("crossing_mover"), "same scene, same bits");
+}
+
+/// The numeric golden. Pinned after checking by hand that this run is right: both robots reach
+/// their goals at 16.2 s, pass each other on their right (y < 0 for R1), with clearance 0.053 m
+/// and no emergency (see `two_robots_head_on`). A change here means the simulation drifted:
+/// find out why before re-pinning it.
+#[test]
+fn numeric_golden_head_on() {
+    let d = digest_of("head_on");
+    assert_eq!(d, HEAD_ON_DIGEST, "trajectory digest changed: {d:#018x}");
+}
+
+const HEAD_ON_DIGEST: u64 = 0x1ba2_e95a_e2ad_9bb1;
