@@ -1,0 +1,144 @@
+//! Property test of the exact solver: for random perceptions the decision is finite, lies in
+//! Ωfea, and its J is no worse than a dense brute-force grid search over the same feasible set;
+//! and the chosen set is `avoid` whenever the grid finds an avoid-feasible point.
+
+use bdmp::geometry::unit;
+use bdmp::planner::{decide, decision_space, DecisionSet, PerceivedObstacle, Perception};
+use bdmp::scenario::{LowSpeedModel, PlannerParams};
+use bdmp::sensing::{clip_to_range, tangent_cones};
+use bdmp::world::Shape;
+use bdmp::Vec2;
+use proptest::prelude::*;
+
+#[derive(Debug, Clone)]
+struct Obs {
+    bearing_rad: f64,
+    distance_m: f64,
+    size_m: f64,
+    is_disc: bool,
+    tilt_rad: f64,
+    moving: bool,
+    velocity: (f64, f64),
+}
+
+fn obstacle() -> impl Strategy<Value = Obs> {
+    (-3.2f64..3.2, 0.2f64..1.6, 0.05f64..0.6, any::<bool>(), -3.2f64..3.2, any::<bool>(), (-3.2f64..3.2, 0.0f64..0.6)).prop_map(
+        |(bearing_rad, distance_m, size_m, is_disc, tilt_rad, moving, (va, vs))| Obs {
+            bearing_rad,
+            distance_m,
+            size_m,
+            is_disc,
+            tilt_rad,
+            moving,
+            velocity: (va, vs),
+        },
+    )
+}
+
+fn perception(speed: f64, heading: f64, goal_bearing: f64, goal_dist: f64, obs: &[Obs]) -> Perception {
+    let rho = 0.35;
+    let mut obstacles = Vec::new();
+    for (i, o) in obs.iter().enumerate() {
+        let at = unit(o.bearing_rad) * o.distance_m;
+        let shape = if o.is_disc {
+            Shape::Circle { radius_m: o.size_m }
+        } else {
+            let half = unit(o.tilt_rad) * o.size_m;
+            Shape::Polyline(vec![-half, half])
+        };
+        let elements = clip_to_range(&shape, at, Vec2::ZERO, 1.5);
+        let velocity = if o.moving { unit(o.velocity.0) * o.velocity.1 } else { Vec2::ZERO };
+        for (part, g) in tangent_cones(&elements, rho).into_iter().enumerate() {
+            obstacles.push(PerceivedObstacle {
+                name: format!("O{i}"),
+                part,
+                is_static: !o.moving,
+                velocity,
+                acceleration: Vec2::ZERO,
+                cone_center_rad: g.center_rad,
+                cone_half_width_rad: g.half_width_rad,
+                inside: g.inside,
+                distance_m: g.distance_m,
+                enlarge_m: rho,
+                elements: g.elements,
+            });
+        }
+    }
+    Perception {
+        robot: "R".into(),
+        time_s: 0.0,
+        position: Vec2::ZERO,
+        velocity: unit(heading) * speed,
+        goal: unit(goal_bearing) * goal_dist,
+        max_speed_mps: 0.5,
+        max_accel_mps2: 0.5,
+        obstacles,
+    }
+}
+
+fn check(p: &Perception, params: &PlannerParams) -> Result<(), TestCaseError> {
+    let d = decide(p, params);
+    let space = decision_space(p, params);
+    let x = Vec2::from_array(d.record.decision);
+    prop_assert!(x.is_finite() && d.acceleration.is_finite(), "finite decision {x}");
+    prop_assert!(d.acceleration.length() <= 0.5 * (1.0 + 1e-9), "|a| <= amax: {}", d.acceleration.length());
+    if d.set != DecisionSet::Emergency {
+        prop_assert!(space.omega.contains(x), "decision {x} in Ωfea");
+    }
+    let j = space.objective.eval(x);
+    let r = space.omega.radius;
+    let n = 240;
+    let (mut best_avoid, mut best_safe) = (f64::INFINITY, f64::INFINITY);
+    for i in 0..=n {
+        for k in 0..=n {
+            let q = Vec2::new(-r + 2.0 * r * i as f64 / n as f64, -r + 2.0 * r * k as f64 / n as f64);
+            if !space.omega.contains(q) {
+                continue;
+            }
+            let jq = space.objective.eval(q);
+            if space.constraints.iter().all(|c| c.allows_avoid(q)) {
+                best_avoid = best_avoid.min(jq);
+            } else if space.constraints.iter().all(|c| c.allows_safe(q)) {
+                best_safe = best_safe.min(jq);
+            }
+        }
+    }
+    let tol = 1e-12;
+    if best_avoid.is_finite() {
+        prop_assert_eq!(d.set, DecisionSet::Avoid, "grid found an avoid point with J {}", best_avoid);
+    }
+    match d.set {
+        DecisionSet::Avoid => {
+            prop_assert!(space.constraints.iter().all(|c| c.allows_avoid(x)), "avoid decision clear of all bands");
+            prop_assert!(j <= best_avoid + tol, "J {} worse than grid {}", j, best_avoid);
+        }
+        DecisionSet::Safe => {
+            prop_assert!(space.constraints.iter().all(|c| c.allows_safe(x)), "safe decision within Ψ");
+            prop_assert!(j <= best_safe.min(best_avoid) + tol, "J {} worse than grid {}", j, best_safe);
+        }
+        DecisionSet::Emergency => {
+            prop_assert!(best_safe.is_infinite(), "grid found a safe point with J {} but emergency", best_safe);
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    #[test]
+    fn exact_solver_beats_grid_search(
+        speed in prop_oneof![Just(0.0), 0.0f64..0.5],
+        heading in -3.2f64..3.2,
+        goal_bearing in -3.2f64..3.2,
+        goal_dist in 0.1f64..10.0,
+        obs in proptest::collection::vec(obstacle(), 0..7),
+        band_model in any::<bool>(),
+    ) {
+        let params = PlannerParams {
+            low_speed_model: if band_model { LowSpeedModel::Band } else { LowSpeedModel::Cone },
+            ..PlannerParams::default()
+        };
+        check(&perception(speed, heading, goal_bearing, goal_dist, &obs), &params)?;
+    }
+}
