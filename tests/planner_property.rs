@@ -47,7 +47,14 @@ fn perception(speed: f64, heading: f64, goal_bearing: f64, goal_dist: f64, obs: 
             Shape::Polyline(vec![-half, half])
         };
         let elements = clip_to_range(&shape, at, Vec2::ZERO, 1.5);
-        let velocity = if o.moving { unit(o.velocity.0) * o.velocity.1 } else { Vec2::ZERO };
+        // A moving obstacle either has a velocity of its own or nearly the robot's (a low
+        // relative speed, where DLs of several obstacles cross inside the constraint circle).
+        let own = unit(o.velocity.0) * o.velocity.1;
+        let velocity = match (o.moving, o.size_m < 0.3) {
+            (false, _) => Vec2::ZERO,
+            (true, true) => own,
+            (true, false) => unit(heading) * speed + own * 0.15,
+        };
         for (part, g) in tangent_cones(&elements, rho).into_iter().enumerate() {
             obstacles.push(PerceivedObstacle {
                 name: format!("O{i}"),
@@ -124,11 +131,11 @@ fn check(p: &Perception, params: &PlannerParams) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
 
     #[test]
     fn exact_solver_beats_grid_search(
-        speed in prop_oneof![Just(0.0), 0.0f64..0.5],
+        speed in prop_oneof![Just(0.0), 0.0f64..0.5, 0.0f64..0.08],
         heading in -3.2f64..3.2,
         goal_bearing in -3.2f64..3.2,
         goal_dist in 0.1f64..10.0,
