@@ -1,1 +1,66 @@
-fn main() {}
+//! Criterion benchmark of a crowd of N robots on a circle swapping sides (N = 10, 100, 1000):
+//! the time of one planning period (sensing, planning, tracking at the control rate, and
+//! collision metrics) for all N robots. Divide by N for the time per robot per period.
+#![allow(missing_docs)] // criterion_group! generates undocumented functions
+
+use bdmp::scenario::{parse_str, Scenario};
+use bdmp::sim::Simulation;
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// N robots evenly on a circle (0.9 m apart along it), each heading for the opposite point.
+pub fn crowd(n: usize) -> Scenario {
+    let radius = (0.9 * n as f64 / std::f64::consts::TAU).max(3.0);
+    let mut src = String::from("name = \"crowd\"\nduration_s = 10000.0\n");
+    for i in 0..n {
+        let a = i as f64 * std::f64::consts::TAU / n as f64;
+        let (s, c) = a.sin_cos();
+        let _ = write!(
+            src,
+            "[[robots]]\nname = \"R{i}\"\nstart = [{}, {}]\ngoal = [{}, {}]\n",
+            radius * c,
+            radius * s,
+            -radius * c,
+            -radius * s
+        );
+    }
+    match parse_str(&src, Path::new("crowd.toml")) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn bench_crowd(c: &mut Criterion) {
+    let mut group = c.benchmark_group("crowd_period");
+    group.sample_size(10);
+    for n in [10usize, 100, 1000] {
+        let scenario = crowd(n);
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(n), &scenario, |b, s| {
+            b.iter_custom(|iters| {
+                // Periods from the start, where every robot accelerates and meets its
+                // neighbours; a fresh crowd every 200 periods.
+                let mut total = Duration::ZERO;
+                let mut sim = Simulation::new(s);
+                let mut done = 0;
+                for _ in 0..iters {
+                    if done == 200 {
+                        sim = Simulation::new(s);
+                        done = 0;
+                    }
+                    let t = Instant::now();
+                    std::hint::black_box(sim.step_period());
+                    total += t.elapsed();
+                    done += 1;
+                }
+                total
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_crowd);
+criterion_main!(benches);

@@ -46,38 +46,79 @@ fn negative_and_zero_sizes() {
 fn nan_and_infinity() {
     one(&format!("{ROBOT}mass_kg = nan\n"), "robots[0].mass_kg", 6, "finite");
     one(&format!("{ROBOT}max_accel_mps2 = inf\n"), "robots[0].max_accel_mps2", 6, "finite");
-    one(&format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ polygon = [[0.0, 3.0], [1.0, 3.0], [1.0, inf]] }}\n"), "obstacles[0].shape.polygon[2]", 8, "finite");
+    one(
+        &format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ polygon = [[0.0, 3.0], [1.0, 3.0], [1.0, inf]] }}\n"),
+        "obstacles[0].shape.polygon[2]",
+        8,
+        "finite",
+    );
 }
 
 #[test]
 fn polygon_with_too_few_points() {
-    one(&format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ polygon = [[0.0, 3.0], [1.0, 3.0]] }}\n"), "obstacles[0].shape.polygon", 8, "too few");
+    one(
+        &format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ polygon = [[0.0, 3.0], [1.0, 3.0]] }}\n"),
+        "obstacles[0].shape.polygon",
+        8,
+        "too few",
+    );
 }
 
 #[test]
 fn self_intersecting_polygon() {
     let bow_tie = "[[0.0, 3.0], [1.0, 4.0], [1.0, 3.0], [0.0, 4.0]]";
-    one(&format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ polygon = {bow_tie} }}\n"), "obstacles[0].shape.polygon", 8, "intersects itself");
+    one(
+        &format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ polygon = {bow_tie} }}\n"),
+        "obstacles[0].shape.polygon",
+        8,
+        "intersects itself",
+    );
 }
 
 #[test]
 fn robot_starting_inside_an_obstacle() {
-    one(&format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ circle = {{ radius_m = 0.5 }} }}\nposition = [0.2, 0.0]\n"), "robots[0].start", 4, "starts overlapping obstacle");
+    one(
+        &format!(
+            "{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ circle = {{ radius_m = 0.5 }} }}\nposition = [0.2, 0.0]\n"
+        ),
+        "robots[0].start",
+        4,
+        "starts overlapping obstacle",
+    );
 }
 
 #[test]
 fn robot_starting_inside_another_robot() {
-    one(&format!("{ROBOT}[[robots]]\nname = \"R2\"\nstart = [0.3, 0.0]\ngoal = [0.0, 5.0]\n"), "robots[1].start", 8, "overlapping robot");
+    one(
+        &format!("{ROBOT}[[robots]]\nname = \"R2\"\nstart = [0.3, 0.0]\ngoal = [0.0, 5.0]\n"),
+        "robots[1].start",
+        8,
+        "overlapping robot",
+    );
 }
 
 #[test]
 fn goal_inside_an_obstacle() {
-    one(&format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ circle = {{ radius_m = 0.5 }} }}\nposition = [5.0, 0.0]\n"), "robots[0].goal", 5, "goal is inside");
+    one(
+        &format!(
+            "{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ circle = {{ radius_m = 0.5 }} }}\nposition = [5.0, 0.0]\n"
+        ),
+        "robots[0].goal",
+        5,
+        "goal is inside",
+    );
 }
 
 #[test]
 fn duplicate_names() {
-    one(&format!("{ROBOT}[[obstacles]]\nname = \"R1\"\nshape = {{ circle = {{ radius_m = 0.5 }} }}\nposition = [2.0, 3.0]\n"), "obstacles[0].name", 7, "used twice");
+    one(
+        &format!(
+            "{ROBOT}[[obstacles]]\nname = \"R1\"\nshape = {{ circle = {{ radius_m = 0.5 }} }}\nposition = [2.0, 3.0]\n"
+        ),
+        "obstacles[0].name",
+        7,
+        "used twice",
+    );
 }
 
 #[test]
@@ -109,7 +150,10 @@ fn cli_check_reports_file_line_and_column_and_fails() {
     let out = bdmp(&["check", bad.to_str().expect("utf-8 path")]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "non-zero exit, not a panic (101): {err}");
-    assert!(err.contains("bad.toml:6:12") && err.contains("robots[0].radius_m") && err.contains("fix:"), "located with a fix: {err}");
+    assert!(
+        err.contains("bad.toml:6:12") && err.contains("robots[0].radius_m") && err.contains("fix:"),
+        "located with a fix: {err}"
+    );
     let out = bdmp(&["run", dir.join("missing.toml").to_str().expect("utf-8 path")]);
     assert_eq!(out.status.code(), Some(1), "missing file fails cleanly");
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read scenario"), "says what");

@@ -22,8 +22,8 @@ struct Obs {
 }
 
 fn obstacle() -> impl Strategy<Value = Obs> {
-    (-3.2f64..3.2, 0.2f64..1.6, 0.05f64..0.6, any::<bool>(), -3.2f64..3.2, any::<bool>(), (-3.2f64..3.2, 0.0f64..0.6)).prop_map(
-        |(bearing_rad, distance_m, size_m, is_disc, tilt_rad, moving, (va, vs))| Obs {
+    (-3.2f64..3.2, 0.2f64..1.6, 0.05f64..0.6, any::<bool>(), -3.2f64..3.2, any::<bool>(), (-3.2f64..3.2, 0.0f64..0.6))
+        .prop_map(|(bearing_rad, distance_m, size_m, is_disc, tilt_rad, moving, (va, vs))| Obs {
             bearing_rad,
             distance_m,
             size_m,
@@ -31,8 +31,7 @@ fn obstacle() -> impl Strategy<Value = Obs> {
             tilt_rad,
             moving,
             velocity: (va, vs),
-        },
-    )
+        })
 }
 
 fn perception(speed: f64, heading: f64, goal_bearing: f64, goal_dist: f64, obs: &[Obs]) -> Perception {

@@ -32,8 +32,18 @@ fn assert_clean_run(name: &str) {
         assert!(r.reached_goal, "{name}: {} did not reach its goal in {} s", r.name, s.duration_s);
         assert_eq!(r.collisions, 0, "{name}: {} collided", r.name);
         assert!(r.min_clearance_m.is_none_or(|c| c > 0.0), "{name}: {} clearance {:?}", r.name, r.min_clearance_m);
-        assert!(r.max_speed_mps <= spec.max_speed_mps * (1.0 + LIMIT_TOLERANCE), "{name}: {} |v| {}", r.name, r.max_speed_mps);
-        assert!(r.max_accel_mps2 <= spec.max_accel_mps2 * (1.0 + LIMIT_TOLERANCE), "{name}: {} |a| {}", r.name, r.max_accel_mps2);
+        assert!(
+            r.max_speed_mps <= spec.max_speed_mps * (1.0 + LIMIT_TOLERANCE),
+            "{name}: {} |v| {}",
+            r.name,
+            r.max_speed_mps
+        );
+        assert!(
+            r.max_accel_mps2 <= spec.max_accel_mps2 * (1.0 + LIMIT_TOLERANCE),
+            "{name}: {} |a| {}",
+            r.name,
+            r.max_accel_mps2
+        );
     }
 }
 
@@ -72,7 +82,8 @@ fn single_robot_among_static_obstacles_needs_no_emergency() {
 }
 
 fn scenario_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir).expect("scenarios folder").map(|e| e.expect("entry").path()).collect();
+    let mut entries: Vec<PathBuf> =
+        std::fs::read_dir(dir).expect("scenarios folder").map(|e| e.expect("entry").path()).collect();
     entries.sort();
     for p in entries {
         if p.is_dir() {
@@ -96,7 +107,11 @@ fn every_scenario_file_loads() {
 }
 
 fn digest_of(name: &str) -> u64 {
-    let dir = std::env::temp_dir().join(format!("bdmp-digest-{name}-{}-{:?}", std::process::id(), std::thread::current().id()));
+    let dir = std::env::temp_dir().join(format!(
+        "bdmp-digest-{name}-{}-{:?}",
+        std::process::id(),
+        std::thread::current().id()
+    ));
     let summary = run_to_files(Simulation::new(&scenario(name)), &dir, RunOptions::default(), |_, _| {}).expect("run");
     std::fs::remove_dir_all(&dir).expect("clean up");
     summary.digest

@@ -114,7 +114,11 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
             constraints.push(ObstacleConstraint {
                 band,
                 cone: use_cone.then(|| ExactCone::new(alpha, vi, dl_plus, dl_minus)),
-                safe: bound.zip(test_bound).map(|(b, tb)| SafePart { direction: psi_direction, bound: b, test_bound: tb }),
+                safe: bound.zip(test_bound).map(|(b, tb)| SafePart {
+                    direction: psi_direction,
+                    bound: b,
+                    test_bound: tb,
+                }),
             });
         }
         let finite = |x: f64| x.is_finite().then_some(x);
@@ -159,7 +163,16 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
 /// decision point exactly. Pure and deterministic.
 pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let space = decision_space(perception, params);
-    let DecisionSpace { objective, omega, constraints, emergency, planning_velocity: v, virtual_velocity, goal, obstacle_records: records } = space;
+    let DecisionSpace {
+        objective,
+        omega,
+        constraints,
+        emergency,
+        planning_velocity: v,
+        virtual_velocity,
+        goal,
+        obstacle_records: records,
+    } = space;
     let t1 = params.period_s;
     let radius = omega.radius;
     let speed = v.length();
@@ -202,7 +215,13 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
 /// moving one, braking along v alone leaves the robot standing in the obstacle's way, so the
 /// robot brakes relative to the obstacle instead (a project choice, documented in the README).
 /// Without an obstacle on a collision course it brakes along v.
-pub fn emergency_point(urgent_relative_velocity: Option<Vec2>, velocity: Vec2, e_v: Vec2, radius: f64, speed_cap_x: f64) -> Vec2 {
+pub fn emergency_point(
+    urgent_relative_velocity: Option<Vec2>,
+    velocity: Vec2,
+    e_v: Vec2,
+    radius: f64,
+    speed_cap_x: f64,
+) -> Vec2 {
     let rel = urgent_relative_velocity.unwrap_or(velocity);
     let world = -rel.normalize_or_zero() * radius.min(rel.length());
     let p = Vec2::new(world.dot(e_v), perp(e_v).dot(world));

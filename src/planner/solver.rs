@@ -125,18 +125,15 @@ pub fn solve(
         } else {
             None
         };
-        match class {
-            Some(DecisionSet::Avoid) => {
-                if best_avoid.is_none_or(|b| better((j, p), b)) {
-                    best_avoid = Some((j, p));
-                }
+        let slot = match class {
+            Some(DecisionSet::Avoid) => Some(&mut best_avoid),
+            Some(DecisionSet::Safe) => Some(&mut best_safe),
+            _ => None,
+        };
+        if let Some(best) = slot {
+            if best.is_none_or(|b| better((j, p), b)) {
+                *best = Some((j, p));
             }
-            Some(DecisionSet::Safe) => {
-                if best_safe.is_none_or(|b| better((j, p), b)) {
-                    best_safe = Some((j, p));
-                }
-            }
-            _ => {}
         }
         candidates.push((p, class));
     }
@@ -184,7 +181,11 @@ mod tests {
     #[test]
     fn wide_band_falls_back_to_psi_then_emergency() {
         let band = DangerousBand::new(0.0, 0.5, 1.0, -1.0);
-        let safe = ObstacleConstraint { band, cone: None, safe: Some(SafePart { direction: Vec2::X, bound: -0.03, test_bound: -0.03 }) };
+        let safe = ObstacleConstraint {
+            band,
+            cone: None,
+            safe: Some(SafePart { direction: Vec2::X, bound: -0.03, test_bound: -0.03 }),
+        };
         let s = solve(
             &obj(Vec2::new(0.05, 0.0)),
             &FeasibleSet { radius: 0.05, speed_cap_x: 0.0 },
