@@ -132,4 +132,4 @@ fn numeric_golden_head_on() {
     assert_eq!(d, HEAD_ON_DIGEST, "trajectory digest changed: {d:#018x}");
 }
 
-const HEAD_ON_DIGEST: u64 = 0x1ba2_e95a_e2ad_9bb1;
+const HEAD_ON_DIGEST: u64 = 0xc455_6adf_bc96_bd1e;

@@ -5,28 +5,69 @@
 use super::objective::Objective;
 use crate::Vec2;
 
-/// Bisection for a sign change of `f` on the open interval `(lo, hi)`, given the sign of `f`
-/// near `lo`; only interior points are evaluated, so the ends may be poles.
-fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, lo_positive: bool) -> f64 {
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if (f(mid) > 0.0) == lo_positive {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
+/// Root of a convex function `f` (derivative `df`) that changes sign on `(lo, hi)`; `lo_positive`
+/// says on which side `f > 0`. Newton from the positive end moves monotonically towards the root
+/// and never overshoots it (convexity), so it is safe; bisection guards the rare step that would
+/// leave the bracket. Only interior points are evaluated, so the ends may be poles.
+fn convex_root(f: impl Fn(f64) -> f64, df: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, lo_positive: bool) -> f64 {
+    let mut x = if lo_positive { lo } else { hi };
+    if !(x.is_finite() && f(x) > 0.0) {
+        x = 0.5 * (lo + hi);
     }
-    0.5 * (lo + hi)
+    for _ in 0..100 {
+        let fx = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx > 0.0) == lo_positive {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let step = fx / df(x);
+        let mut next = x - step;
+        if !(next > lo && next < hi) || !next.is_finite() {
+            next = 0.5 * (lo + hi);
+        }
+        if next == x || hi - lo <= 4.0 * f64::EPSILON * x.abs().max(1e-300) {
+            return next;
+        }
+        x = next;
+    }
+    x
+}
+
+/// Root of an increasing `g` (derivative `dg`) on the open interval `(lo, hi)` where `g < 0`
+/// near `lo` and `g > 0` near `hi`: Newton steps kept inside the shrinking bracket.
+fn newton_bracketed(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..200 {
+        let gx = g(x);
+        if gx == 0.0 {
+            return x;
+        }
+        if gx < 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let mut next = x - gx / dg(x);
+        if !(next > lo && next < hi) || !next.is_finite() {
+            next = 0.5 * (lo + hi);
+        }
+        if next == x || hi - lo <= 4.0 * f64::EPSILON * x.abs().max(1e-300) {
+            return next;
+        }
+        x = next;
+    }
+    x
 }
 
 /// Every stationary point of `J` restricted to the circle `|p| = radius` (up to four, plus
 /// harmless extra circle points in degenerate cases). With `J = wx (x - a)² + wy (y - b)²`,
 /// Lagrange gives `p(μ) = (wx a / (wx + μ), wy b / (wy + μ))` with `|p(μ)| = radius`; the
 /// secular function is monotone left and right of its two poles and convex between them, so
-/// each root is bracketed and found by bisection to machine precision.
+/// each root is bracketed and found by safeguarded Newton steps to machine precision.
 pub fn circle_stationary_points(objective: &Objective, radius: f64) -> Vec<Vec2> {
     let (wx, wy) = (objective.weight_x, objective.weight_y);
     let (a, b) = (objective.target.x, objective.target.y);
@@ -66,22 +107,26 @@ pub fn circle_stationary_points(objective: &Objective, radius: f64) -> Vec<Vec2>
     }
     let point = |mu: f64| Vec2::new(cx / (wx + mu), cy / (wy + mu));
     let f = |mu: f64| point(mu).length_squared() - r * r;
+    let df = |mu: f64| -2.0 * cx * cx / (wx + mu).powi(3) - 2.0 * cy * cy / (wy + mu).powi(3);
+    let ddf = |mu: f64| 6.0 * cx * cx / (wx + mu).powi(4) + 6.0 * cy * cy / (wy + mu).powi(4);
     let (k_lo, c_lo, k_hi, c_hi) = if wx < wy { (wx, cx, wy, cy) } else { (wy, cy, wx, cx) };
     let c_norm = (cx * cx + cy * cy).sqrt();
     // Right of both poles: f falls from +∞ to -r².
     let lo = -k_lo + c_lo.abs() / (2.0 * r);
     let hi = -k_lo + 2.0 * c_norm / r;
-    out.push(point(bisect(f, lo.min(hi), hi, true)));
+    out.push(point(convex_root(f, df, lo.min(hi), hi, true)));
     // Left of both poles: f rises from -r² to +∞.
     let hi = -k_hi - c_hi.abs() / (2.0 * r);
     let lo = -k_hi - 2.0 * c_norm / r;
-    out.push(point(bisect(f, lo, hi.max(lo), false)));
+    out.push(point(convex_root(f, df, lo, hi.max(lo), false)));
     // Between the poles f is convex with +∞ at both ends: find its minimum, then two roots.
-    let df = |mu: f64| -2.0 * c_hi * c_hi / (k_hi + mu).powi(3) - 2.0 * c_lo * c_lo / (k_lo + mu).powi(3);
-    let m = bisect(df, -k_hi, -k_lo, false);
+    // f' is increasing there (f'' > 0); its root is f's minimum. Newton on f' from the side
+    // where it is negative would need f' convex, which it is not, so start in the middle and
+    // let the bracket guard.
+    let m = newton_bracketed(df, ddf, -k_hi, -k_lo);
     if f(m) < 0.0 {
-        out.push(point(bisect(f, -k_hi, m, true)));
-        out.push(point(bisect(f, m, -k_lo, false)));
+        out.push(point(convex_root(f, df, -k_hi, m, true)));
+        out.push(point(convex_root(f, df, m, -k_lo, false)));
     }
     out
 }

@@ -67,7 +67,7 @@ impl Simulation {
             decide_us: Vec::new(),
             grid_cell_m: scenario.sensor.range_m.max(2.0 * max_radius),
         };
-        sim.measure(0.0, None);
+        sim.measure(0.0, None, None);
         sim
     }
 
@@ -190,6 +190,7 @@ impl Simulation {
         }
         let references: Vec<Reference> =
             self.robots.iter().map(|r| Reference { start: r.state, acceleration: r.planned_accel }).collect();
+        let neighbours = self.neighbours();
         let n = self.scenario.control.substeps;
         let dt = t1 / f64::from(n);
         let (k2, k3) = (self.scenario.control.velocity_gain_per_s, self.scenario.control.position_gain_per_s2);
@@ -204,38 +205,73 @@ impl Simulation {
                 r.state = r.plant.step(r.state, torque, dt);
             }
             let t = t0 + f64::from(k + 1) * dt;
-            self.measure(t, Some((&before, dt)));
+            self.measure(t, Some((&before, dt)), Some(&neighbours));
         }
         self.periods += 1;
         out
     }
 
-    /// Updates the metrics at time `t_s` (after a control step from `before` of length `dt`).
-    fn measure(&mut self, t_s: f64, step: Option<(&[PlantState], f64)>) {
-        let states = self.obstacle_states(t_s);
+    /// For each robot, the obstacles and other robots that can come within sensor range of it
+    /// during the next period (queried once a period, used at every control step).
+    fn neighbours(&self) -> Vec<(Vec<usize>, Vec<usize>)> {
+        let t = self.time_s();
+        let states = self.obstacle_states(t);
         let obstacle_grid = self.obstacle_grid(&states);
         let robot_grid = self.robot_grid();
+        // Anything closing at up to twice the fastest speed in the scene within one period.
+        let fastest = self.robots.iter().map(|r| r.max_speed_mps).fold(0.0, f64::max)
+            + states.iter().map(|s| s.1.length()).fold(0.0, f64::max);
+        let reach = self.scenario.sensor.range_m + 2.0 * fastest * self.scenario.planner.period_s;
+        self.robots
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let p = r.state.position;
+                let mut others = robot_grid.query(p, reach);
+                others.retain(|&j| j != i);
+                (obstacle_grid.query(p, reach), others)
+            })
+            .collect()
+    }
+
+    /// Updates the metrics at time `t_s` (after a control step from `before` of length `dt`),
+    /// against the candidates of [`Simulation::neighbours`] (`None`: query now).
+    fn measure(&mut self, t_s: f64, step: Option<(&[PlantState], f64)>, neighbours: Option<&[(Vec<usize>, Vec<usize>)]>) {
+        let states = self.obstacle_states(t_s);
+        let queried;
+        let neighbours = match neighbours {
+            Some(n) => n,
+            None => {
+                queried = self.neighbours();
+                &queried
+            }
+        };
         let range = self.scenario.sensor.range_m;
         let tol = self.scenario.goal_tolerance_m;
-        for i in 0..self.robots.len() {
+        for (i, (near_obstacles, near_robots)) in neighbours.iter().enumerate() {
             let r = &self.robots[i];
             let p = r.state.position;
             let mut touching = Vec::new();
             let mut min_c: Option<f64> = None;
-            for k in obstacle_grid.query(p, range) {
+            for &k in near_obstacles {
                 let o = &self.obstacles[k];
-                let c = o.shape.signed_distance(states[k].0, p) - r.radius_m;
+                let sd = o.shape.signed_distance(states[k].0, p);
+                if sd > range {
+                    continue;
+                }
+                let c = sd - r.radius_m;
                 min_c = Some(min_c.map_or(c, |m| m.min(c)));
                 if c < 0.0 {
                     touching.push(k as u64);
                 }
             }
-            for j in robot_grid.query(p, range) {
-                if j == i {
+            for &j in near_robots {
+                let other = &self.robots[j];
+                let d = (other.state.position - p).length();
+                if d > range + other.radius_m {
                     continue;
                 }
-                let other = &self.robots[j];
-                let c = (other.state.position - p).length() - r.radius_m - other.radius_m;
+                let c = d - r.radius_m - other.radius_m;
                 min_c = Some(min_c.map_or(c, |m| m.min(c)));
                 if c < 0.0 {
                     touching.push(ROBOT_ID_BASE + j as u64);
