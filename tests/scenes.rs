@@ -132,4 +132,4 @@ fn numeric_golden_head_on() {
     assert_eq!(d, HEAD_ON_DIGEST, "trajectory digest changed: {d:#018x}");
 }
 
-const HEAD_ON_DIGEST: u64 = 0xc455_6adf_bc96_bd1e;
+const HEAD_ON_DIGEST: u64 = 0x5786_1729_4535_7f3d;

@@ -56,7 +56,7 @@ mod tests {
             }
             worst
         };
-        let closed = run(10.0, 25.0);
+        let closed = run(40.0, 400.0);
         let open = run(0.0, 0.0);
         assert!(closed < 0.5 * open, "tracking halves the error at least: {closed} vs {open}");
     }

@@ -2,7 +2,7 @@
 //! or the exact cone of ALGORITHM.md section 6b at low relative speed) and its safe part Ψi.
 
 use super::decision_line::{DangerousBand, DecisionLine};
-use crate::geometry::{angle_of, perp, unit, wrap_angle};
+use crate::geometry::{perp, unit};
 use crate::Vec2;
 use std::f64::consts::PI;
 
@@ -22,15 +22,24 @@ pub struct ExactCone {
     pub center_rad: f64,
     /// The half-opening `(γ̄+ - γ̄-) / 2` (π or more blocks every direction).
     pub half_width_rad: f64,
+    /// `e(center_rad)`, precomputed for [`ExactCone::contains`].
+    axis: Vec2,
+    /// `cos(half_width_rad - ANGLE_EPS)`, precomputed for [`ExactCone::contains`].
+    cos_limit: f64,
 }
 
 impl ExactCone {
     /// The cone for relative velocity `Vi` at angle `αi`, and redesigned angles `γ̄±`.
     pub fn new(alpha_rad: f64, relative_speed_mps: f64, gamma_plus_rad: f64, gamma_minus_rad: f64) -> Self {
+        let center_rad = alpha_rad + 0.5 * (gamma_plus_rad + gamma_minus_rad);
+        let half_width_rad = 0.5 * (gamma_plus_rad - gamma_minus_rad);
+        let limit = half_width_rad - ANGLE_EPS;
         ExactCone {
             relative_velocity: unit(alpha_rad) * relative_speed_mps,
-            center_rad: alpha_rad + 0.5 * (gamma_plus_rad + gamma_minus_rad),
-            half_width_rad: 0.5 * (gamma_plus_rad - gamma_minus_rad),
+            center_rad,
+            half_width_rad,
+            axis: unit(center_rad),
+            cos_limit: if limit > 0.0 { limit.cos() } else { 2.0 },
         }
     }
 
@@ -39,16 +48,18 @@ impl ExactCone {
         -self.relative_velocity
     }
 
-    /// Whether `Vi + p` points strictly inside the cone.
+    /// Whether `Vi + p` points strictly inside the cone: its angle to the centre direction is
+    /// below the half-opening (compared through cosines: no arctangent).
     pub fn contains(&self, p: Vec2) -> bool {
         if self.half_width_rad >= PI {
             return true;
         }
         let w = self.relative_velocity + p;
-        if w.length_squared() <= 1e-30 {
+        let len2 = w.length_squared();
+        if len2 <= 1e-30 {
             return false;
         }
-        wrap_angle(angle_of(w) - self.center_rad).abs() < self.half_width_rad - ANGLE_EPS
+        w.dot(self.axis) > len2.sqrt() * self.cos_limit
     }
 
     /// The lines through the two boundary rays (none when the cone is every direction).

@@ -122,7 +122,7 @@ pub struct ControlParams {
 
 impl Default for ControlParams {
     fn default() -> Self {
-        Self { substeps: 10, velocity_gain_per_s: 10.0, position_gain_per_s2: 25.0 }
+        Self { substeps: 10, velocity_gain_per_s: 40.0, position_gain_per_s2: 400.0 }
     }
 }
 

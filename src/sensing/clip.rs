@@ -70,6 +70,7 @@ mod tests {
         let els = clip_to_range(&Shape::Circle { radius_m: 2.0 }, Vec2::new(3.0, 0.0), Vec2::ZERO, 1.5);
         let [SensedElement::Arc { start_rad, span_rad, .. }] = els.as_slice() else { panic!("one arc") };
         let mid = start_rad + span_rad / 2.0;
-        assert!((mid - std::f64::consts::PI).abs() < 1e-12, "centred on the side facing the robot: {mid}");
+        let off = crate::geometry::wrap_angle(mid - std::f64::consts::PI);
+        assert!(off.abs() < 1e-12, "centred on the side facing the robot: {mid}");
     }
 }

@@ -53,6 +53,9 @@ pub struct Simulation {
 
 const ROBOT_ID_BASE: u64 = 1 << 40;
 
+/// Crowds at least this large are planned on several threads.
+const PARALLEL_MIN_ROBOTS: usize = 64;
+
 impl Simulation {
     /// A simulation at t = 0 (the scenario must be valid: see [`crate::scenario::load_file`]).
     pub fn new(scenario: &Scenario) -> Self {
@@ -150,12 +153,36 @@ impl Simulation {
             obstacle_grid: &obstacle_grid,
         };
         let params = &self.scenario.planner;
-        let mut decisions = Vec::with_capacity(robots.len());
-        for i in 0..robots.len() {
-            let perception = perceive(&scene, i, self.scenario.sensor.range_m, params.margin_m);
+        let (range, margin) = (self.scenario.sensor.range_m, params.margin_m);
+        let plan_one = |i: usize| {
+            let perception = perceive(&scene, i, range, margin);
             let started = Instant::now();
             let d = decide(&perception, params);
-            self.decide_us.push(started.elapsed().as_secs_f64() * 1e6);
+            (d, started.elapsed().as_secs_f64() * 1e6)
+        };
+        // Each robot's plan depends only on the scene at the period's start, so large crowds are
+        // planned on several threads; the results are gathered in scene order, bit-identical to
+        // a single thread.
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
+        let count = robots.len();
+        let results: Vec<(Decision, f64)> = if count >= PARALLEL_MIN_ROBOTS && threads > 1 {
+            let chunk = count.div_ceil(threads);
+            std::thread::scope(|s| {
+                let handles: Vec<_> = (0..count)
+                    .step_by(chunk)
+                    .map(|start| {
+                        let plan_one = &plan_one;
+                        s.spawn(move || (start..(start + chunk).min(count)).map(plan_one).collect::<Vec<_>>())
+                    })
+                    .collect();
+                handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
+            })
+        } else {
+            (0..count).map(plan_one).collect()
+        };
+        let mut decisions = Vec::with_capacity(results.len());
+        for (d, us) in results {
+            self.decide_us.push(us);
             decisions.push(d);
         }
         PeriodOutput { time_s: t0, start_states: self.robots.iter().map(|r| r.state).collect(), decisions }
