@@ -133,3 +133,21 @@ fn numeric_golden_head_on() {
 }
 
 const HEAD_ON_DIGEST: u64 = 0x5786_1729_4535_7f3d;
+
+#[test]
+fn model_error_is_absorbed_by_the_tracking_law() {
+    // The controller believes the robot weighs 40 kg and has no friction; it weighs 60 kg and
+    // has 20 N·s/m of viscous friction. The tracking terms of (17c) must keep the run clean.
+    let mut s = scenario("single_disc");
+    s.robots[0].mass_kg = 60.0;
+    s.robots[0].mass_estimate_kg = Some(40.0);
+    s.robots[0].friction_nspm = 20.0;
+    s.robots[0].friction_estimate_nspm = Some(0.0);
+    let m = run(&s);
+    let r = &m.robots[0];
+    assert!(r.reached_goal && r.collisions == 0, "goal reached without collision: {r:?}");
+    assert!(r.min_clearance_m.is_some_and(|c| c > 0.0), "positive clearance {:?}", r.min_clearance_m);
+    assert!(r.max_speed_mps <= 0.5 * (1.0 + 2.0 * LIMIT_TOLERANCE), "|v| {}", r.max_speed_mps);
+    let exact = run(&scenario("single_disc"));
+    assert_ne!(exact.robots[0].path_length_m, r.path_length_m, "the model error does change the motion");
+}

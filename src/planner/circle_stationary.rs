@@ -26,7 +26,7 @@ fn convex_root(f: impl Fn(f64) -> f64, df: impl Fn(f64) -> f64, mut lo: f64, mut
         }
         let step = fx / df(x);
         let mut next = x - step;
-        if !(next > lo && next < hi) || !next.is_finite() {
+        if !(next > lo && next < hi && next.is_finite()) {
             next = 0.5 * (lo + hi);
         }
         if next == x || hi - lo <= 4.0 * f64::EPSILON * x.abs().max(1e-300) {
@@ -52,7 +52,7 @@ fn newton_bracketed(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, mut lo: f64
             hi = x;
         }
         let mut next = x - gx / dg(x);
-        if !(next > lo && next < hi) || !next.is_finite() {
+        if !(next > lo && next < hi && next.is_finite()) {
             next = 0.5 * (lo + hi);
         }
         if next == x || hi - lo <= 4.0 * f64::EPSILON * x.abs().max(1e-300) {
