@@ -11,6 +11,7 @@ pub mod digest;
 pub mod dynamics;
 pub mod geometry;
 pub mod output;
+pub mod paper;
 pub mod planner;
 pub mod scenario;
 pub mod sensing;

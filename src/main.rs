@@ -1,4 +1,4 @@
-//! The `bdmp` command line: `run`, `decide`, `check`.
+//! The `bdmp` command line: `run`, `decide`, `check`, `figures`.
 
 use anyhow::{bail, Context, Result};
 use bdmp::output::{run_to_files, RunOptions};
@@ -39,6 +39,16 @@ enum Command {
         /// Simulated time of the decision, s (rounded down to a planning period).
         #[arg(long, default_value_t = 0.0)]
         at: f64,
+    },
+    /// Run the paper's scenes (Figs. 8-14) and the scenes beyond it, check every claim, write
+    /// the figures, metrics and SUMMARY.md; fails if a claim fails that is not a documented finding.
+    Figures {
+        /// Output folder.
+        #[arg(long, default_value = "out/figures")]
+        out: PathBuf,
+        /// The scenarios folder holding `paper/` and `beyond/`.
+        #[arg(long, default_value = "scenarios")]
+        scenarios: PathBuf,
     },
     /// Validate scenario files and report every problem.
     Check {
@@ -106,6 +116,19 @@ fn run(cli: Cli) -> Result<()> {
             let out = sim.plan();
             let record = &out.decisions[index].record;
             println!("{}", serde_json::to_string_pretty(record)?);
+            Ok(())
+        }
+        Command::Figures { out, scenarios } => {
+            let report = bdmp::paper::run_figures(&scenarios, &out, |line| println!("{line}"))?;
+            println!("\n{}", bdmp::paper::scene_table(&report.outcomes));
+            println!("wrote {} ({:.2} s wall time)", report.summary_path.display(), report.wall_time_s);
+            let failures = report.unexpected_failures();
+            for c in &failures {
+                eprintln!("FAIL {} {}: {}", c.scene, c.claim, c.measured);
+            }
+            if !failures.is_empty() {
+                bail!("{} claims failed (see {})", failures.len(), report.summary_path.display());
+            }
             Ok(())
         }
         Command::Check { scenarios } => {

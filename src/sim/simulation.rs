@@ -263,7 +263,12 @@ impl Simulation {
 
     /// Updates the metrics at time `t_s` (after a control step from `before` of length `dt`),
     /// against the candidates of [`Simulation::neighbours`] (`None`: query now).
-    fn measure(&mut self, t_s: f64, step: Option<(&[PlantState], f64)>, neighbours: Option<&[(Vec<usize>, Vec<usize>)]>) {
+    fn measure(
+        &mut self,
+        t_s: f64,
+        step: Option<(&[PlantState], f64)>,
+        neighbours: Option<&[(Vec<usize>, Vec<usize>)]>,
+    ) {
         let states = self.obstacle_states(t_s);
         let queried;
         let neighbours = match neighbours {

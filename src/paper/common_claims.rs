@@ -1,0 +1,195 @@
+//! The claims every scene is checked for (ALGORITHM.md section 8): goals reached, no
+//! collision, |v| <= Vmax and |a| <= amax, no chattering, and emergencies only where the
+//! closing speed explains them (section 9).
+
+use super::chattering::{is_smooth, turn_sign_changes, MAX_TURN_SIGN_CHANGES_PER_M};
+use super::claim::ClaimResult;
+use super::scene_run::{PeriodSample, SceneRun};
+use crate::planner::DecisionSet;
+
+/// Relative tolerance on |v| <= Vmax and |a| <= amax: the speed cap (29b) is linear in x, so a
+/// lateral decision at full speed can exceed Vmax by `sqrt(Vmax² + (T1 amax)²) - Vmax`, 0.5 %
+/// with the paper's values; 1 % covers that and rounding (as `tests/scenes.rs`).
+pub const LIMIT_TOLERANCE: f64 = 0.01;
+
+/// Below this speed a robot that has not reached its goal counts as stalled, m/s.
+pub const STALL_SPEED_MPS: f64 = 0.05;
+
+/// A stall longer than this is a dead-lock or a local minimum, s. Braking for a crossing
+/// robot and waiting for it to pass takes a few seconds (a 0.6 m robot at 0.5 m/s clears a
+/// path in about 2.4 s with margins); ten seconds without progress is no longer waiting.
+pub const MAX_STALL_S: f64 = 10.0;
+
+/// The end of a robot's path for the per-path measures: its goal time, else the run's end.
+pub fn path_end_s(run: &SceneRun, robot: usize) -> f64 {
+    run.metrics.robots[robot].time_to_goal_s.unwrap_or(f64::INFINITY)
+}
+
+/// The longest time robot `robot` spent below [`STALL_SPEED_MPS`] before its goal, s, and when
+/// that stall began.
+pub fn longest_stall_s(run: &SceneRun, robot: usize) -> (f64, f64) {
+    let end = path_end_s(run, robot);
+    let period = run.scenario.planner.period_s;
+    let (mut best, mut best_at, mut current, mut since) = (0.0_f64, 0.0, 0.0, 0.0);
+    for s in run.tracks[robot].samples.iter().take_while(|s| s.time_s < end) {
+        if s.velocity.length() < STALL_SPEED_MPS {
+            if current == 0.0 {
+                since = s.time_s;
+            }
+            current += period;
+            if current > best {
+                best = current;
+                best_at = since;
+            }
+        } else {
+            current = 0.0;
+        }
+    }
+    (best, best_at)
+}
+
+fn names_join(parts: Vec<String>) -> String {
+    parts.join("; ")
+}
+
+/// Every robot reaches its goal within the scene's duration.
+pub fn goal_reached(id: &str, run: &SceneRun) -> ClaimResult {
+    let parts = run
+        .metrics
+        .robots
+        .iter()
+        .zip(&run.tracks)
+        .map(|(m, t)| match m.time_to_goal_s {
+            Some(at) => format!("{} {at:.1} s", m.name),
+            None => format!("{} NOT reached ({:.2} m short)", m.name, (t.goal - t.final_position).length()),
+        })
+        .collect();
+    let pass = run.metrics.robots.iter().all(|m| m.reached_goal);
+    ClaimResult::new(
+        id,
+        "goal_reached",
+        format!("{} (duration {} s)", names_join(parts), run.scenario.duration_s),
+        pass,
+    )
+}
+
+/// Zero collisions with true shapes, and a positive least clearance.
+pub fn no_collision(id: &str, run: &SceneRun) -> ClaimResult {
+    let collisions: u32 = run.metrics.robots.iter().map(|r| r.collisions).sum();
+    let least = run.metrics.robots.iter().filter_map(|r| r.min_clearance_m).fold(f64::INFINITY, f64::min);
+    let measured = format!("{collisions} collisions, least clearance {least:.3} m");
+    ClaimResult::new(id, "no_collision", measured, collisions == 0 && least > 0.0)
+}
+
+/// |v| <= Vmax throughout, within [`LIMIT_TOLERANCE`].
+pub fn speed_within_vmax(id: &str, run: &SceneRun) -> ClaimResult {
+    let (mut worst, mut pass) = (0.0_f64, true);
+    for (m, t) in run.metrics.robots.iter().zip(&run.tracks) {
+        worst = worst.max(m.max_speed_mps / t.max_speed_mps);
+        pass &= m.max_speed_mps <= t.max_speed_mps * (1.0 + LIMIT_TOLERANCE);
+    }
+    let vmax = run.tracks.iter().map(|t| t.max_speed_mps).fold(0.0, f64::max);
+    let measured = format!("max |v| = {:.4} Vmax (Vmax {vmax} m/s, tolerance 1 %)", worst);
+    ClaimResult::new(id, "speed_within_vmax", measured, pass)
+}
+
+/// |a| <= amax throughout, within [`LIMIT_TOLERANCE`].
+pub fn accel_within_amax(id: &str, run: &SceneRun) -> ClaimResult {
+    let (mut worst, mut pass) = (0.0_f64, true);
+    for (m, t) in run.metrics.robots.iter().zip(&run.tracks) {
+        worst = worst.max(m.max_accel_mps2 / t.max_accel_mps2);
+        pass &= m.max_accel_mps2 <= t.max_accel_mps2 * (1.0 + LIMIT_TOLERANCE);
+    }
+    let amax = run.tracks.iter().map(|t| t.max_accel_mps2).fold(0.0, f64::max);
+    let measured = format!("max |a| = {:.4} amax (amax {amax} m/s², tolerance 1 %)", worst);
+    ClaimResult::new(id, "accel_within_amax", measured, pass)
+}
+
+/// No chattering: sign changes of the turn rate along each path within
+/// [`MAX_TURN_SIGN_CHANGES_PER_M`] (see [`super::chattering`]).
+pub fn no_chattering(id: &str, run: &SceneRun) -> ClaimResult {
+    let mut pass = true;
+    let parts = run
+        .tracks
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let changes = turn_sign_changes(t, path_end_s(run, i));
+            let path = run.metrics.robots[i].path_length_m;
+            pass &= is_smooth(changes, path);
+            format!("{} {changes} in {path:.1} m ({:.2}/m)", t.name, f64::from(changes) / path.max(1e-9))
+        })
+        .collect();
+    let measured = format!("{} (bound {MAX_TURN_SIGN_CHANGES_PER_M}/m)", names_join(parts));
+    ClaimResult::new(id, "no_chattering", measured, pass)
+}
+
+/// Whether the scene is one robot among static obstacles only: there the closing speed is at
+/// most Vmax, Ψ always leaves room to brake, and zero emergencies is a claim.
+pub fn single_robot_static(run: &SceneRun) -> bool {
+    run.tracks.len() == 1 && run.scenario.obstacles.iter().all(|o| o.velocity == [0.0, 0.0] && o.path.is_none())
+}
+
+/// Why one emergency period happened: the considered moving obstacle (a robot or a mover) on a
+/// collision course whose stopping distance at the closing speed, `li0 = Vi² / (2 amax)`,
+/// exceeds the C-distance `li` left to it, so that Ψ is empty (ALGORITHM.md section 9).
+/// `None`: no such obstacle, the emergency is not explained by a closing speed.
+pub fn emergency_cause(sample: &PeriodSample) -> Option<(&str, f64)> {
+    sample
+        .sensed
+        .iter()
+        .filter(|o| o.considered && !o.is_static && o.on_collision_course)
+        .filter(|o| match (o.c_distance_m, o.stop_distance_m) {
+            (Some(li), Some(li0)) => li0 >= li,
+            (_, None) => true,
+            (None, Some(_)) => false,
+        })
+        .map(|o| (o.name.as_str(), o.relative_speed_mps))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// Emergencies: none for one robot among static obstacles; elsewhere counted, and each one
+/// explained by a closing speed whose stopping distance exceeds the distance left.
+pub fn emergencies(id: &str, run: &SceneRun) -> ClaimResult {
+    let total: u32 = run.metrics.robots.iter().map(|r| r.emergency_steps).sum();
+    if single_robot_static(run) {
+        return ClaimResult::new(id, "no_emergency", format!("{total} emergency steps"), total == 0);
+    }
+    let (mut explained, mut unexplained, mut fastest) = (0u32, Vec::new(), 0.0_f64);
+    for t in &run.tracks {
+        for s in t.samples.iter().filter(|s| s.set == DecisionSet::Emergency) {
+            match emergency_cause(s) {
+                Some((_, vi)) => {
+                    explained += 1;
+                    fastest = fastest.max(vi);
+                }
+                None => unexplained.push(format!("{} at {:.1} s", t.name, s.time_s)),
+            }
+        }
+    }
+    let per_robot: Vec<String> =
+        run.metrics.robots.iter().map(|r| format!("{} {}", r.name, r.emergency_steps)).collect();
+    let mut measured = format!("{total} emergency steps ({})", per_robot.join(", "));
+    if explained > 0 {
+        measured += &format!(
+            "; {explained} explained by closing speeds up to {fastest:.2} m/s (li0 = Vi²/2amax >= li, Ψ empty)"
+        );
+    }
+    if !unexplained.is_empty() {
+        let shown: Vec<&str> = unexplained.iter().take(5).map(String::as_str).collect();
+        measured += &format!("; {} NOT explained by a closing speed: {}", unexplained.len(), shown.join(", "));
+    }
+    ClaimResult::new(id, "emergencies_explained", measured, unexplained.is_empty())
+}
+
+/// All common claims of one scene, in SUMMARY.md order.
+pub fn common_claims(id: &str, run: &SceneRun) -> Vec<ClaimResult> {
+    vec![
+        goal_reached(id, run),
+        no_collision(id, run),
+        speed_within_vmax(id, run),
+        accel_within_amax(id, run),
+        no_chattering(id, run),
+        emergencies(id, run),
+    ]
+}

@@ -1,0 +1,16 @@
+//! Why `bdmp figures` could not run a scene.
+
+use crate::output::OutputError;
+use crate::scenario::ScenarioError;
+
+/// An error of the paper module: a scene that does not load, or an output that cannot be
+/// written. A failing claim is not an error: it is a [`super::ClaimResult`] with `pass: false`.
+#[derive(Debug, thiserror::Error)]
+pub enum PaperError {
+    /// A scene file of the catalogue is missing or invalid.
+    #[error("{0}; fix: run `bdmp figures` from the repository root (or pass --scenarios DIR)")]
+    Scenario(#[from] ScenarioError),
+    /// An output file could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}

@@ -1,0 +1,78 @@
+//! `bdmp figures`: run every scene of the catalogue, check its claims, write its data files,
+//! its pictures (through the renderer hook) and `SUMMARY.md`.
+
+use super::catalogue::{SceneEntry, SCENES};
+use super::claim::ClaimResult;
+use super::error::PaperError;
+use super::evaluate::evaluate_scene;
+use super::render_hook::{decision_snapshots, draw_figures, FigureInputs};
+use super::scene_run::{run_scene, run_scene_to_files, SceneRun};
+use super::summary::{summary_markdown, SceneOutcome};
+use crate::output::write_atomic;
+use crate::scenario::load_file;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What `bdmp figures` did.
+#[derive(Debug, Clone)]
+pub struct FiguresReport {
+    /// One outcome per scene, in catalogue order.
+    pub outcomes: Vec<SceneOutcome>,
+    /// Wall-clock time of the whole command, s.
+    pub wall_time_s: f64,
+    /// Where SUMMARY.md was written.
+    pub summary_path: PathBuf,
+}
+
+impl FiguresReport {
+    /// Failed claims that are not documented findings: any makes the command fail.
+    pub fn unexpected_failures(&self) -> Vec<&ClaimResult> {
+        self.outcomes.iter().flat_map(|o| &o.claims).filter(|c| c.is_unexpected_failure()).collect()
+    }
+}
+
+/// Loads and runs one catalogue scene in memory and evaluates its claims (what the tests use).
+pub fn check_scene(scenarios_dir: &Path, entry: &SceneEntry) -> Result<(SceneRun, Vec<ClaimResult>), PaperError> {
+    let scenario = load_file(&scenarios_dir.join(entry.file))?;
+    let run = run_scene(&scenario);
+    let claims = evaluate_scene(entry, &run);
+    Ok((run, claims))
+}
+
+/// Runs every scene of [`SCENES`] from `scenarios_dir`, writing into `out_dir`: per scene a
+/// folder `<id>/` with `metrics.json`, `trajectory.csv` (and `obstacles.csv` where something
+/// moves), the pictures of the renderer hook, and finally `SUMMARY.md`. `progress` gets one
+/// line per scene.
+pub fn run_figures(
+    scenarios_dir: &Path,
+    out_dir: &Path,
+    mut progress: impl FnMut(&str),
+) -> Result<FiguresReport, PaperError> {
+    let started = Instant::now();
+    let mut outcomes = Vec::with_capacity(SCENES.len());
+    for (n, entry) in SCENES.iter().enumerate() {
+        let scenario = load_file(&scenarios_dir.join(entry.file))?;
+        let run = run_scene_to_files(&scenario, &out_dir.join(entry.id))?;
+        let claims = evaluate_scene(entry, &run);
+        if let Some(snapshots) = decision_snapshots(&run) {
+            draw_figures(&FigureInputs { entry, run: &run, decision_snapshots: snapshots, dir: out_dir })?;
+        }
+        let outcome = SceneOutcome { entry, claims, sim_time_s: run.metrics.sim_time_s, wall_time_s: run.wall_time_s };
+        let passed = outcome.claims.iter().filter(|c| c.pass).count();
+        progress(&format!(
+            "[{}/{}] {}: {passed}/{} claims, {} ({:.1} s simulated in {:.2} s)",
+            n + 1,
+            SCENES.len(),
+            entry.id,
+            outcome.claims.len(),
+            outcome.verdict(),
+            outcome.sim_time_s,
+            outcome.wall_time_s
+        ));
+        outcomes.push(outcome);
+    }
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let summary_path = out_dir.join("SUMMARY.md");
+    write_atomic(&summary_path, summary_markdown(&outcomes, wall_time_s).as_bytes())?;
+    Ok(FiguresReport { outcomes, wall_time_s, summary_path })
+}

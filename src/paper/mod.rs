@@ -1,0 +1,39 @@
+//! The paper's simulation section (Sec. 4, Figs. 8-14) as scenes and checked claims: runs
+//! that record what the claims need, the wall-following and chattering measures, every claim
+//! evaluated into a [`ClaimResult`], `SUMMARY.md`, and `bdmp figures`.
+
+mod catalogue;
+mod chattering;
+mod claim;
+mod common_claims;
+mod error;
+mod evaluate;
+mod figure_claims;
+mod figures;
+mod render_hook;
+mod scene_run;
+mod summary;
+mod wall_following;
+
+pub use catalogue::{scene, ExpectedFinding, FigureClaim, Gate, Group, SceneEntry, FIG12_GATES, SCENES};
+pub use chattering::{
+    is_smooth, turn_sign_changes, MAX_TURN_SIGN_CHANGES_PER_M, MIN_JUDGED_PATH_M, TURN_THRESHOLD_FRACTION,
+};
+pub use claim::ClaimResult;
+pub use common_claims::{
+    common_claims, emergency_cause, longest_stall_s, path_end_s, single_robot_static, LIMIT_TOLERANCE, MAX_STALL_S,
+    STALL_SPEED_MPS,
+};
+pub use error::PaperError;
+pub use evaluate::evaluate_scene;
+pub use figure_claims::{figure_claim, passing_side, PASSING_WINDOW_S};
+pub use figures::{check_scene, run_figures, FiguresReport};
+pub use render_hook::{decision_snapshots, draw_figures, speed_profiles, FigureInputs, SpeedProfile};
+pub use scene_run::{
+    hermite_position, run_scene, run_scene_to_files, PeriodSample, RobotTrack, SceneRun, SensedObstacle,
+};
+pub use summary::{scene_table, summary_markdown, SceneOutcome};
+pub use wall_following::{
+    blocks_goal, longest_wall_following, WallFollowing, WALL_FOLLOWING_BAND_M, WALL_FOLLOWING_MIN_LENGTH_M,
+    WALL_FOLLOWING_MIN_SPEED_MPS,
+};
