@@ -93,8 +93,16 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         let e_vi = unit(gamma_i);
         let li = c_distance(o, e_vi);
         let li0 = stopping_distance(vi, amax, o.acceleration.dot(e_vi));
-        let dl_plus = redesigned_tangent_angle(dead_band(gamma_plus, params.dead_band_rad), li, li0, params.ks);
-        let dl_minus = redesigned_tangent_angle(dead_band(gamma_minus, params.dead_band_rad), li, li0, params.ks);
+        // (41) redesigns the DLs of an obstacle on a collision course only (ALGORITHM.md section
+        // 4). Off a collision course li is infinite (Prop. 4) except when the robot's centre is
+        // already inside the enlargement (li = 0): redesigning there would send two tangent
+        // angles of the same sign to the same ±π and collapse the band, freeing the robot to
+        // turn straight back into the obstacle it is leaving.
+        let li_redesign = if on_collision_course(gamma_plus, gamma_minus) { li } else { f64::INFINITY };
+        let dl_plus =
+            redesigned_tangent_angle(dead_band(gamma_plus, params.dead_band_rad), li_redesign, li0, params.ks);
+        let dl_minus =
+            redesigned_tangent_angle(dead_band(gamma_minus, params.dead_band_rad), li_redesign, li0, params.ks);
         let band = DangerousBand::new(alpha, vi, dl_plus, dl_minus);
         // Ψ needs a distance to stop within. Off a collision course the ray misses (li = ∞);
         // there the distance to the enlarged boundary is used instead, so that a decision that
