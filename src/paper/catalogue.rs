@@ -73,7 +73,22 @@ pub struct SceneEntry {
 
 /// The passages of Fig. 12 (see `scenarios/paper/fig12_narrow_passages.toml`).
 pub const FIG12_GATES: &[Gate] =
-    &[Gate { name: "G1", from: [3.0, 0.4], to: [3.0, 1.2] }, Gate { name: "G2", from: [6.0, 0.4], to: [6.0, 1.2] }];
+    &[Gate { name: "G1", from: [3.0, 0.3], to: [3.0, 1.3] }, Gate { name: "G2", from: [6.0, 0.3], to: [6.0, 1.3] }];
+
+/// Why the U entered from its open side traps BDMP: the robot runs into the bottom, brakes
+/// within Ψ to rest on the enlarged boundary (li = 0), and at rest plans with the virtual
+/// velocity `0.05 e(G - R)` (Sec. 3.3), which points into the bottom: li <= li0, so (41) widens
+/// both tangent angles to ±π, every direction is blocked, and the braking emergency at zero
+/// speed keeps it there for good. No collision; a local minimum.
+const U_TRAP_WHY: &str = "local minimum: the robot brakes to rest on the U's bottom (li = 0), its virtual \
+     velocity 0.05 e(G - R) points into the bottom, (41) widens both tangent angles to ±π, every direction is \
+     blocked and the zero-speed braking emergency holds it there (no collision)";
+
+const U_TRAP_FINDINGS: &[ExpectedFinding] = &[
+    ExpectedFinding { claim: "goal_reached", why: U_TRAP_WHY },
+    ExpectedFinding { claim: "no_local_minimum", why: U_TRAP_WHY },
+    ExpectedFinding { claim: "no_emergency", why: U_TRAP_WHY },
+];
 
 /// Every scene, in the order `bdmp figures` runs and reports them.
 pub const SCENES: &[SceneEntry] = &[
@@ -140,7 +155,7 @@ pub const SCENES: &[SceneEntry] = &[
         group: Group::Beyond,
         shows: "a U entered from its open side, the goal straight behind its bottom",
         figure_claims: &[FigureClaim::NoLocalMinimum],
-        expected_findings: &[],
+        expected_findings: U_TRAP_FINDINGS,
     },
     SceneEntry {
         id: "beyond_corridor",

@@ -86,16 +86,14 @@ pub fn passing_side(run: &SceneRun, robot: usize, k: usize) -> Option<f64> {
     let track = &run.tracks[robot];
     let o = &run.scenario.obstacles[k];
     let limit = run.scenario.planner.static_range_m - track.radius_m;
-    let (i, s) = track
+    let s = track
         .samples
         .iter()
-        .enumerate()
-        .filter(|(_, s)| s.static_clearance_m[k].is_finite())
-        .min_by(|a, b| a.1.static_clearance_m[k].total_cmp(&b.1.static_clearance_m[k]))?;
+        .filter(|s| s.static_clearance_m[k].is_finite())
+        .min_by(|a, b| a.static_clearance_m[k].total_cmp(&b.static_clearance_m[k]))?;
     if s.static_clearance_m[k] >= limit {
         return None;
     }
-    let _ = i;
     let shape = Shape::from_spec(&o.shape);
     let nearest = shape.nearest_boundary_point(Vec2::from_array(o.position), s.position);
     let v = if s.velocity.length() > 1e-6 { s.velocity } else { track.goal - s.position };

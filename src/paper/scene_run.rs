@@ -231,8 +231,8 @@ impl Recorder {
                     let m = &mut self.obstacle_clearance_m[i][k];
                     *m = m.min(c);
                 }
-                for j in (i + 1)..n {
-                    let c = (positions[j] - *p).length() - radius - self.tracks[j].radius_m;
+                for (j, q) in positions.iter().enumerate().skip(i + 1) {
+                    let c = (*q - *p).length() - radius - self.tracks[j].radius_m;
                     if c < self.pair_clearance_m[i][j] {
                         self.pair_clearance_m[i][j] = c;
                         self.pair_clearance_m[j][i] = c;
