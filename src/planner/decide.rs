@@ -92,7 +92,13 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         let (gamma_plus, gamma_minus) = tangent_angles(o.cone_center_rad, o.cone_half_width_rad, gamma_i);
         let e_vi = unit(gamma_i);
         let li = c_distance(o, e_vi);
-        let li0 = stopping_distance(vi, amax, o.acceleration.dot(e_vi));
+        // Stopping is a matter of the robot's real motion: at rest the virtual velocity of
+        // Sec. 3.3 sets the frame and the goal terms, but a robot at rest can stop within no
+        // distance at all. So (31) and (35) take the actual relative speed (the same as `vi`
+        // whenever the robot moves); with the virtual one a robot braked to rest against a wall
+        // found every direction blocked and stayed there.
+        let stop_speed = relative_velocity(perception.velocity, o.velocity).length();
+        let li0 = stopping_distance(stop_speed, amax, o.acceleration.dot(e_vi));
         // (41) redesigns the DLs of an obstacle on a collision course only (ALGORITHM.md section
         // 4). Off a collision course li is infinite (Prop. 4) except when the robot's centre is
         // already inside the enlargement (li = 0): redesigning there would send two tangent
@@ -109,8 +115,8 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         // turns into the obstacle is only "safe" if stopping is still possible (the paper
         // defines li on a collision course only).
         let li_psi = if li.is_finite() { li } else { (o.distance_m - o.enlarge_m).max(0.0) };
-        let exact_bound = psi_bound(vi, li_psi, amax, t1);
-        let test_bound = psi_bound(vi, li_psi + PSI_DISTANCE_SLACK_M, amax, t1);
+        let exact_bound = psi_bound(stop_speed, li_psi, amax, t1);
+        let test_bound = psi_bound(stop_speed, li_psi + PSI_DISTANCE_SLACK_M, amax, t1);
         let bound = exact_bound.or(test_bound);
         let psi_direction = unit(alpha);
         let use_cone = params.low_speed_model == LowSpeedModel::Cone && vi < 2.0 * radius;
@@ -217,12 +223,12 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     Decision { acceleration, set: solution.set, record }
 }
 
-/// The braking emergency: full deceleration of the actual relative velocity to the most urgent
-/// obstacle, `-min(T1 amax, |Vi|) e(Vi)`, in the decision frame and kept within the speed cap.
-/// For a static obstacle `Vi = v`, so this is ALGORITHM.md's `(-min(T1 amax, Vr), 0)`; for a
-/// moving one, braking along v alone leaves the robot standing in the obstacle's way, so the
-/// robot brakes relative to the obstacle instead (a project choice, documented in the README).
-/// Without an obstacle on a collision course it brakes along v.
+/// The braking emergency. While the robot has a period's worth of speed to shed
+/// (`Vr >= T1 amax`) it brakes at full deceleration along v, ALGORITHM.md's
+/// `(-min(T1 amax, Vr), 0)`. Once slower, braking along v can do no more, and a robot that has
+/// stopped in a moving obstacle's way would be run over; so it brakes the actual relative
+/// velocity to the most urgent obstacle instead, `-min(T1 amax, |Vi|) e(Vi)` (for a static
+/// obstacle `Vi = v`: the same braking). In the decision frame, kept within the speed cap.
 pub fn emergency_point(
     urgent_relative_velocity: Option<Vec2>,
     velocity: Vec2,
@@ -230,7 +236,7 @@ pub fn emergency_point(
     radius: f64,
     speed_cap_x: f64,
 ) -> Vec2 {
-    let rel = urgent_relative_velocity.unwrap_or(velocity);
+    let rel = if velocity.length() >= radius { velocity } else { urgent_relative_velocity.unwrap_or(velocity) };
     let world = -rel.normalize_or_zero() * radius.min(rel.length());
     let p = Vec2::new(world.dot(e_v), perp(e_v).dot(world));
     Vec2::new(p.x.min(speed_cap_x.max(-radius)), p.y)
