@@ -7,10 +7,7 @@
 
 use super::scene_run::RobotTrack;
 
-/// A |y| below this fraction of the constraint circle's radius counts as "not turning" and
-/// neither starts nor ends a turn (the same threshold as the simulation's
-/// `turn_sign_changes` metric, so the two counts agree).
-pub const TURN_THRESHOLD_FRACTION: f64 = 0.01;
+pub use crate::sim::TURN_THRESHOLD_FRACTION;
 
 /// Most sign changes of the turn rate per metre of path that still count as a smooth path.
 ///

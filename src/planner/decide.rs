@@ -23,9 +23,13 @@ use crate::Vec2;
 /// `T1 amax e(G - R)` (Sec. 3.3, "let Vr = 0.05 e(G - R)").
 pub const VIRTUAL_SPEED_THRESHOLD_MPS: f64 = 1e-9;
 
-/// A nanometre of slack on the distance Ψ stops within: rounding in the ray cast (about
-/// 1e-11 m) must not turn an exact full-braking decision (`li = li0`) into an emergency.
-pub const PSI_DISTANCE_SLACK_M: f64 = 1e-9;
+/// Slack on the distance Ψ's membership test lets the robot stop within (0.1 mm, against a 5 cm
+/// margin). (35) is one-dimensional: it assumes the robot keeps travelling along `e(Vi)`. A
+/// decision with a lateral component `y` turns the ray, which changes li to first order in
+/// `li y / Vi` (33 µm in `fig10` when the robot rode the Ψ line with `y = -0.0003 m/s`), and
+/// the ray cast rounds at 1e-11 m; without slack, exact full braking at `li = li0` would then
+/// count as an emergency. The Ψ line the solver puts the robot on stays the exact bound.
+pub const PSI_DISTANCE_SLACK_M: f64 = 1e-4;
 
 /// Relative speeds below this are treated as zero when taking a direction.
 const ZERO_RELATIVE_SPEED_MPS: f64 = 1e-12;
@@ -81,7 +85,10 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
     let omega = FeasibleSet { radius, speed_cap_x: speed_cap_x(perception.max_speed_mps, speed) };
 
     let mut constraints = Vec::with_capacity(perception.obstacles.len());
-    // The most urgent considered obstacle on a collision course: least slack `li - li0`.
+    // Threats for the emergency: the actual relative velocities of the considered obstacles on
+    // a collision course that can no longer be stopped for (li <= li0), and the single most
+    // urgent one (least slack li - li0).
+    let mut threats = Vec2::ZERO;
     let mut urgent: Option<(f64, Vec2)> = None;
     let mut records = Vec::with_capacity(perception.obstacles.len());
     for o in &perception.obstacles {
@@ -105,10 +112,14 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         // angles of the same sign to the same ±π and collapse the band, freeing the robot to
         // turn straight back into the obstacle it is leaving.
         let li_redesign = if on_collision_course(gamma_plus, gamma_minus) { li } else { f64::INFINITY };
-        let dl_plus =
+        let mut dl_plus =
             redesigned_tangent_angle(dead_band(gamma_plus, params.dead_band_rad), li_redesign, li0, params.ks);
-        let dl_minus =
+        let mut dl_minus =
             redesigned_tangent_angle(dead_band(gamma_minus, params.dead_band_rad), li_redesign, li0, params.ks);
+        let use_cone = params.low_speed_model == LowSpeedModel::Cone && vi < 2.0 * radius;
+        if use_cone {
+            (dl_plus, dl_minus) = exact_cone_angles(gamma_plus, gamma_minus, dl_plus, dl_minus);
+        }
         let band = DangerousBand::new(alpha, vi, dl_plus, dl_minus);
         // Ψ needs a distance to stop within. Off a collision course the ray misses (li = ∞);
         // there the distance to the enlarged boundary is used instead, so that a decision that
@@ -119,10 +130,15 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         let test_bound = psi_bound(stop_speed, li_psi + PSI_DISTANCE_SLACK_M, amax, t1);
         let bound = exact_bound.or(test_bound);
         let psi_direction = unit(alpha);
-        let use_cone = params.low_speed_model == LowSpeedModel::Cone && vi < 2.0 * radius;
         let considered = !o.is_static || o.distance_m < params.static_range_m;
-        if considered && on_collision_course(gamma_plus, gamma_minus) && urgent.is_none_or(|u| li - li0 < u.0) {
-            urgent = Some((li - li0, relative_velocity(perception.velocity, o.velocity)));
+        if considered && on_collision_course(gamma_plus, gamma_minus) {
+            let actual = relative_velocity(perception.velocity, o.velocity);
+            if li <= li0 {
+                threats += actual;
+            }
+            if urgent.is_none_or(|u| li - li0 < u.0) {
+                urgent = Some((li - li0, actual));
+            }
         }
         if considered {
             constraints.push(ObstacleConstraint {
@@ -160,7 +176,8 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         });
     }
 
-    let emergency = emergency_point(urgent.map(|u| u.1), perception.velocity, e_v, radius, omega.speed_cap_x);
+    let threat = if threats.length() > ZERO_RELATIVE_SPEED_MPS { Some(threats) } else { urgent.map(|u| u.1) };
+    let emergency = emergency_point(threat, perception.velocity, e_v, radius, omega.speed_cap_x);
     DecisionSpace {
         objective,
         omega,
@@ -223,12 +240,38 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     Decision { acceleration, set: solution.set, record }
 }
 
-/// The braking emergency. While the robot has a period's worth of speed to shed
-/// (`Vr >= T1 amax`) it brakes at full deceleration along v, ALGORITHM.md's
-/// `(-min(T1 amax, Vr), 0)`. Once slower, braking along v can do no more, and a robot that has
-/// stopped in a moving obstacle's way would be run over; so it brakes the actual relative
-/// velocity to the most urgent obstacle instead, `-min(T1 amax, |Vi|) e(Vi)` (for a static
-/// obstacle `Vi = v`: the same braking). In the decision frame, kept within the speed cap.
+/// The angles of the exact cone (ALGORITHM.md section 6b) from the sensed `γ±` and the
+/// redesigned `γ̄±` (41), relative to the relative velocity. For the first-order band, (41)
+/// widening to ±π says "no turn within one period avoids it: stop". The exact cone needs no
+/// such stand-in: a relative velocity that points away from the obstacle (outside the
+/// half-plane of directions within π/2 of the cone's centre) cannot bring the robot closer. So
+/// the widened cone is cut to that half-plane (or to the sensed cone where that is wider, for a
+/// piece that wraps around the robot). Without the cut, two robots touching each other's
+/// margins at a small relative speed found every direction blocked, braked relative to each
+/// other, and travelled on locked together.
+pub fn exact_cone_angles(gamma_plus_rad: f64, gamma_minus_rad: f64, dl_plus_rad: f64, dl_minus_rad: f64) -> (f64, f64) {
+    let center = 0.5 * (gamma_plus_rad + gamma_minus_rad);
+    let half = (0.5 * (gamma_plus_rad - gamma_minus_rad)).max(std::f64::consts::FRAC_PI_2);
+    if dl_plus_rad - dl_minus_rad >= std::f64::consts::TAU {
+        return (center + half, center - half);
+    }
+    let hi = dl_plus_rad.min(center + half);
+    let lo = dl_minus_rad.max(center - half);
+    if lo > hi {
+        (dl_plus_rad, dl_minus_rad)
+    } else {
+        (hi, lo)
+    }
+}
+
+/// The braking emergency: full deceleration of the actual relative velocity,
+/// `-min(T1 amax, |V|) e(V)`, where `V` is the sum of the relative velocities of the obstacles
+/// that can no longer be stopped for (else that of the most urgent one; else v). For static
+/// obstacles `V` is along v, so this is ALGORITHM.md's `(-min(T1 amax, Vr), 0)`. For a moving
+/// obstacle, braking along v alone left the robot standing in its way to be run over; braking
+/// relative to it moves the robot out of the way. Summing the threats keeps symmetric ones
+/// (two robots from either side) from taking turns as "the most urgent" and making the robot
+/// zig-zag. In the decision frame, kept within the speed cap.
 pub fn emergency_point(
     urgent_relative_velocity: Option<Vec2>,
     velocity: Vec2,
@@ -236,7 +279,7 @@ pub fn emergency_point(
     radius: f64,
     speed_cap_x: f64,
 ) -> Vec2 {
-    let rel = if velocity.length() >= radius { velocity } else { urgent_relative_velocity.unwrap_or(velocity) };
+    let rel = urgent_relative_velocity.unwrap_or(velocity);
     let world = -rel.normalize_or_zero() * radius.min(rel.length());
     let p = Vec2::new(world.dot(e_v), perp(e_v).dot(world));
     Vec2::new(p.x.min(speed_cap_x.max(-radius)), p.y)

@@ -51,13 +51,14 @@ impl ExactCone {
     /// Whether `Vi + p` points strictly inside the cone: its angle to the centre direction is
     /// below the half-opening (compared through cosines: no arctangent).
     pub fn contains(&self, p: Vec2) -> bool {
-        if self.half_width_rad >= PI {
-            return true;
-        }
+        // A relative velocity of zero never closes in: the apex is always clear.
         let w = self.relative_velocity + p;
         let len2 = w.length_squared();
         if len2 <= 1e-30 {
             return false;
+        }
+        if self.half_width_rad >= PI {
+            return true;
         }
         w.dot(self.axis) > len2.sqrt() * self.cos_limit
     }

@@ -2,6 +2,14 @@
 
 use serde::Serialize;
 
+/// A |y| below this fraction of the constraint circle's radius counts as "not turning" and
+/// neither starts nor ends a turn. 10 % of `T1 amax` is 0.005 m/s: at
+/// Vmax a turn rate of 0.1 rad/s, a heading change of 0.01 rad in a period. Below it a wobble
+/// neither bends the path visibly nor costs speed (two robots flying side by side at a relative
+/// speed of a few mm/s nudge each other's exact cones by ±0.001 m/s every period); chattering
+/// between band edges uses the whole circle, |y| near `T1 amax`.
+pub const TURN_THRESHOLD_FRACTION: f64 = 0.1;
+
 /// Metrics of one robot.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RobotMetrics {

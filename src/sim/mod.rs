@@ -5,6 +5,6 @@ mod metrics;
 mod simulation;
 mod state;
 
-pub use metrics::{DecideTiming, Metrics, RobotMetrics};
+pub use metrics::{DecideTiming, Metrics, RobotMetrics, TURN_THRESHOLD_FRACTION};
 pub use simulation::{PeriodOutput, Simulation};
 pub use state::{ObstacleInstance, RobotState};

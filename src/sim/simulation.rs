@@ -193,7 +193,7 @@ impl Simulation {
         let out = self.plan();
         let t1 = self.scenario.planner.period_s;
         let t0 = out.time_s;
-        let radius_frac = 0.01;
+        let radius_frac = super::metrics::TURN_THRESHOLD_FRACTION;
         for (i, d) in out.decisions.iter().enumerate() {
             let r = &mut self.robots[i];
             r.planned_accel = d.acceleration;
