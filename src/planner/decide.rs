@@ -85,9 +85,8 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
     let omega = FeasibleSet { radius, speed_cap_x: speed_cap_x(perception.max_speed_mps, speed) };
 
     let mut constraints = Vec::with_capacity(perception.obstacles.len());
-    // Threats for the emergency: the actual relative velocities of the considered obstacles on
-    // a collision course that can no longer be stopped for (li <= li0), and the single most
-    // urgent one (least slack li - li0).
+    // Threats for the emergency: the sum of the actual relative velocities of the considered
+    // obstacles on a collision course, and the single most urgent one (least slack li - li0).
     let mut threats = Vec2::ZERO;
     let mut urgent: Option<(f64, Vec2)> = None;
     let mut records = Vec::with_capacity(perception.obstacles.len());
@@ -133,9 +132,7 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         let considered = !o.is_static || o.distance_m < params.static_range_m;
         if considered && on_collision_course(gamma_plus, gamma_minus) {
             let actual = relative_velocity(perception.velocity, o.velocity);
-            if li <= li0 {
-                threats += actual;
-            }
+            threats += actual;
             if urgent.is_none_or(|u| li - li0 < u.0) {
                 urgent = Some((li - li0, actual));
             }
@@ -265,8 +262,8 @@ pub fn exact_cone_angles(gamma_plus_rad: f64, gamma_minus_rad: f64, dl_plus_rad:
 }
 
 /// The braking emergency: full deceleration of the actual relative velocity,
-/// `-min(T1 amax, |V|) e(V)`, where `V` is the sum of the relative velocities of the obstacles
-/// that can no longer be stopped for (else that of the most urgent one; else v). For static
+/// `-min(T1 amax, |V|) e(V)`, where `V` is the sum of the relative velocities of the considered
+/// obstacles on a collision course (where they cancel, that of the most urgent one; else v). For static
 /// obstacles `V` is along v, so this is ALGORITHM.md's `(-min(T1 amax, Vr), 0)`. For a moving
 /// obstacle, braking along v alone left the robot standing in its way to be run over; braking
 /// relative to it moves the robot out of the way. Summing the threats keeps symmetric ones
