@@ -2,6 +2,7 @@
 //! collision, |v| <= Vmax and |a| <= amax, no chattering, and emergencies only where the
 //! closing speed explains them (section 9).
 
+use super::scene_run::SensedObstacle;
 use super::chattering::{is_smooth, turn_sign_changes, MAX_TURN_SIGN_CHANGES_PER_M};
 use super::claim::ClaimResult;
 use super::scene_run::{PeriodSample, SceneRun};
@@ -130,22 +131,31 @@ pub fn single_robot_static(run: &SceneRun) -> bool {
     run.tracks.len() == 1 && run.scenario.obstacles.iter().all(|o| o.velocity == [0.0, 0.0] && o.path.is_none())
 }
 
-/// Why one emergency period happened: the considered moving obstacle (a robot or a mover) on a
-/// collision course whose stopping distance at the closing speed, `li0 = Vi² / (2 amax)`,
-/// exceeds the C-distance `li` left to it, so that Ψ is empty (ALGORITHM.md section 9).
+/// Why one emergency period happened (ALGORITHM.md section 9): a considered moving obstacle (a
+/// robot or a mover) on a collision course whose stopping distance at the closing speed,
+/// `li0 = Vi² / (2 amax)`, exceeds the C-distance `li` left to it, so that its Ψ is empty; or
+/// two or more such obstacles closing in from different directions that each demand braking
+/// (Ψ bound below 0: the safe parts are half-planes `e(Vi)·p <= bound < 0` along different
+/// `e(Vi)`), whose safe parts then need not meet inside the constraint circle.
 /// `None`: no such obstacle, the emergency is not explained by a closing speed.
 pub fn emergency_cause(sample: &PeriodSample) -> Option<(&str, f64)> {
-    sample
-        .sensed
-        .iter()
-        .filter(|o| o.considered && !o.is_static && o.on_collision_course)
-        .filter(|o| match (o.c_distance_m, o.stop_distance_m) {
-            (Some(li), Some(li0)) => li0 >= li,
-            (_, None) => true,
-            (None, Some(_)) => false,
-        })
-        .map(|o| (o.name.as_str(), o.relative_speed_mps))
-        .max_by(|a, b| a.1.total_cmp(&b.1))
+    let closing = || sample.sensed.iter().filter(|o| o.considered && !o.is_static && o.on_collision_course);
+    fn fastest<'a>(it: impl Iterator<Item = &'a SensedObstacle>) -> Option<(&'a str, f64)> {
+        it.map(|o| (o.name.as_str(), o.relative_speed_mps)).max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+    let unstoppable = closing().filter(|o| match (o.c_distance_m, o.stop_distance_m) {
+        (Some(li), Some(li0)) => li0 >= li,
+        (_, None) => true,
+        (None, Some(_)) => false,
+    });
+    if let Some(cause) = fastest(unstoppable) {
+        return Some(cause);
+    }
+    let braking: Vec<&SensedObstacle> = closing().filter(|o| o.psi_bound.is_none_or(|b| b < 0.0)).collect();
+    if braking.len() >= 2 {
+        return fastest(braking.into_iter());
+    }
+    None
 }
 
 /// Emergencies: none for one robot among static obstacles; elsewhere counted, and each one

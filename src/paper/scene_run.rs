@@ -29,6 +29,8 @@ pub struct SensedObstacle {
     pub c_distance_m: Option<f64>,
     /// Stopping distance li0 (`None`: infinite).
     pub stop_distance_m: Option<f64>,
+    /// Ψ bound (`None`: no safe part).
+    pub psi_bound: Option<f64>,
 }
 
 /// One robot at the start of one planning period.
@@ -186,6 +188,7 @@ impl Recorder {
                     relative_speed_mps: o.relative_speed_mps,
                     c_distance_m: o.c_distance_m,
                     stop_distance_m: o.stop_distance_m,
+                    psi_bound: o.psi_bound,
                 })
                 .collect();
             self.tracks[i].samples.push(PeriodSample {

@@ -116,9 +116,7 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         let mut dl_minus =
             redesigned_tangent_angle(dead_band(gamma_minus, params.dead_band_rad), li_redesign, li0, params.ks);
         let use_cone = params.low_speed_model == LowSpeedModel::Cone && vi < 2.0 * radius;
-        if use_cone {
-            (dl_plus, dl_minus) = exact_cone_angles(gamma_plus, gamma_minus, dl_plus, dl_minus);
-        }
+        (dl_plus, dl_minus) = cut_to_facing_half_plane(gamma_plus, gamma_minus, dl_plus, dl_minus);
         let band = DangerousBand::new(alpha, vi, dl_plus, dl_minus);
         // Ψ needs a distance to stop within. Off a collision course the ray misses (li = ∞);
         // there the distance to the enlarged boundary is used instead, so that a decision that
@@ -237,16 +235,16 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     Decision { acceleration, set: solution.set, record }
 }
 
-/// The angles of the exact cone (ALGORITHM.md section 6b) from the sensed `γ±` and the
-/// redesigned `γ̄±` (41), relative to the relative velocity. For the first-order band, (41)
-/// widening to ±π says "no turn within one period avoids it: stop". The exact cone needs no
-/// such stand-in: a relative velocity that points away from the obstacle (outside the
-/// half-plane of directions within π/2 of the cone's centre) cannot bring the robot closer. So
-/// the widened cone is cut to that half-plane (or to the sensed cone where that is wider, for a
-/// piece that wraps around the robot). Without the cut, two robots touching each other's
-/// margins at a small relative speed found every direction blocked, braked relative to each
-/// other, and travelled on locked together.
-pub fn exact_cone_angles(gamma_plus_rad: f64, gamma_minus_rad: f64, dl_plus_rad: f64, dl_minus_rad: f64) -> (f64, f64) {
+/// The redesigned angles `γ̄±` (41) cut to the half-plane facing the obstacle, relative to the
+/// relative velocity. (41) widens the cone towards ±π as li nears li0, so that the robot turns
+/// away early. But a relative velocity that points away from the obstacle (more than π/2 from
+/// the cone's centre) cannot bring the robot closer, so no widening may forbid it: the widened
+/// cone is cut to that half-plane (or kept at the sensed cone where that is wider, for a piece
+/// that wraps around the robot). Without the cut, at li = 0 every direction was blocked: two
+/// robots touching each other's margins at a small relative speed braked relative to each
+/// other and travelled on locked together, and a robot sliding along a wall 1 mm inside its
+/// margin met an emergency each time the wall bent by more than the dead band.
+pub fn cut_to_facing_half_plane(gamma_plus_rad: f64, gamma_minus_rad: f64, dl_plus_rad: f64, dl_minus_rad: f64) -> (f64, f64) {
     let center = 0.5 * (gamma_plus_rad + gamma_minus_rad);
     let half = (0.5 * (gamma_plus_rad - gamma_minus_rad)).max(std::f64::consts::FRAC_PI_2);
     if dl_plus_rad - dl_minus_rad >= std::f64::consts::TAU {
