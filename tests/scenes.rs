@@ -132,7 +132,7 @@ fn numeric_golden_head_on() {
     assert_eq!(d, HEAD_ON_DIGEST, "trajectory digest changed: {d:#018x}");
 }
 
-const HEAD_ON_DIGEST: u64 = 0x5786_1729_4535_7f3d;
+const HEAD_ON_DIGEST: u64 = 0x3241_d3d1_1b41_9869;
 
 #[test]
 fn model_error_is_absorbed_by_the_tracking_law() {

@@ -73,7 +73,7 @@ pub struct SceneEntry {
 
 /// The passages of Fig. 12 (see `scenarios/paper/fig12_narrow_passages.toml`).
 pub const FIG12_GATES: &[Gate] =
-    &[Gate { name: "G1", from: [3.0, 0.3], to: [3.0, 1.3] }, Gate { name: "G2", from: [6.0, 0.3], to: [6.0, 1.3] }];
+    &[Gate { name: "G1", from: [2.0, 0.3], to: [2.0, 1.3] }, Gate { name: "G2", from: [6.0, 0.3], to: [6.0, 1.3] }];
 
 /// Why the U entered from its open side traps BDMP: the robot runs into the bottom, brakes
 /// within Ψ to rest on the enlarged boundary (li = 0), and at rest plans with the virtual

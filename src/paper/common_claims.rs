@@ -2,9 +2,9 @@
 //! collision, |v| <= Vmax and |a| <= amax, no chattering, and emergencies only where the
 //! closing speed explains them (section 9).
 
-use super::scene_run::SensedObstacle;
 use super::chattering::{is_smooth, turn_sign_changes, MAX_TURN_SIGN_CHANGES_PER_M};
 use super::claim::ClaimResult;
+use super::scene_run::SensedObstacle;
 use super::scene_run::{PeriodSample, SceneRun};
 use crate::planner::DecisionSet;
 

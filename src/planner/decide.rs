@@ -28,7 +28,8 @@ pub const VIRTUAL_SPEED_THRESHOLD_MPS: f64 = 1e-9;
 /// decision with a lateral component `y` turns the ray, which changes li to first order in
 /// `li y / Vi` (33 µm in `fig10` when the robot rode the Ψ line with `y = -0.0003 m/s`), and
 /// the ray cast rounds at 1e-11 m; without slack, exact full braking at `li = li0` would then
-/// count as an emergency. The Ψ line the solver puts the robot on stays the exact bound.
+/// count as an emergency. The slack admits only that one braking point (the exact Ψ line stays
+/// where (35) puts it), so the robot never rides into the slack.
 pub const PSI_DISTANCE_SLACK_M: f64 = 1e-4;
 
 /// Relative speeds below this are treated as zero when taking a direction.
@@ -124,9 +125,10 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         // defines li on a collision course only).
         let li_psi = if li.is_finite() { li } else { (o.distance_m - o.enlarge_m).max(0.0) };
         let exact_bound = psi_bound(stop_speed, li_psi, amax, t1);
-        let test_bound = psi_bound(stop_speed, li_psi + PSI_DISTANCE_SLACK_M, amax, t1);
-        let bound = exact_bound.or(test_bound);
+        let slack_bound = psi_bound(stop_speed, li_psi + PSI_DISTANCE_SLACK_M, amax, t1);
         let psi_direction = unit(alpha);
+        let brake_point = slack_bound.is_some_and(|b| b >= -radius).then(|| -psi_direction * radius);
+        let bound = exact_bound.or(brake_point.map(|_| f64::NEG_INFINITY));
         let considered = !o.is_static || o.distance_m < params.static_range_m;
         if considered && on_collision_course(gamma_plus, gamma_minus) {
             let actual = relative_velocity(perception.velocity, o.velocity);
@@ -139,11 +141,7 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
             constraints.push(ObstacleConstraint {
                 band,
                 cone: use_cone.then(|| ExactCone::new(alpha, vi, dl_plus, dl_minus)),
-                safe: bound.zip(test_bound).map(|(b, tb)| SafePart {
-                    direction: psi_direction,
-                    bound: b,
-                    test_bound: tb,
-                }),
+                safe: bound.map(|b| SafePart { direction: psi_direction, bound: b, brake_point }),
             });
         }
         let finite = |x: f64| x.is_finite().then_some(x);
@@ -166,7 +164,7 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
             offset_plus: band.hi,
             offset_minus: band.lo,
             psi_direction: bound.map(|_| psi_direction.to_array()),
-            psi_bound: bound.map(|b| b.min(f64::MAX)),
+            psi_bound: bound.map(|b| b.clamp(-f64::MAX, f64::MAX)),
             model: if use_cone { "cone" } else { "band" },
         });
     }
@@ -244,7 +242,12 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
 /// robots touching each other's margins at a small relative speed braked relative to each
 /// other and travelled on locked together, and a robot sliding along a wall 1 mm inside its
 /// margin met an emergency each time the wall bent by more than the dead band.
-pub fn cut_to_facing_half_plane(gamma_plus_rad: f64, gamma_minus_rad: f64, dl_plus_rad: f64, dl_minus_rad: f64) -> (f64, f64) {
+pub fn cut_to_facing_half_plane(
+    gamma_plus_rad: f64,
+    gamma_minus_rad: f64,
+    dl_plus_rad: f64,
+    dl_minus_rad: f64,
+) -> (f64, f64) {
     let center = 0.5 * (gamma_plus_rad + gamma_minus_rad);
     let half = (0.5 * (gamma_plus_rad - gamma_minus_rad)).max(std::f64::consts::FRAC_PI_2);
     if dl_plus_rad - dl_minus_rad >= std::f64::consts::TAU {

@@ -24,7 +24,10 @@ pub use circle_stationary::circle_stationary_points;
 pub use collision_condition::on_collision_course;
 pub use constraint::{constraint_circle_radius, speed_cap_x, FeasibleSet};
 pub use dead_band::dead_band;
-pub use decide::{decide, decision_space, emergency_point, cut_to_facing_half_plane, Decision, DecisionSpace, VIRTUAL_SPEED_THRESHOLD_MPS};
+pub use decide::{
+    cut_to_facing_half_plane, decide, decision_space, emergency_point, Decision, DecisionSpace,
+    VIRTUAL_SPEED_THRESHOLD_MPS,
+};
 pub use decision_line::{decision_line, normal_point, DangerousBand, DecisionLine};
 pub use objective::{goal_guidance, objective_eq47, GoalTerms, Objective};
 pub use obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};

@@ -84,11 +84,20 @@ impl ExactCone {
 pub struct SafePart {
     /// `e(Vi)` in the decision frame, `(cos αi, sin αi)`.
     pub direction: Vec2,
-    /// The bound of (35)-(38): the Ψ line the minimiser can lie on.
+    /// The bound of (35)-(38) (`-∞`: no point of the band is safe by (35) itself).
     pub bound: f64,
-    /// The bound the membership test uses: `bound` for a C-distance longer by a nanometre, so
-    /// that rounding in the ray cast does not make full braking at `li = li0` unsafe.
-    pub test_bound: f64,
+    /// Full braking along `e(Vi)`, `-T1 amax e(Vi)`, where it stops the robot within li plus
+    /// [`crate::planner::PSI_DISTANCE_SLACK_M`] although (35) with the exact li just misses the
+    /// circle: an isolated safe point (see that constant for why).
+    pub brake_point: Option<Vec2>,
+}
+
+impl SafePart {
+    /// Whether the band point `p` is safe.
+    pub fn contains(&self, p: Vec2) -> bool {
+        self.direction.dot(p) <= self.bound + LINE_EPS
+            || self.brake_point.is_some_and(|b| (p - b).length_squared() <= LINE_EPS * LINE_EPS)
+    }
 }
 
 /// One considered obstacle's constraint.
@@ -118,7 +127,7 @@ impl ObstacleConstraint {
 
     /// `p ∈ U_safe^i = R² \ (Di \ Ψi)` (39).
     pub fn allows_safe(&self, p: Vec2) -> bool {
-        !self.in_danger(p) || self.safe.is_some_and(|s| s.direction.dot(p) <= s.test_bound + LINE_EPS)
+        !self.in_danger(p) || self.safe.is_some_and(|s| s.contains(p))
     }
 
     /// The boundary lines that can hold the minimiser: the DLs (or cone rays) and the Ψ line.
@@ -134,11 +143,11 @@ impl ObstacleConstraint {
         }
     }
 
-    /// Points that can hold the minimiser besides line crossings: the cone's apex, and full
-    /// braking along `e(Vi)` at `radius` (the last point of Ψ as its bound nears `-radius`).
-    pub fn boundary_points(&self, radius: f64, out: &mut Vec<Vec2>) {
+    /// Points that can hold the minimiser besides line crossings: the cone's apex, and the
+    /// isolated braking point of Ψ.
+    pub fn boundary_points(&self, out: &mut Vec<Vec2>) {
         out.extend(self.cone.map(|c| c.apex()));
-        out.extend(self.safe.map(|s| -s.direction * radius));
+        out.extend(self.safe.and_then(|s| s.brake_point));
     }
 }
 
@@ -164,7 +173,7 @@ mod tests {
         let c = ObstacleConstraint {
             band: DangerousBand::new(0.0, 0.5, 0.6, -0.6),
             cone: None,
-            safe: Some(SafePart { direction: Vec2::X, bound: -0.01, test_bound: -0.01 }),
+            safe: Some(SafePart { direction: Vec2::X, bound: -0.01, brake_point: None }),
         };
         let p = Vec2::new(-0.02, 0.0);
         assert!(!c.allows_avoid(p) && c.allows_safe(p), "braking point is in Ψ");

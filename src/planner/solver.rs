@@ -107,7 +107,7 @@ pub fn solve(
         }
     }
     for c in constraints {
-        c.boundary_points(r, &mut points);
+        c.boundary_points(&mut points);
     }
 
     let mut best_avoid: Option<(f64, Vec2)> = None;
@@ -184,7 +184,7 @@ mod tests {
         let safe = ObstacleConstraint {
             band,
             cone: None,
-            safe: Some(SafePart { direction: Vec2::X, bound: -0.03, test_bound: -0.03 }),
+            safe: Some(SafePart { direction: Vec2::X, bound: -0.03, brake_point: None }),
         };
         let s = solve(
             &obj(Vec2::new(0.05, 0.0)),
