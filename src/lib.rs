@@ -9,9 +9,11 @@
 
 pub mod digest;
 pub mod dynamics;
+pub mod frame;
 pub mod geometry;
 pub mod output;
 pub mod planner;
+pub mod render;
 pub mod scenario;
 pub mod sensing;
 pub mod sim;

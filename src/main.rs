@@ -2,6 +2,10 @@
 
 use anyhow::{bail, Context, Result};
 use bdmp::output::{run_to_files, RunOptions};
+use bdmp::render::compose::{decision_scene, Palette};
+use bdmp::render::gpu::{BackendChoice, Renderer};
+use bdmp::render::output::write_png_atomic;
+use bdmp::render::run::{parse_size, resolve_focus, PictureOptions, RunPictures};
 use bdmp::scenario::load_file;
 use bdmp::sim::Simulation;
 use clap::{Parser, Subcommand};
@@ -18,7 +22,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate a scenario and write metrics.json, trajectory.csv, obstacles.csv.
+    /// Simulate a scenario and write metrics.json, trajectory.csv, obstacles.csv, figure.png.
     Run {
         /// The scenario file (TOML).
         scenario: PathBuf,
@@ -28,6 +32,17 @@ enum Command {
         /// Also write decisions.jsonl: one decision record per robot per period.
         #[arg(long)]
         decisions: bool,
+        /// Also write frames/frame_NNNNN.png: world and decision space, one per period.
+        #[arg(long)]
+        frames: bool,
+        /// With --frames: draw every N-th planning period.
+        #[arg(long, default_value_t = 1)]
+        every: u64,
+        /// Data files only: no figure, no frames, no graphics adapter needed.
+        #[arg(long, conflicts_with_all = ["frames", "focus", "size", "backend"])]
+        no_render: bool,
+        #[command(flatten)]
+        picture: PictureArgs,
     },
     /// Run the scene to a time and print one robot's decision record as JSON.
     Decide {
@@ -39,6 +54,15 @@ enum Command {
         /// Simulated time of the decision, s (rounded down to a planning period).
         #[arg(long, default_value_t = 0.0)]
         at: f64,
+        /// Also draw the decision panel (as the paper's Fig. 8b) into this PNG file.
+        #[arg(long)]
+        png: Option<PathBuf>,
+        /// Size of the --png image, WIDTHxHEIGHT (default: square, the [render] height).
+        #[arg(long)]
+        size: Option<String>,
+        /// Graphics backend for --png: auto, vulkan or gl (default: WGPU_BACKEND, else auto).
+        #[arg(long)]
+        backend: Option<String>,
     },
     /// Validate scenario files and report every problem.
     Check {
@@ -46,6 +70,50 @@ enum Command {
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
     },
+}
+
+/// Picture options of `bdmp run`.
+#[derive(clap::Args)]
+struct PictureArgs {
+    /// The robot whose decision space the frames show (default: [render] focus, else the first).
+    #[arg(long)]
+    focus: Option<String>,
+    /// Image size WIDTHxHEIGHT (default: [render] size, 1600x800).
+    #[arg(long)]
+    size: Option<String>,
+    /// Graphics backend: auto, vulkan or gl (default: WGPU_BACKEND, else auto: a GPU, then
+    /// Vulkan lavapipe, then GL llvmpipe).
+    #[arg(long)]
+    backend: Option<String>,
+}
+
+/// Mesa's Vulkan loader complains on stderr when `XDG_RUNTIME_DIR` is unset (harmless on a
+/// headless machine): point it at a private folder before any adapter is opened.
+fn quiet_headless_driver() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("bdmp-xdg-{}", std::process::id()));
+    if std::fs::create_dir_all(&dir).is_ok() {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700));
+        }
+        std::env::set_var("XDG_RUNTIME_DIR", &dir);
+    }
+}
+
+/// Open the renderer for `--backend` (or `WGPU_BACKEND`, or auto) and log the adapter.
+fn open_renderer(backend: Option<&str>) -> Result<Renderer> {
+    let choice = match backend {
+        Some(b) => BackendChoice::parse(b, "--backend")?,
+        None => BackendChoice::Auto,
+    };
+    quiet_headless_driver();
+    let renderer = Renderer::new(choice)?;
+    eprintln!("renderer: {}", renderer.adapter_info());
+    Ok(renderer)
 }
 
 fn main() -> ExitCode {
@@ -61,11 +129,60 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Run { scenario, out, decisions } => {
+        Command::Run { scenario, out, decisions, frames, every, no_render, picture } => {
             let s = load_file(&scenario)?;
             let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
-            let summary = run_to_files(Simulation::new(&s), &dir, RunOptions { decisions }, |_, _| {})
-                .with_context(|| format!("running {}", scenario.display()))?;
+            let sim = Simulation::new(&s);
+            let mut pictures = if no_render {
+                None
+            } else {
+                let size = match &picture.size {
+                    Some(text) => parse_size(text)?,
+                    None => (s.render.size[0], s.render.size[1]),
+                };
+                let options = PictureOptions {
+                    frames,
+                    every,
+                    size,
+                    focus: resolve_focus(&s, picture.focus.as_deref())?,
+                    encoder_threads: std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(2, 8),
+                };
+                let renderer = open_renderer(picture.backend.as_deref())?;
+                std::fs::create_dir_all(&dir)
+                    .with_context(|| format!("cannot create folder {}; fix: choose another --out", dir.display()))?;
+                Some(RunPictures::new(renderer, &sim, &dir, options)?)
+            };
+            let summary = run_to_files(sim, &dir, RunOptions { decisions }, |sim, period| {
+                if let Some(p) = pictures.as_mut() {
+                    p.on_period(sim, period);
+                }
+            })
+            .with_context(|| format!("running {}", scenario.display()))?;
+            if let Some(p) = pictures {
+                let drawn = p.finish(&dir).context("drawing the run")?;
+                if drawn.frames > 0 {
+                    let n = drawn.frames as f64;
+                    let ms = |s: f64| 1e3 * s / n;
+                    println!(
+                        "frames: {} in {:.2} s ({:.1} frames/s) at {}x{}; per frame: compose {:.2} ms, prepare {:.2} ms, \
+                         render {:.2} ms, readback {:.2} ms (this thread); encode {:.2} ms, write {:.2} ms \
+                         (encoder threads); waited for encoders {:.2} ms",
+                        drawn.frames,
+                        drawn.frames_wall_s,
+                        drawn.frames_per_s(),
+                        drawn.size.0,
+                        drawn.size.1,
+                        ms(drawn.compose_s),
+                        ms(drawn.gpu.prepare_s),
+                        ms(drawn.gpu.render_s),
+                        ms(drawn.gpu.readback_s),
+                        ms(drawn.writer.encode_s),
+                        ms(drawn.writer.write_s),
+                        ms(drawn.writer.push_wait_s),
+                    );
+                }
+                println!("wrote {} (adapter {})", drawn.figure.display(), drawn.adapter);
+            }
             let m = &summary.metrics;
             for r in &m.robots {
                 let goal = match r.time_to_goal_s {
@@ -86,7 +203,7 @@ fn run(cli: Cli) -> Result<()> {
             );
             Ok(())
         }
-        Command::Decide { scenario, robot, at } => {
+        Command::Decide { scenario, robot, at, png, size, backend } => {
             let s = load_file(&scenario)?;
             if !at.is_finite() || at < 0.0 {
                 bail!("--at {at} is not a time in seconds; fix: give 0 or a positive number");
@@ -106,6 +223,21 @@ fn run(cli: Cli) -> Result<()> {
             let out = sim.plan();
             let record = &out.decisions[index].record;
             println!("{}", serde_json::to_string_pretty(record)?);
+            if let Some(path) = png {
+                let (w, h) = match &size {
+                    Some(text) => parse_size(text)?,
+                    None => (s.render.size[1], s.render.size[1]),
+                };
+                let mut renderer = open_renderer(backend.as_deref())?;
+                let palette = Palette::new(
+                    s.obstacles.iter().map(|o| o.name.as_str()),
+                    s.robots.iter().map(|r| r.name.as_str()),
+                    &record.robot,
+                );
+                let image = renderer.render(&decision_scene(record, &palette, w, h)?)?;
+                write_png_atomic(&path, &image, png::Compression::Fast)?;
+                eprintln!("wrote {}", path.display());
+            }
             Ok(())
         }
         Command::Check { scenarios } => {

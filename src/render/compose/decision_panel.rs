@@ -1,0 +1,373 @@
+//! The right panel of a frame: the focus robot's decision-making space (ALGORITHM.md section
+//! 4), drawn from its decision record, with axes `x = ΔVr·T1`, `y = Vr·Δθr·T1` in m/s.
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use crate::planner::{DecisionRecord, DecisionSet, ObstacleRecord};
+use crate::render::compose::{line_in_window, Layout, Palette};
+use crate::render::draw::{
+    axes, clip_polygon_half_plane, Anchor, AxesSpec, HAlign, Item, MarkerKind, Panel, PixelRect, Rgba, Scene, Stroke,
+    TextPos, VAlign, WorldToPixel,
+};
+use crate::render::RenderError;
+
+const INK: Rgba = Rgba::rgb(30, 30, 30);
+const GOAL_COLOR: Rgba = Rgba::rgb(117, 60, 170);
+const DP_COLOR: Rgba = Rgba::rgb(200, 0, 0);
+/// The view shows this many constraint radii either side of the origin.
+const VIEW_RADII: f64 = 1.3;
+
+/// The decision panel's world window: the constraint circle (29a) with a 30% margin.
+pub fn decision_window(record: &DecisionRecord) -> (f64, f64, f64, f64) {
+    let r = if record.constraint_radius.is_finite() && record.constraint_radius > 0.0 {
+        record.constraint_radius
+    } else {
+        0.05
+    };
+    let h = VIEW_RADII * r;
+    (-h, h, -h, h)
+}
+
+/// The name of a decision set as the record prints it.
+pub(crate) fn set_name(set: DecisionSet) -> &'static str {
+    match set {
+        DecisionSet::Avoid => "avoid",
+        DecisionSet::Safe => "safe",
+        DecisionSet::Emergency => "emergency",
+    }
+}
+
+fn unit(angle: f64) -> [f64; 2] {
+    [angle.cos(), angle.sin()]
+}
+
+fn lerp(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
+    [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t]
+}
+
+/// Twice the signed area (positive: counter-clockwise).
+fn twice_area(poly: &[[f64; 2]]) -> f64 {
+    (0..poly.len())
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            a[0] * b[1] - a[1] * b[0]
+        })
+        .sum()
+}
+
+/// The part of the segment `a`-`b` inside the convex polygon `poly` (Cyrus-Beck).
+fn clip_segment_convex(a: [f64; 2], b: [f64; 2], poly: &[[f64; 2]]) -> Option<([f64; 2], [f64; 2])> {
+    let orientation = twice_area(poly).signum();
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    let d = [b[0] - a[0], b[1] - a[1]];
+    for i in 0..poly.len() {
+        let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+        // Inward normal of edge p-q for a polygon of this orientation.
+        let n = [-(q[1] - p[1]) * orientation, (q[0] - p[0]) * orientation];
+        let num = n[0] * (a[0] - p[0]) + n[1] * (a[1] - p[1]);
+        let den = n[0] * d[0] + n[1] * d[1];
+        if den.abs() < 1e-18 {
+            if num < 0.0 {
+                return None;
+            }
+        } else {
+            let t = -num / den;
+            if den > 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t1 > t0).then(|| (lerp(a, b, t0), lerp(a, b, t1)))
+}
+
+/// Diagonal hatch lines clipped to the convex polygon `poly`, spaced `spacing` world units.
+fn hatch(poly: &[[f64; 2]], spacing: f64, color: Rgba, width_px: f32, out: &mut Vec<Item>) {
+    if poly.len() < 3 || spacing.is_nan() || spacing <= 0.0 {
+        return;
+    }
+    // Lines x - y = c over the polygon's range of x - y.
+    let (lo, hi) = poly.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+        let c = p[0] - p[1];
+        (l.min(c), h.max(c))
+    });
+    let (ymin, ymax) = poly.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p[1]), h.max(p[1])));
+    let mut c = (lo / spacing).ceil() * spacing;
+    let mut count = 0;
+    while c <= hi && count < 400 {
+        let a = [ymin - 1.0 + c, ymin - 1.0];
+        let b = [ymax + 1.0 + c, ymax + 1.0];
+        if let Some((p, q)) = clip_segment_convex(a, b, poly) {
+            out.push(Item::Line { points: vec![p, q], width_px, color, dash: None, closed: false });
+        }
+        c += spacing;
+        count += 1;
+    }
+}
+
+/// The dangerous region of one obstacle as convex pieces: the band (28) clipped to `window`,
+/// or the exact cone (ALGORITHM.md section 6b) split into wedges of at most 90 degrees.
+fn dangerous_region(o: &ObstacleRecord, window: &[[f64; 2]], reach: f64) -> Vec<Vec<[f64; 2]>> {
+    if o.model == "cone" {
+        let apex = [-o.relative_speed_mps * o.alpha_rad.cos(), -o.relative_speed_mps * o.alpha_rad.sin()];
+        let (lo, hi) = (o.alpha_rad + o.dl_gamma_minus_rad, o.alpha_rad + o.dl_gamma_plus_rad);
+        if hi - lo >= 2.0 * PI {
+            return vec![window.to_vec()];
+        }
+        let pieces = ((hi - lo) / FRAC_PI_2).ceil().max(1.0) as usize;
+        return (0..pieces)
+            .map(|k| {
+                let a0 = lo + (hi - lo) * k as f64 / pieces as f64;
+                let a1 = lo + (hi - lo) * (k + 1) as f64 / pieces as f64;
+                let [u0, u1] = [unit(a0), unit(a1)];
+                let mid = unit(0.5 * (a0 + a1));
+                // Far enough that the wedge covers the window; the middle point keeps it convex.
+                let far = reach / (0.5 * (a1 - a0)).cos().max(0.2);
+                let wedge = [
+                    apex,
+                    [apex[0] + reach * u0[0], apex[1] + reach * u0[1]],
+                    [apex[0] + far * mid[0], apex[1] + far * mid[1]],
+                    [apex[0] + reach * u1[0], apex[1] + reach * u1[1]],
+                ];
+                let mut piece = window.to_vec();
+                for i in 0..wedge.len() {
+                    let (p, q) = (wedge[i], wedge[(i + 1) % wedge.len()]);
+                    // Keep the left side of each counter-clockwise edge.
+                    let n = [q[1] - p[1], -(q[0] - p[0])];
+                    piece = clip_polygon_half_plane(&piece, n, n[0] * p[0] + n[1] * p[1]);
+                }
+                piece
+            })
+            .filter(|p| p.len() >= 3)
+            .collect();
+    }
+    let n = o.normal;
+    let below = clip_polygon_half_plane(window, n, o.offset_plus);
+    let band = clip_polygon_half_plane(&below, [-n[0], -n[1]], -o.offset_minus);
+    if band.len() >= 3 {
+        vec![band]
+    } else {
+        Vec::new()
+    }
+}
+
+/// A visible decision line: `+` or `-`, its two ends, and the unit side its label goes on.
+type LabelledLine = (&'static str, [f64; 2], [f64; 2], [f64; 2]);
+
+/// The two DLs of an obstacle (27) inside `window`, or the cone's two boundary rays: for each,
+/// the visible segment, the point for its label and the label's side (unit, world).
+fn decision_lines(o: &ObstacleRecord, window: (f64, f64, f64, f64)) -> Vec<LabelledLine> {
+    let mut out = Vec::new();
+    if o.model == "cone" {
+        let apex = [-o.relative_speed_mps * o.alpha_rad.cos(), -o.relative_speed_mps * o.alpha_rad.sin()];
+        if o.dl_gamma_plus_rad - o.dl_gamma_minus_rad >= 2.0 * PI {
+            return out;
+        }
+        for (sign, gamma, side) in [("+", o.dl_gamma_plus_rad, 1.0), ("-", o.dl_gamma_minus_rad, -1.0)] {
+            let d = unit(o.alpha_rad + gamma);
+            let n = [-d[1], d[0]];
+            let Some((a, b)) = line_in_window(n, n[0] * apex[0] + n[1] * apex[1], window) else { continue };
+            let along = |p: [f64; 2]| (p[0] - apex[0]) * d[0] + (p[1] - apex[1]) * d[1];
+            let (near, far) = if along(a) < along(b) { (a, b) } else { (b, a) };
+            if along(far) <= 0.0 {
+                continue;
+            }
+            let near = if along(near) < 0.0 { apex } else { near };
+            out.push((sign, near, far, [n[0] * side, n[1] * side]));
+        }
+        return out;
+    }
+    let n = o.normal;
+    for (sign, offset, side) in [("+", o.offset_plus, 1.0), ("-", o.offset_minus, -1.0)] {
+        if let Some((a, b)) = line_in_window(n, offset, window) {
+            out.push((sign, a, b, [n[0] * side, n[1] * side]));
+        }
+    }
+    out
+}
+
+/// The decision panel of `record` in the pixel rectangle `rect_px`.
+pub fn decision_panel(
+    record: &DecisionRecord,
+    palette: &Palette,
+    layout: &Layout,
+    rect_px: (f32, f32, f32, f32),
+) -> Result<Panel, RenderError> {
+    let mut panel = Panel::new(rect_px, decision_window(record));
+    panel.equal_aspect = true;
+    panel.background = Some(Rgba::WHITE);
+    let map = WorldToPixel::new(PixelRect::from_tuple(rect_px), panel.world, true)?;
+    let visible = map.visible_world();
+    let corners = map.visible_world_corners();
+    let span = (visible.1 - visible.0).max(visible.3 - visible.2);
+    let px = 1.0 / map.px_per_unit_x;
+    let font = layout.font_px;
+    let r = record.constraint_radius;
+    let mut items = Vec::new();
+    // Ωfea: the constraint circle (29a) and the speed cap x <= Vmax - Vr (29b).
+    items.push(Item::Disc { center: [0.0, 0.0], radius: r, fill: Some(Rgba::rgb(238, 242, 248)), stroke: None });
+    if record.speed_cap_x < visible.1 {
+        items.push(Item::HalfPlane {
+            normal: [-1.0, 0.0],
+            offset: -record.speed_cap_x,
+            color: Rgba::new(120, 120, 120, 60),
+        });
+    }
+    // Dangerous regions D_i (28) and their safe parts Ψ_i (37), one colour per obstacle.
+    let mut lines = Vec::new();
+    for (k, o) in record.obstacles.iter().enumerate() {
+        if !o.considered {
+            continue;
+        }
+        let color = palette.color(&o.name);
+        for piece in dangerous_region(o, &corners, 2.0 * span) {
+            let (danger, safe) = match (o.psi_direction, o.psi_bound) {
+                (Some(dir), Some(bound)) if bound.is_finite() => (
+                    clip_polygon_half_plane(&piece, [-dir[0], -dir[1]], -bound),
+                    clip_polygon_half_plane(&piece, dir, bound),
+                ),
+                _ => (piece, Vec::new()),
+            };
+            if danger.len() >= 3 {
+                items.push(Item::Polygon { points: danger, fill: Some(color.with_alpha(75)), stroke: None });
+            }
+            if safe.len() >= 3 {
+                items.push(Item::Polygon { points: safe.clone(), fill: Some(color.with_alpha(30)), stroke: None });
+                hatch(&safe, 8.0 * px, color.with_alpha(200), 1.0, &mut items);
+            }
+        }
+        for (sign, a, b, side) in decision_lines(o, visible) {
+            lines.push(Item::Line {
+                points: vec![a, b],
+                width_px: layout.thick_px,
+                color,
+                dash: if sign == "-" { Some([7.0, 4.0]) } else { None },
+                closed: false,
+            });
+            let at = if sign == "+" { lerp(a, b, 0.1) } else { lerp(a, b, 0.9) };
+            let shift = 0.9 * f64::from(font) * px;
+            lines.push(Item::Text {
+                pos: TextPos::World([at[0] + side[0] * shift, at[1] + side[1] * shift]),
+                text: format!("DL{}{sign}", k + 1),
+                size_px: font,
+                color,
+                anchor: Anchor::CENTER,
+            });
+        }
+    }
+    items.extend(lines);
+    // The constraint circle and the speed-cap line.
+    items.push(Item::Disc {
+        center: [0.0, 0.0],
+        radius: r,
+        fill: None,
+        stroke: Some(Stroke::solid(INK, layout.thick_px * 0.75)),
+    });
+    if record.speed_cap_x < visible.1 {
+        let cap = record.speed_cap_x;
+        items.push(Item::Line {
+            points: vec![[cap, visible.2], [cap, visible.3]],
+            width_px: layout.thin_px * 1.5,
+            color: INK,
+            dash: Some([3.0, 3.0]),
+            closed: false,
+        });
+        items.push(Item::Text {
+            pos: TextPos::World([cap - 4.0 * px, visible.3 - 4.0 * px]),
+            text: "Vmax-Vr".to_string(),
+            size_px: font * 0.85,
+            color: INK,
+            anchor: Anchor { h: HAlign::Right, v: VAlign::Top },
+        });
+    }
+    // The goal: GG line y = γ0 and J's unconstrained minimiser.
+    let g = &record.goal;
+    items.push(Item::Line {
+        points: vec![[visible.0, g.gamma0], [visible.1, g.gamma0]],
+        width_px: layout.thin_px * 1.5,
+        color: GOAL_COLOR,
+        dash: Some([2.0, 3.0]),
+        closed: false,
+    });
+    items.push(Item::Text {
+        pos: TextPos::World([visible.0 + 4.0 * px, g.gamma0 + 3.0 * px]),
+        text: "GG".to_string(),
+        size_px: font,
+        color: GOAL_COLOR,
+        anchor: Anchor { h: HAlign::Left, v: VAlign::Bottom },
+    });
+    items.push(Item::Marker { pos: g.target, kind: MarkerKind::Cross, size_px: font, color: GOAL_COLOR });
+    // Candidates, coloured by the set they belong to, then the chosen DP.
+    for c in &record.candidates {
+        let color = match c.set {
+            Some(DecisionSet::Avoid) => Rgba::rgb(0, 110, 0),
+            Some(DecisionSet::Safe) => Rgba::rgb(230, 120, 0),
+            _ => Rgba::rgb(140, 140, 140),
+        };
+        items.push(Item::Marker { pos: c.point, kind: MarkerKind::Dot, size_px: 5.0, color });
+    }
+    let dp = record.decision;
+    items.push(Item::Arrow { from: [0.0, 0.0], to: dp, width_px: 1.0, head_px: 7.0, color: DP_COLOR });
+    items.push(Item::Marker { pos: dp, kind: MarkerKind::Star, size_px: 1.5 * font, color: DP_COLOR });
+    items.push(Item::Text {
+        pos: TextPos::World([dp[0] + 0.8 * f64::from(font) * px, dp[1] - 0.6 * f64::from(font) * px]),
+        text: format!("DP ({})", set_name(record.set)),
+        size_px: font,
+        color: DP_COLOR,
+        anchor: Anchor { h: HAlign::Left, v: VAlign::Top },
+    });
+    panel.items = items;
+    let considered = record.obstacles.iter().filter(|o| o.considered).count();
+    let (x, y, w, _) = rect_px;
+    panel.decorations.push(Item::Text {
+        pos: TextPos::Px([x + w, y - 4.0 - 1.25 * font]),
+        text: format!(
+            "{} at t = {:.1} s: {} sensed, {} considered, DP from the {} set",
+            record.robot,
+            record.time_s,
+            record.obstacles.len(),
+            considered,
+            set_name(record.set)
+        ),
+        size_px: font,
+        color: INK,
+        anchor: Anchor { h: HAlign::Right, v: VAlign::Bottom },
+    });
+    let spec = AxesSpec {
+        x_label: "x = ΔVr·T1 [m/s]".to_string(),
+        y_label: "y = Vr·Δθr·T1 [m/s]".to_string(),
+        font_px: font,
+        grid: Some(Rgba::rgb(225, 225, 225)),
+        ..AxesSpec::default()
+    };
+    axes(&panel, &spec)?.apply_to(&mut panel);
+    Ok(panel)
+}
+
+/// The decision panel alone (as the paper's Fig. 8b), `width_px` x `height_px`.
+pub fn decision_scene(
+    record: &DecisionRecord,
+    palette: &Palette,
+    width_px: u32,
+    height_px: u32,
+) -> Result<Scene, RenderError> {
+    let layout = Layout::for_height(height_px);
+    let rect = layout.plot_rect((0.0, 0.0, width_px as f32, height_px as f32));
+    let panel = decision_panel(record, palette, &layout, rect)?;
+    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_is_clipped_to_a_triangle() {
+        let tri = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        let (a, b) = clip_segment_convex([-1.0, 0.25], [2.0, 0.25], &tri).expect("crosses");
+        assert!((a[0] - 0.0).abs() < 1e-12 && (b[0] - 0.75).abs() < 1e-12, "{a:?} {b:?}");
+        let cw: Vec<[f64; 2]> = tri.iter().rev().copied().collect();
+        assert!(clip_segment_convex([-1.0, 0.25], [2.0, 0.25], &cw).is_some(), "either orientation");
+        assert!(clip_segment_convex([-1.0, 2.0], [2.0, 2.0], &tri).is_none(), "misses");
+    }
+}

@@ -1,0 +1,17 @@
+//! Composing plain run data ([`crate::frame`]) into renderer [`crate::render::draw::Scene`]s:
+//! the two-panel frame, the decision panel alone and the paper-style figure.
+mod decision_panel;
+mod figure;
+mod frame_scene;
+mod layout;
+mod palette;
+mod window_line;
+mod world_panel;
+
+pub use decision_panel::{decision_panel, decision_scene, decision_window};
+pub use figure::figure_scene;
+pub use frame_scene::frame_scene;
+pub use layout::Layout;
+pub use palette::Palette;
+pub use window_line::line_in_window;
+pub use world_panel::world_panel;

@@ -1,0 +1,546 @@
+//! Lowering a [`Scene`] to GPU-ready batches: SDF instances, fill triangles, text jobs, in order.
+use std::ops::Range;
+
+use lyon_tessellation::FillTessellator;
+
+use crate::render::draw::{
+    clip_polygon_half_plane, Anchor, Item, MarkerKind, Panel, PixelRect, Rgba, Scene, Stroke, TextPos, WorldToPixel,
+};
+use crate::render::gpu::fill_pipeline::{FillVertex, NO_PLANE};
+use crate::render::gpu::sdf_pipeline::{kind, SdfInstance};
+use crate::render::gpu::tessellate::{fan_triangles_px, fill_triangles_px};
+use crate::render::RenderError;
+
+/// Vertices of the polygon standing in for a circle in a stretched (non equal-aspect) panel.
+const ELLIPSE_VERTICES: usize = 128;
+
+/// Which pipeline a run of draws uses, and the range of its instances or vertices.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Batch {
+    /// Instances of the SDF pipeline.
+    Sdf(Range<u32>),
+    /// Vertices of the fill pipeline.
+    Fill(Range<u32>),
+}
+
+/// A batch drawn with one scissor rectangle `[x, y, w, h]` in pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct DrawRun {
+    pub(crate) scissor: [u32; 4],
+    pub(crate) batch: Batch,
+}
+
+/// One piece of text to lay out, in pixels, clipped to `clip` = `[left, top, right, bottom]`.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct TextJob {
+    pub(crate) text: String,
+    pub(crate) pos_px: [f32; 2],
+    pub(crate) size_px: f32,
+    pub(crate) color: Rgba,
+    pub(crate) anchor: Anchor,
+    pub(crate) clip: [i32; 4],
+}
+
+/// The whole scene as GPU-ready data; runs are in painter's order, text goes on top.
+#[derive(Debug, Default)]
+pub(crate) struct Lowered {
+    pub(crate) sdf: Vec<SdfInstance>,
+    pub(crate) fill: Vec<FillVertex>,
+    pub(crate) runs: Vec<DrawRun>,
+    pub(crate) texts: Vec<TextJob>,
+}
+
+/// Lowering state: output plus the current scissor.
+struct Lowerer<'a> {
+    out: Lowered,
+    scissor: [u32; 4],
+    clip: [i32; 4],
+    tessellator: &'a mut FillTessellator,
+}
+
+fn finite_point(p: [f64; 2]) -> bool {
+    p[0].is_finite() && p[1].is_finite()
+}
+
+/// Lower `scene`, reusing `tessellator`'s allocations; errors name the panel and item.
+pub(crate) fn lower_scene(
+    scene: &Scene,
+    max_dimension_px: u32,
+    tessellator: &mut FillTessellator,
+) -> Result<Lowered, RenderError> {
+    let (w, h) = (scene.width_px, scene.height_px);
+    if w == 0 || h == 0 || w > max_dimension_px || h > max_dimension_px {
+        return Err(RenderError::invalid(
+            "scene width_px/height_px",
+            format!("image size {w}x{h} is outside 1..={max_dimension_px} pixels"),
+            format!("give a width and height between 1 and {max_dimension_px}"),
+        ));
+    }
+    let full = [0, 0, w, h];
+    let mut lowerer = Lowerer { out: Lowered::default(), scissor: full, clip: [0, 0, w as i32, h as i32], tessellator };
+    for (panel_index, panel) in scene.panels.iter().enumerate() {
+        lowerer.panel(panel_index, panel, w, h)?;
+    }
+    Ok(lowerer.out)
+}
+
+impl Lowerer<'_> {
+    fn panel(&mut self, index: usize, panel: &Panel, w: u32, h: u32) -> Result<(), RenderError> {
+        let rect = PixelRect::from_tuple(panel.rect_px);
+        let map = WorldToPixel::new(rect, panel.world, panel.equal_aspect).map_err(|e| match e {
+            RenderError::InvalidScene { what, fix, .. } => {
+                RenderError::InvalidScene { location: format!("panels[{index}]"), what, fix }
+            }
+            other => other,
+        })?;
+        // Scissor: the panel rect rounded outwards, clamped to the image.
+        let x0 = rect.x.floor().clamp(0.0, w as f32) as u32;
+        let y0 = rect.y.floor().clamp(0.0, h as f32) as u32;
+        let x1 = (rect.x + rect.w).ceil().clamp(0.0, w as f32) as u32;
+        let y1 = (rect.y + rect.h).ceil().clamp(0.0, h as f32) as u32;
+        if x1 > x0 && y1 > y0 {
+            self.scissor = [x0, y0, x1 - x0, y1 - y0];
+            self.clip = [x0 as i32, y0 as i32, x1 as i32, y1 as i32];
+            if let Some(color) = panel.background {
+                let corners = [
+                    [rect.x, rect.y],
+                    [rect.x + rect.w, rect.y],
+                    [rect.x + rect.w, rect.y + rect.h],
+                    [rect.x, rect.y + rect.h],
+                ];
+                self.push_fill(&fan_triangles_px(&corners), color, [NO_PLANE; 2]);
+            }
+            for (item_index, item) in panel.items.iter().enumerate() {
+                let location = format!("panels[{index}].items[{item_index}] ({})", item.kind_name());
+                self.item(item, &map, &location)?;
+            }
+        }
+        self.scissor = [0, 0, w, h];
+        self.clip = [0, 0, w as i32, h as i32];
+        for (item_index, item) in panel.decorations.iter().enumerate() {
+            let location = format!("panels[{index}].decorations[{item_index}] ({})", item.kind_name());
+            self.item(item, &map, &location)?;
+        }
+        Ok(())
+    }
+
+    fn clip_px(&self) -> [f32; 4] {
+        self.clip.map(|v| v as f32)
+    }
+
+    fn push_sdf(&mut self, mut instance: SdfInstance) {
+        instance.clip_px = self.clip_px();
+        let index = self.out.sdf.len() as u32;
+        self.out.sdf.push(instance);
+        if let Some(DrawRun { scissor, batch: Batch::Sdf(range) }) = self.out.runs.last_mut() {
+            if *scissor == self.scissor && range.end == index {
+                range.end = index + 1;
+                return;
+            }
+        }
+        self.out.runs.push(DrawRun { scissor: self.scissor, batch: Batch::Sdf(index..index + 1) });
+    }
+
+    fn push_fill(&mut self, triangles_px: &[[f32; 2]], color: Rgba, planes: [[f32; 4]; 2]) {
+        if triangles_px.is_empty() || color.0[3] == 0 {
+            return;
+        }
+        let start = self.out.fill.len() as u32;
+        let premultiplied = color.to_premultiplied_f32();
+        let clip_px = self.clip_px();
+        self.out.fill.extend(triangles_px.iter().map(|&px| FillVertex { px, color: premultiplied, clip_px, planes }));
+        let end = self.out.fill.len() as u32;
+        if let Some(DrawRun { scissor, batch: Batch::Fill(range) }) = self.out.runs.last_mut() {
+            if *scissor == self.scissor && range.end == start {
+                range.end = end;
+                return;
+            }
+        }
+        self.out.runs.push(DrawRun { scissor: self.scissor, batch: Batch::Fill(start..end) });
+    }
+
+    fn item(&mut self, item: &Item, map: &WorldToPixel, location: &str) -> Result<(), RenderError> {
+        let bad = |what: &str| {
+            RenderError::invalid(
+                location,
+                what.to_string(),
+                "give finite coordinates and sizes (check for NaN or infinity upstream)",
+            )
+        };
+        match item {
+            Item::Line { points, width_px, color, dash, closed } => {
+                if !points.iter().all(|p| finite_point(*p)) || !width_px.is_finite() {
+                    return Err(bad("a point or the width is not finite"));
+                }
+                let dash = check_dash(*dash, location)?;
+                let px: Vec<[f32; 2]> = points.iter().map(|p| map.map_f32(*p)).collect();
+                self.polyline(&px, *width_px, *color, dash, *closed);
+            }
+            Item::Arrow { from, to, width_px, head_px, color } => {
+                if !finite_point(*from) || !finite_point(*to) || !width_px.is_finite() || !head_px.is_finite() {
+                    return Err(bad("an end point or a size is not finite"));
+                }
+                self.arrow(map.map_f32(*from), map.map_f32(*to), *width_px, *head_px, *color);
+            }
+            Item::Disc { center, radius, fill, stroke } => {
+                if !finite_point(*center) || !radius.is_finite() {
+                    return Err(bad("the centre or radius is not finite"));
+                }
+                if let Some(s) = stroke {
+                    check_stroke(s, location)?;
+                }
+                self.disc(map, *center, *radius, *fill, *stroke);
+            }
+            Item::Polygon { points, fill, stroke } => {
+                if !points.iter().all(|p| finite_point(*p)) {
+                    return Err(bad("a vertex is not finite"));
+                }
+                if let Some(s) = stroke {
+                    check_stroke(s, location)?;
+                }
+                let px: Vec<[f32; 2]> = points.iter().map(|p| map.map_f32(*p)).collect();
+                self.polygon(&px, *fill, *stroke, location)?;
+            }
+            Item::HalfPlane { normal, offset, color } => {
+                if !finite_point(*normal) || !offset.is_finite() {
+                    return Err(bad("the normal or offset is not finite"));
+                }
+                self.half_planes(map, &[(*normal, *offset)], *color);
+            }
+            Item::Band { normal, lo, hi, color } => {
+                if !finite_point(*normal) || !lo.is_finite() || !hi.is_finite() {
+                    return Err(bad("the normal or a bound is not finite"));
+                }
+                let minus = [-normal[0], -normal[1]];
+                self.half_planes(map, &[(*normal, *hi), (minus, -*lo)], *color);
+            }
+            Item::Marker { pos, kind, size_px, color } => {
+                if !finite_point(*pos) || !size_px.is_finite() {
+                    return Err(bad("the position or size is not finite"));
+                }
+                self.marker(map.map_f32(*pos), *kind, *size_px, *color);
+            }
+            Item::Text { pos, text, size_px, color, anchor } => {
+                let pos_px = match pos {
+                    TextPos::World(p) => {
+                        if !finite_point(*p) {
+                            return Err(bad("the position is not finite"));
+                        }
+                        map.map_f32(*p)
+                    }
+                    TextPos::Px(p) => *p,
+                };
+                if !pos_px[0].is_finite() || !pos_px[1].is_finite() || !size_px.is_finite() {
+                    return Err(bad("the position or size is not finite"));
+                }
+                if *size_px > 0.0 && !text.is_empty() && color.0[3] > 0 {
+                    self.out.texts.push(TextJob {
+                        text: text.clone(),
+                        pos_px,
+                        size_px: *size_px,
+                        color: *color,
+                        anchor: *anchor,
+                        clip: self.clip,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn segment(&mut self, a: [f32; 2], b: [f32; 2], width_px: f32, color: Rgba, dash: [f32; 2], s0: f32) {
+        self.push_sdf(SdfInstance {
+            p0_p1: [a[0], a[1], b[0], b[1]],
+            p2_size_stroke: [0.0, 0.0, 0.5 * width_px, 0.0],
+            dash_s0: [dash[0], dash[1], s0],
+            kind: kind::SEGMENT,
+            fill: color.to_f32(),
+            stroke: [0.0; 4],
+            clip_px: [0.0; 4],
+        });
+    }
+
+    fn polyline(&mut self, px: &[[f32; 2]], width_px: f32, color: Rgba, dash: [f32; 2], closed: bool) {
+        if width_px <= 0.0 || color.0[3] == 0 || px.is_empty() {
+            return;
+        }
+        if px.len() == 1 {
+            self.segment(px[0], px[0], width_px, color, [0.0; 2], 0.0);
+            return;
+        }
+        let mut arc_px = 0.0f32;
+        let count = if closed && px.len() > 2 { px.len() } else { px.len() - 1 };
+        for i in 0..count {
+            let (a, b) = (px[i], px[(i + 1) % px.len()]);
+            let length = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+            if length <= 1e-6 {
+                continue;
+            }
+            self.segment(a, b, width_px, color, dash, arc_px);
+            arc_px += length;
+        }
+    }
+
+    fn arrow(&mut self, from: [f32; 2], to: [f32; 2], width_px: f32, head_px: f32, color: Rgba) {
+        let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
+        let length = (dx * dx + dy * dy).sqrt();
+        if length <= 1e-6 || color.0[3] == 0 {
+            return;
+        }
+        let dir = [dx / length, dy / length];
+        let normal = [-dir[1], dir[0]];
+        let head = head_px.max(0.0).min(length);
+        let base = [to[0] - dir[0] * head, to[1] - dir[1] * head];
+        if length - head > 1e-3 && width_px > 0.0 {
+            // The shaft ends inside the head so that no seam shows.
+            let overlap = (0.3 * head).min(1.0);
+            let shaft_end = [base[0] + dir[0] * overlap, base[1] + dir[1] * overlap];
+            self.segment(from, shaft_end, width_px, color, [0.0; 2], 0.0);
+        }
+        if head > 0.0 {
+            let half = 0.35 * head;
+            self.push_sdf(SdfInstance {
+                p0_p1: [to[0], to[1], base[0] + normal[0] * half, base[1] + normal[1] * half],
+                p2_size_stroke: [base[0] - normal[0] * half, base[1] - normal[1] * half, 0.0, 0.0],
+                dash_s0: [0.0; 3],
+                kind: kind::TRIANGLE,
+                fill: color.to_f32(),
+                stroke: [0.0; 4],
+                clip_px: [0.0; 4],
+            });
+        }
+    }
+
+    fn disc(&mut self, map: &WorldToPixel, center: [f64; 2], radius: f64, fill: Option<Rgba>, stroke: Option<Stroke>) {
+        if radius < 0.0 {
+            return;
+        }
+        if !map.is_isotropic() {
+            // A circle in a stretched panel is an ellipse: draw it as a polygon.
+            let points: Vec<[f32; 2]> = (0..ELLIPSE_VERTICES)
+                .map(|i| {
+                    let angle = std::f64::consts::TAU * i as f64 / ELLIPSE_VERTICES as f64;
+                    map.map_f32([center[0] + radius * angle.cos(), center[1] + radius * angle.sin()])
+                })
+                .collect();
+            if let Some(color) = fill {
+                if let Ok(triangles) = fill_triangles_px(self.tessellator, &points) {
+                    self.push_fill(&triangles, color, [NO_PLANE; 2]);
+                    if stroke.is_none_or(|s| s.width_px < 1.0) {
+                        self.fringe(&points, color);
+                    }
+                }
+            }
+            if let Some(s) = stroke {
+                self.polyline(&points, s.width_px, s.color, s.dash.unwrap_or([0.0; 2]), true);
+            }
+            return;
+        }
+        let c = map.map_f32(center);
+        let radius_px = (radius * map.px_per_unit_x) as f32;
+        let (stroke_color, stroke_half, dash) = match stroke {
+            Some(s) if s.width_px > 0.0 && s.color.0[3] > 0 => {
+                let dash = match s.dash {
+                    Some([on, off]) => {
+                        crate::render::draw::fit_dash_to_loop(std::f32::consts::TAU * radius_px, on, off)
+                    }
+                    None => [0.0; 2],
+                };
+                (s.color.to_f32(), 0.5 * s.width_px, dash)
+            }
+            _ => ([0.0; 4], 0.0, [0.0; 2]),
+        };
+        let fill = fill.map_or([0.0; 4], Rgba::to_f32);
+        if fill[3] == 0.0 && stroke_half == 0.0 {
+            return;
+        }
+        self.push_sdf(SdfInstance {
+            p0_p1: [c[0], c[1], 0.0, 0.0],
+            p2_size_stroke: [0.0, 0.0, radius_px, stroke_half],
+            dash_s0: [dash[0], dash[1], 0.0],
+            kind: kind::CIRCLE,
+            fill,
+            stroke: stroke_color,
+            clip_px: [0.0; 4],
+        });
+    }
+
+    fn polygon(
+        &mut self,
+        px: &[[f32; 2]],
+        fill: Option<Rgba>,
+        stroke: Option<Stroke>,
+        location: &str,
+    ) -> Result<(), RenderError> {
+        if let Some(color) = fill {
+            let triangles = fill_triangles_px(self.tessellator, px).map_err(|e| {
+                RenderError::invalid(
+                    location,
+                    format!("the polygon could not be triangulated ({e})"),
+                    "give a simple polygon with finite, distinct vertices",
+                )
+            })?;
+            self.push_fill(&triangles, color, [NO_PLANE; 2]);
+            if stroke.is_none_or(|s| s.width_px < 1.0) {
+                self.fringe(px, color);
+            }
+        }
+        if let Some(s) = stroke {
+            self.polyline(px, s.width_px, s.color, s.dash.unwrap_or([0.0; 2]), true);
+        }
+        Ok(())
+    }
+
+    /// Anti-alias a fill's outline: exact-width-zero SDF edges in the fill colour, covering the
+    /// partly covered pixels just outside (opaque fills come out exact; translucent ones gain a
+    /// faint half-pixel rim inside).
+    fn fringe(&mut self, px: &[[f32; 2]], color: Rgba) {
+        for i in 0..px.len() {
+            let (a, b) = (px[i], px[(i + 1) % px.len()]);
+            self.push_sdf(SdfInstance {
+                p0_p1: [a[0], a[1], b[0], b[1]],
+                dash_s0: [0.0; 3],
+                kind: kind::EDGE,
+                fill: color.to_f32(),
+                ..SdfInstance::default()
+            });
+        }
+    }
+
+    /// Fill the part of the panel where every `normal · p <= offset` (world units) holds, with
+    /// analytically anti-aliased edges (at most two planes).
+    fn half_planes(&mut self, map: &WorldToPixel, planes: &[([f64; 2], f64)], color: Rgba) {
+        let r = map.rect;
+        let (x0, y0) = (f64::from(r.x), f64::from(r.y));
+        let (x1, y1) = (x0 + f64::from(r.w), y0 + f64::from(r.h));
+        let mut polygon = vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]];
+        let mut edge_planes = [NO_PLANE; 2];
+        for (slot, &(normal, offset)) in planes.iter().take(2).enumerate() {
+            // World n·p <= offset as a pixel-space plane a·q <= b with |a| = 1.
+            let a = [normal[0] / map.px_per_unit_x, -normal[1] / map.px_per_unit_y];
+            let b = offset
+                - (normal[1] * map.origin_px_y / map.px_per_unit_y - normal[0] * map.origin_px_x / map.px_per_unit_x);
+            let length = (a[0] * a[0] + a[1] * a[1]).sqrt();
+            if length <= 1e-300 {
+                // Zero normal: 0 <= offset holds everywhere or nowhere.
+                if offset < 0.0 {
+                    return;
+                }
+                continue;
+            }
+            let (a, b) = ([a[0] / length, a[1] / length], b / length);
+            // Keep one extra pixel outside the edge for its anti-aliased ramp.
+            polygon = clip_polygon_half_plane(&polygon, a, b + 1.0);
+            edge_planes[slot] = [a[0] as f32, a[1] as f32, b as f32, 0.0];
+        }
+        let px: Vec<[f32; 2]> = polygon.iter().map(|p| [p[0] as f32, p[1] as f32]).collect();
+        self.push_fill(&fan_triangles_px(&px), color, edge_planes);
+    }
+
+    fn marker(&mut self, c: [f32; 2], marker: MarkerKind, size_px: f32, color: Rgba) {
+        if size_px <= 0.0 || color.0[3] == 0 {
+            return;
+        }
+        let half = 0.5 * size_px;
+        let filled = |kind: u32| SdfInstance {
+            p0_p1: [c[0], c[1], 0.0, 0.0],
+            p2_size_stroke: [0.0, 0.0, half, 0.0],
+            dash_s0: [0.0; 3],
+            kind,
+            fill: color.to_f32(),
+            stroke: [0.0; 4],
+            clip_px: [0.0; 4],
+        };
+        let arm_width = (size_px / 6.0).max(1.5);
+        match marker {
+            MarkerKind::Dot => self.push_sdf(filled(kind::CIRCLE)),
+            MarkerKind::Square => self.push_sdf(filled(kind::BOX)),
+            MarkerKind::Star => self.push_sdf(filled(kind::STAR)),
+            MarkerKind::Plus => {
+                self.segment([c[0] - half, c[1]], [c[0] + half, c[1]], arm_width, color, [0.0; 2], 0.0);
+                self.segment([c[0], c[1] - half], [c[0], c[1] + half], arm_width, color, [0.0; 2], 0.0);
+            }
+            MarkerKind::Cross => {
+                let d = half * std::f32::consts::FRAC_1_SQRT_2;
+                self.segment([c[0] - d, c[1] - d], [c[0] + d, c[1] + d], arm_width, color, [0.0; 2], 0.0);
+                self.segment([c[0] - d, c[1] + d], [c[0] + d, c[1] - d], arm_width, color, [0.0; 2], 0.0);
+            }
+        }
+    }
+}
+
+fn check_dash(dash: Option<[f32; 2]>, location: &str) -> Result<[f32; 2], RenderError> {
+    match dash {
+        None => Ok([0.0; 2]),
+        Some([on, off]) if on.is_finite() && off.is_finite() && on > 0.0 && off > 0.0 => Ok([on, off]),
+        Some(pattern) => Err(RenderError::invalid(
+            location,
+            format!("dash pattern {pattern:?} is not two positive finite pixel lengths"),
+            "give dash: Some([on_px, off_px]) with both > 0, or None for a solid line",
+        )),
+    }
+}
+
+fn check_stroke(stroke: &Stroke, location: &str) -> Result<(), RenderError> {
+    if !stroke.width_px.is_finite() {
+        return Err(RenderError::invalid(
+            location,
+            "stroke width is not finite",
+            "give a finite stroke width in pixels",
+        ));
+    }
+    check_dash(stroke.dash, location).map(|_| ())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene_with(items: Vec<Item>) -> Scene {
+        let mut panel = Panel::new((0.0, 0.0, 100.0, 100.0), (0.0, 1.0, 0.0, 1.0));
+        panel.items = items;
+        Scene { width_px: 100, height_px: 100, background: Rgba::WHITE, panels: vec![panel] }
+    }
+
+    #[test]
+    fn dashed_polyline_carries_arc_length_across_segments() {
+        let scene = scene_with(vec![Item::Line {
+            points: vec![[0.0, 0.0], [0.5, 0.0], [0.5, 0.5]],
+            width_px: 2.0,
+            color: Rgba::BLACK,
+            dash: Some([4.0, 2.0]),
+            closed: false,
+        }]);
+        let lowered = lower_scene(&scene, 8192, &mut FillTessellator::new()).unwrap();
+        assert_eq!(lowered.sdf.len(), 2, "two segments");
+        assert_eq!(lowered.sdf[1].dash_s0, [4.0, 2.0, 50.0], "second starts at 50 px of arc");
+        assert_eq!(lowered.runs.len(), 1, "one batch");
+    }
+
+    #[test]
+    fn zero_size_and_nan_are_errors_not_panics() {
+        let mut scene = scene_with(vec![]);
+        scene.width_px = 0;
+        assert!(lower_scene(&scene, 8192, &mut FillTessellator::new()).is_err());
+        let scene = scene_with(vec![Item::Marker {
+            pos: [f64::NAN, 0.0],
+            kind: MarkerKind::Dot,
+            size_px: 3.0,
+            color: Rgba::BLACK,
+        }]);
+        let message = lower_scene(&scene, 8192, &mut FillTessellator::new()).unwrap_err().to_string();
+        assert!(message.contains("panels[0].items[0] (Marker)"), "{message}");
+    }
+
+    #[test]
+    fn batches_follow_painter_order() {
+        let scene = scene_with(vec![
+            Item::Marker { pos: [0.5, 0.5], kind: MarkerKind::Dot, size_px: 3.0, color: Rgba::BLACK },
+            Item::HalfPlane { normal: [1.0, 0.0], offset: 0.5, color: Rgba::BLACK },
+            Item::Marker { pos: [0.5, 0.5], kind: MarkerKind::Square, size_px: 3.0, color: Rgba::BLACK },
+        ]);
+        let lowered = lower_scene(&scene, 8192, &mut FillTessellator::new()).unwrap();
+        let kinds: Vec<bool> = lowered.runs.iter().map(|r| matches!(r.batch, Batch::Sdf(_))).collect();
+        assert_eq!(kinds, vec![true, false, true], "sdf, fill, sdf");
+    }
+}

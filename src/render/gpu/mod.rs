@@ -1,0 +1,19 @@
+//! The wgpu side: adapter choice, pipelines (one per kind of primitive), text and read-back.
+mod adapter_summary;
+mod backend;
+mod fill_pipeline;
+mod gpu_buffer;
+mod lower;
+mod noise;
+mod renderer;
+mod sdf_pipeline;
+mod targets;
+mod tessellate;
+mod text_layer;
+mod timings;
+
+pub use adapter_summary::AdapterSummary;
+pub use backend::BackendChoice;
+pub use noise::{is_harmless_driver_message, HARMLESS_DRIVER_MESSAGES};
+pub use renderer::Renderer;
+pub use timings::FrameTimings;

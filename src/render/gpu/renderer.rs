@@ -1,0 +1,323 @@
+//! The headless renderer: opens an adapter, owns the pipelines, renders scenes to RGBA images.
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use lyon_tessellation::FillTessellator;
+
+use crate::render::draw::Scene;
+use crate::render::gpu::backend::auto_rank;
+use crate::render::gpu::fill_pipeline::create_fill_pipeline;
+use crate::render::gpu::gpu_buffer::GrowableBuffer;
+use crate::render::gpu::lower::{lower_scene, Batch};
+use crate::render::gpu::sdf_pipeline::create_sdf_pipeline;
+use crate::render::gpu::targets::{Targets, TARGET_FORMAT};
+use crate::render::gpu::text_layer::TextLayer;
+use crate::render::gpu::{AdapterSummary, BackendChoice, FrameTimings};
+use crate::render::output::RgbaImage;
+use crate::render::RenderError;
+
+/// Samples per pixel of the render target. Everything anti-aliases analytically (SDF shapes,
+/// half-plane/band edge planes, SDF fringes on polygon outlines, glyphon text), so MSAA is off:
+/// 4x MSAA cost 2.5x the rasterisation time on llvmpipe (61 vs 24 ms a 1600x800 frame). The
+/// multisampled path stays supported: set this to 4 to use it.
+const PREFERRED_SAMPLE_COUNT: u32 = 1;
+
+/// Uniforms shared by the SDF and fill pipelines.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Globals {
+    viewport_px: [f32; 2],
+    pad: [f32; 2],
+}
+
+/// A headless wgpu renderer of [`Scene`]s.
+///
+/// Render target: `Rgba8Unorm` (not sRGB). Colours are sRGB bytes blended as they are, like
+/// matplotlib; see [`crate::render::draw::Rgba`].
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    summary: AdapterSummary,
+    sample_count: u32,
+    max_dimension_px: u32,
+    sdf_pipeline: wgpu::RenderPipeline,
+    fill_pipeline: wgpu::RenderPipeline,
+    globals: wgpu::Buffer,
+    globals_bind_group: wgpu::BindGroup,
+    sdf_buffer: GrowableBuffer,
+    fill_buffer: GrowableBuffer,
+    text: TextLayer,
+    targets: Option<Targets>,
+    tessellator: FillTessellator,
+    errors: Arc<Mutex<Vec<String>>>,
+    timings: FrameTimings,
+}
+
+fn lock_errors(errors: &Mutex<Vec<String>>) -> std::sync::MutexGuard<'_, Vec<String>> {
+    match errors.lock() {
+        Ok(guard) => guard,
+        Err(poisoned) => poisoned.into_inner(),
+    }
+}
+
+impl Renderer {
+    /// Open an adapter for `choice` (see [`BackendChoice`]; `WGPU_BACKEND` overrides `Auto`)
+    /// and build the pipelines.
+    pub fn new(choice: BackendChoice) -> Result<Renderer, RenderError> {
+        let (choice, requested) = choice.resolve_env()?;
+        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+        descriptor.backends = choice.backends();
+        let instance = wgpu::Instance::new(descriptor);
+        let adapters = pollster::block_on(instance.enumerate_adapters(choice.backends()));
+        let adapter = adapters
+            .into_iter()
+            .min_by_key(|a| {
+                let info = a.get_info();
+                auto_rank(&info, AdapterSummary::from_info(&info).is_software)
+            })
+            .ok_or_else(|| RenderError::NoAdapter {
+                requested: requested.clone(),
+                tried: format!("{:?}", choice.backends()),
+            })?;
+        let summary = AdapterSummary::from_info(&adapter.get_info());
+        let limits = wgpu::Limits::downlevel_webgl2_defaults()
+            .using_resolution(adapter.limits())
+            .using_alignment(adapter.limits());
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("bdmp renderer"),
+            required_features: wgpu::Features::empty(),
+            required_limits: limits.clone(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .map_err(|e| RenderError::RequestDevice { adapter: summary.to_string(), reason: e.to_string() })?;
+        let errors = Arc::new(Mutex::new(Vec::new()));
+        let sink = Arc::clone(&errors);
+        device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
+            lock_errors(&sink).push(error.to_string());
+        }));
+        let sample_count = if adapter
+            .get_texture_format_features(TARGET_FORMAT)
+            .flags
+            .sample_count_supported(PREFERRED_SAMPLE_COUNT)
+        {
+            PREFERRED_SAMPLE_COUNT
+        } else {
+            1
+        };
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("bdmp globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("bdmp globals layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let globals_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("bdmp globals"),
+            layout: &globals_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("bdmp pipeline layout"),
+            bind_group_layouts: &[Some(&globals_layout)],
+            immediate_size: 0,
+        });
+        let sdf_pipeline = create_sdf_pipeline(&device, &layout, TARGET_FORMAT, sample_count);
+        let fill_pipeline = create_fill_pipeline(&device, &layout, TARGET_FORMAT, sample_count);
+        let text = TextLayer::new(&device, &queue, TARGET_FORMAT, sample_count);
+        let renderer = Renderer {
+            device,
+            queue,
+            summary,
+            sample_count,
+            max_dimension_px: limits.max_texture_dimension_2d,
+            sdf_pipeline,
+            fill_pipeline,
+            globals,
+            globals_bind_group,
+            sdf_buffer: GrowableBuffer::new("bdmp sdf instances"),
+            fill_buffer: GrowableBuffer::new("bdmp fill vertices"),
+            text,
+            targets: None,
+            tessellator: FillTessellator::new(),
+            errors,
+            timings: FrameTimings::default(),
+        };
+        renderer.check_errors("creating pipelines")?;
+        Ok(renderer)
+    }
+
+    /// The adapter this renderer draws with.
+    pub fn adapter_info(&self) -> &AdapterSummary {
+        &self.summary
+    }
+
+    /// MSAA samples per pixel in use (4, or 1 where the adapter lacks 4x).
+    pub fn sample_count(&self) -> u32 {
+        self.sample_count
+    }
+
+    /// Where the time of the last [`Renderer::render`] went.
+    pub fn last_timings(&self) -> FrameTimings {
+        self.timings
+    }
+
+    fn check_errors(&self, stage: &str) -> Result<(), RenderError> {
+        let mut errors = lock_errors(&self.errors);
+        if errors.is_empty() {
+            return Ok(());
+        }
+        let message = errors.join("; ");
+        errors.clear();
+        Err(RenderError::Gpu { adapter: self.summary.to_string(), stage: stage.to_string(), message })
+    }
+
+    fn gpu_error(&self, stage: &str, message: impl std::fmt::Display) -> RenderError {
+        RenderError::Gpu { adapter: self.summary.to_string(), stage: stage.to_string(), message: message.to_string() }
+    }
+
+    /// Render `scene` and read it back as straight-alpha RGBA bytes, rows top to bottom.
+    pub fn render(&mut self, scene: &Scene) -> Result<RgbaImage, RenderError> {
+        let start = Instant::now();
+        let lowered = lower_scene(scene, self.max_dimension_px, &mut self.tessellator)?;
+        let (width_px, height_px) = (scene.width_px, scene.height_px);
+        if self.targets.as_ref().is_none_or(|t| t.width_px != width_px || t.height_px != height_px) {
+            self.targets = Some(Targets::new(&self.device, width_px, height_px, self.sample_count));
+        }
+        let globals = Globals { viewport_px: [width_px as f32, height_px as f32], pad: [0.0; 2] };
+        self.queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        self.sdf_buffer.upload(&self.device, &self.queue, bytemuck::cast_slice(&lowered.sdf));
+        self.fill_buffer.upload(&self.device, &self.queue, bytemuck::cast_slice(&lowered.fill));
+        self.text.prepare(&self.device, &self.queue, &lowered.texts, width_px, height_px).map_err(|e| {
+            RenderError::Gpu { adapter: self.summary.to_string(), stage: "preparing text".to_string(), message: e }
+        })?;
+        self.check_errors("uploading the scene")?;
+        let prepared = Instant::now();
+
+        let Some(targets) = self.targets.as_ref() else {
+            return Err(self.gpu_error("allocating targets", "no render target"));
+        };
+        let (sdf_buffer, fill_buffer) = (self.sdf_buffer.buffer(), self.fill_buffer.buffer());
+        let [r, g, b, a] = scene.background.to_premultiplied_f32().map(f64::from);
+        let mut encoder =
+            self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bdmp render") });
+        {
+            let (view, resolve_target, store) = match &targets.msaa_view {
+                Some(msaa) => (msaa, Some(&targets.resolved_view), wgpu::StoreOp::Discard),
+                None => (&targets.resolved_view, None, wgpu::StoreOp::Store),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("bdmp scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }), store },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.globals_bind_group, &[]);
+            for run in &lowered.runs {
+                let [x, y, w, h] = run.scissor;
+                pass.set_scissor_rect(x, y, w, h);
+                match (&run.batch, sdf_buffer, fill_buffer) {
+                    (Batch::Sdf(range), Some(buffer), _) => {
+                        pass.set_pipeline(&self.sdf_pipeline);
+                        pass.set_vertex_buffer(0, buffer.slice(..));
+                        pass.draw(0..6, range.clone());
+                    }
+                    (Batch::Fill(range), _, Some(buffer)) => {
+                        pass.set_pipeline(&self.fill_pipeline);
+                        pass.set_vertex_buffer(0, buffer.slice(..));
+                        pass.draw(range.clone(), 0..1);
+                    }
+                    _ => {}
+                }
+            }
+            pass.set_scissor_rect(0, 0, width_px, height_px);
+            self.text.render(&mut pass).map_err(|e| self.gpu_error("drawing text", e))?;
+        }
+        self.queue.submit(Some(encoder.finish()));
+        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| self.gpu_error("rendering", e))?;
+        self.check_errors("rendering")?;
+        let rendered = Instant::now();
+
+        let image = self.read_back()?;
+        self.text.trim();
+        self.timings = FrameTimings {
+            prepare_s: (prepared - start).as_secs_f64(),
+            render_s: (rendered - prepared).as_secs_f64(),
+            readback_s: rendered.elapsed().as_secs_f64(),
+        };
+        Ok(image)
+    }
+
+    fn read_back(&self) -> Result<RgbaImage, RenderError> {
+        let Some(targets) = self.targets.as_ref() else {
+            return Err(self.gpu_error("reading back", "no render target"));
+        };
+        let mut encoder =
+            self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bdmp readback") });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &targets.resolved,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &targets.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(targets.padded_row_bytes),
+                    rows_per_image: Some(targets.height_px),
+                },
+            },
+            wgpu::Extent3d { width: targets.width_px, height: targets.height_px, depth_or_array_layers: 1 },
+        );
+        self.queue.submit(Some(encoder.finish()));
+        let readback_error = |reason: String| RenderError::Readback { adapter: self.summary.to_string(), reason };
+        let slice = targets.readback.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            // The receiver only goes away if read_back already failed.
+            let _ = sender.send(result);
+        });
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| readback_error(format!("waiting for the copy: {e}")))?;
+        receiver
+            .recv()
+            .map_err(|e| readback_error(format!("map callback never ran: {e}")))?
+            .map_err(|e| readback_error(format!("mapping the buffer: {e}")))?;
+        let row_bytes = targets.width_px as usize * 4;
+        let mut pixels = Vec::with_capacity(row_bytes * targets.height_px as usize);
+        {
+            let mapped = slice.get_mapped_range().map_err(|e| readback_error(format!("mapped range: {e}")))?;
+            for row in mapped.chunks(targets.padded_row_bytes as usize) {
+                pixels.extend_from_slice(&row[..row_bytes]);
+            }
+        }
+        targets.readback.unmap();
+        self.check_errors("reading back")?;
+        let mut image = RgbaImage { width: targets.width_px, height: targets.height_px, pixels };
+        image.unpremultiply();
+        Ok(image)
+    }
+}

@@ -1,0 +1,52 @@
+//! The textures rendered into (multisampled + resolved) and the read-back buffer, per image size.
+
+/// Render targets of one image size.
+pub(crate) struct Targets {
+    pub(crate) width_px: u32,
+    pub(crate) height_px: u32,
+    /// Multisampled colour texture view (absent when `sample_count` is 1).
+    pub(crate) msaa_view: Option<wgpu::TextureView>,
+    /// Single-sample texture holding the final image.
+    pub(crate) resolved: wgpu::Texture,
+    pub(crate) resolved_view: wgpu::TextureView,
+    /// Buffer the image is copied to, rows padded to 256 bytes.
+    pub(crate) readback: wgpu::Buffer,
+    pub(crate) padded_row_bytes: u32,
+}
+
+/// The texture format of every target: colours are sRGB bytes blended as-is.
+pub(crate) const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+impl Targets {
+    pub(crate) fn new(device: &wgpu::Device, width_px: u32, height_px: u32, sample_count: u32) -> Targets {
+        let size = wgpu::Extent3d { width: width_px, height: height_px, depth_or_array_layers: 1 };
+        let texture = |label: &str, samples: u32, usage: wgpu::TextureUsages| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format: TARGET_FORMAT,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let msaa_view = (sample_count > 1).then(|| {
+            texture("bdmp msaa target", sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT)
+                .create_view(&wgpu::TextureViewDescriptor::default())
+        });
+        let resolved =
+            texture("bdmp resolved target", 1, wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC);
+        let resolved_view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row_bytes = (width_px * 4).div_ceil(align) * align;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("bdmp readback"),
+            size: u64::from(padded_row_bytes) * u64::from(height_px),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Targets { width_px, height_px, msaa_view, resolved, resolved_view, readback, padded_row_bytes }
+    }
+}

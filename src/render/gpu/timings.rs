@@ -1,0 +1,26 @@
+//! Where the time of one rendered frame went.
+
+/// Wall-clock seconds spent in each stage of the last [`crate::render::gpu::Renderer::render`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameTimings {
+    /// Lowering the scene to instances/triangles, text shaping and uploads (CPU).
+    pub prepare_s: f64,
+    /// Submitting the render pass and waiting for it to finish (rasterisation).
+    pub render_s: f64,
+    /// Copying the image to a buffer, mapping it and stripping row padding.
+    pub readback_s: f64,
+}
+
+impl FrameTimings {
+    /// Total seconds of the frame.
+    pub fn total_s(&self) -> f64 {
+        self.prepare_s + self.render_s + self.readback_s
+    }
+
+    /// Stage-wise sum (for averaging over frames).
+    pub fn add(&mut self, other: &FrameTimings) {
+        self.prepare_s += other.prepare_s;
+        self.render_s += other.render_s;
+        self.readback_s += other.readback_s;
+    }
+}

@@ -1,0 +1,10 @@
+//! Images out of the renderer: the RGBA image type, atomic PNG files and a frame-sequence writer.
+mod frame_writer;
+mod image;
+mod output_error;
+mod png_file;
+
+pub use frame_writer::{FrameWriter, FrameWriterStats};
+pub use image::RgbaImage;
+pub use output_error::OutputError;
+pub use png_file::{encode_png, read_png, write_atomic, write_png_atomic};

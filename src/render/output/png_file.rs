@@ -1,0 +1,143 @@
+//! PNG encoding and atomic PNG files (`NAME.tmp` in the same folder, then a rename).
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::render::output::{OutputError, RgbaImage};
+
+/// Encode `image` as an 8-bit RGBA PNG with `compression` (`Fast` for frame sequences).
+pub fn encode_png(
+    image: &RgbaImage,
+    compression: png::Compression,
+    path_for_errors: &Path,
+) -> Result<Vec<u8>, OutputError> {
+    let expected = image.width as usize * image.height as usize * 4;
+    if image.pixels.len() != expected || image.width == 0 || image.height == 0 {
+        return Err(OutputError::BadImage {
+            path: path_for_errors.to_path_buf(),
+            width: image.width,
+            height: image.height,
+            len: image.pixels.len(),
+        });
+    }
+    let png_error = |e: png::EncodingError| OutputError::Png {
+        action: "encoding",
+        path: path_for_errors.to_path_buf(),
+        message: e.to_string(),
+    };
+    let mut bytes = Vec::with_capacity(expected / 4);
+    {
+        let mut encoder = png::Encoder::new(&mut bytes, image.width, image.height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_compression(compression);
+        let mut writer = encoder.write_header().map_err(png_error)?;
+        writer.write_image_data(&image.pixels).map_err(png_error)?;
+        writer.finish().map_err(png_error)?;
+    }
+    Ok(bytes)
+}
+
+/// The temporary sibling `NAME.tmp` of `path`.
+fn temp_path(path: &Path) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".tmp");
+    path.with_file_name(name)
+}
+
+/// Write `bytes` to `path` atomically: to `NAME.tmp` in the same folder, flushed to disk, then
+/// renamed over `path`, so a reader never sees a half-written file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let tmp = temp_path(path);
+    let io = |action: &'static str, p: &Path| {
+        let p = p.to_path_buf();
+        move |source| OutputError::Io { action, path: p, source }
+    };
+    let result = (|| {
+        let mut file = std::fs::File::create(&tmp).map_err(io("creating", &tmp))?;
+        file.write_all(bytes).map_err(io("writing", &tmp))?;
+        file.sync_all().map_err(io("flushing", &tmp))?;
+        std::fs::rename(&tmp, path).map_err(io("renaming into", path))
+    })();
+    if result.is_err() {
+        // Best effort: do not leave a partial temporary file behind.
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Encode `image` and write it to `path` atomically.
+pub fn write_png_atomic(path: &Path, image: &RgbaImage, compression: png::Compression) -> Result<(), OutputError> {
+    let bytes = encode_png(image, compression, path)?;
+    write_atomic(path, &bytes)
+}
+
+/// Read a PNG file as 8-bit RGBA (grey, RGB and palette images are expanded).
+pub fn read_png(path: &Path) -> Result<RgbaImage, OutputError> {
+    let file = std::fs::File::open(path).map_err(|source| OutputError::Io {
+        action: "opening",
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let png_error = |e: png::DecodingError| OutputError::Png {
+        action: "decoding",
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+    let mut reader = decoder.read_info().map_err(png_error)?;
+    let size = reader.output_buffer_size().ok_or_else(|| OutputError::Png {
+        action: "decoding",
+        path: path.to_path_buf(),
+        message: "image too large".to_string(),
+    })?;
+    let mut buffer = vec![0; size];
+    let info = reader.next_frame(&mut buffer).map_err(png_error)?;
+    buffer.truncate(info.buffer_size());
+    let pixels = match info.color_type {
+        png::ColorType::Rgba => buffer,
+        png::ColorType::Rgb => buffer.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect(),
+        png::ColorType::GrayscaleAlpha => buffer.chunks_exact(2).flat_map(|p| [p[0], p[0], p[0], p[1]]).collect(),
+        png::ColorType::Grayscale => buffer.iter().flat_map(|&g| [g, g, g, 255]).collect(),
+        png::ColorType::Indexed => {
+            return Err(OutputError::Png {
+                action: "decoding",
+                path: path.to_path_buf(),
+                message: "palette image was not expanded".to_string(),
+            })
+        }
+    };
+    Ok(RgbaImage { width: info.width, height: info.height, pixels })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn png_round_trip_and_no_tmp_left() {
+        let dir = std::env::temp_dir().join(format!("bdmp_png_test_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.png");
+        let image = RgbaImage { width: 3, height: 2, pixels: (0..24).map(|i| (i * 10) as u8).collect() };
+        write_png_atomic(&path, &image, png::Compression::Fast).unwrap();
+        assert_eq!(read_png(&path).unwrap(), image, "round trip");
+        assert!(!temp_path(&path).exists(), "tmp renamed away");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn missing_folder_error_names_path_and_hint() {
+        let path = Path::new("/nonexistent_bdmp_dir/x.png");
+        let image = RgbaImage { width: 1, height: 1, pixels: vec![0; 4] };
+        let message = write_png_atomic(path, &image, png::Compression::Fast).unwrap_err().to_string();
+        assert!(message.contains("/nonexistent_bdmp_dir/x.png.tmp"), "{message}");
+        assert!(message.contains("does the folder exist"), "{message}");
+    }
+
+    #[test]
+    fn wrong_byte_count_is_an_error() {
+        let image = RgbaImage { width: 2, height: 2, pixels: vec![0; 3] };
+        assert!(encode_png(&image, png::Compression::Fast, Path::new("x.png")).is_err());
+    }
+}

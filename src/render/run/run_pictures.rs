@@ -1,0 +1,190 @@
+//! Drawing a run as it goes: one frame every N planning periods (rendered on this thread,
+//! encoded on encoder threads), the paper-style figure at the end, and `render.json` naming the
+//! adapter and where the time went.
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use crate::frame::{fit_view, FigureData, FrameData, RunHistory, ViewBounds};
+use crate::render::compose::{figure_scene, frame_scene};
+use crate::render::gpu::{FrameTimings, Renderer};
+use crate::render::output::{write_atomic, write_png_atomic, FrameWriter, FrameWriterStats};
+use crate::render::run::PictureOptions;
+use crate::render::RenderError;
+use crate::sim::{PeriodOutput, Simulation};
+
+/// Frames waiting for an encoder thread at most (memory stays bounded however long the run).
+const QUEUE_FRAMES: usize = 4;
+
+/// What was drawn and where the time went.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RunPicturesSummary {
+    /// Frames written.
+    pub frames: u64,
+    /// Seconds from the first to the last frame written (frames only).
+    pub frames_wall_s: f64,
+    /// Seconds composing scenes from frame data.
+    pub compose_s: f64,
+    /// Renderer stages, summed over frames.
+    pub gpu: FrameTimings,
+    /// Encoder totals.
+    pub writer: FrameWriterStats,
+    /// The figure's path.
+    pub figure: PathBuf,
+    /// The adapter used.
+    pub adapter: String,
+    /// Image size, px.
+    pub size: (u32, u32),
+}
+
+impl RunPicturesSummary {
+    /// Frames per second over the frame loop, or 0.
+    pub fn frames_per_s(&self) -> f64 {
+        if self.frames_wall_s > 0.0 {
+            self.frames as f64 / self.frames_wall_s
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The pictures of one run; feed it every period with [`RunPictures::on_period`].
+pub struct RunPictures {
+    renderer: Renderer,
+    options: PictureOptions,
+    view: ViewBounds,
+    history: RunHistory,
+    writer: Option<FrameWriter>,
+    error: Option<RenderError>,
+    periods: u64,
+    summary: RunPicturesSummary,
+    frames_started: Option<Instant>,
+    figure: FigureData,
+    focus_name: Option<String>,
+}
+
+impl RunPictures {
+    /// Pictures of a run of `sim`'s scenario into `dir` (frames under `dir/frames/`).
+    pub fn new(
+        renderer: Renderer,
+        sim: &Simulation,
+        dir: &Path,
+        options: PictureOptions,
+    ) -> Result<RunPictures, RenderError> {
+        if options.every == 0 {
+            return Err(RenderError::BadOption {
+                what: "--every 0 draws no frame".to_string(),
+                fix: "give --every 1 (every period) or more".to_string(),
+            });
+        }
+        let writer = if options.frames {
+            Some(FrameWriter::new(&dir.join("frames"), "frame_", options.encoder_threads, QUEUE_FRAMES)?)
+        } else {
+            None
+        };
+        let adapter = renderer.adapter_info().to_string();
+        let view = fit_view(sim.scenario());
+        // The figure of a run that ends before its first period; replaced at the end.
+        let mut start = RunHistory::new(sim.robots.len());
+        start.record_end(sim);
+        Ok(RunPictures {
+            renderer,
+            figure: FigureData::from_history(sim, &start, view),
+            focus_name: sim.robots.get(options.focus).map(|r| r.name.clone()),
+            view,
+            history: RunHistory::new(sim.robots.len()),
+            writer,
+            error: None,
+            periods: 0,
+            summary: RunPicturesSummary { adapter, size: options.size, ..RunPicturesSummary::default() },
+            frames_started: None,
+            options,
+        })
+    }
+
+    /// The renderer in use.
+    pub fn renderer(&self) -> &Renderer {
+        &self.renderer
+    }
+
+    /// Record the period `out` of `sim` and draw its frame when one is due. The first error
+    /// stops further frames and is returned by [`RunPictures::finish`].
+    pub fn on_period(&mut self, sim: &Simulation, out: &PeriodOutput) {
+        self.history.record_period(out);
+        let due = self.periods.is_multiple_of(self.options.every);
+        self.periods += 1;
+        if self.error.is_none() && due && self.writer.is_some() {
+            if let Err(e) = self.draw_frame(sim, out) {
+                self.error = Some(e);
+            }
+        }
+        if sim.is_done() {
+            // `sim` is at the run's end: the figure needs its final state.
+            let mut history = self.history.clone();
+            history.record_end(sim);
+            self.figure = FigureData::from_history(sim, &history, self.view);
+        }
+    }
+
+    fn draw_frame(&mut self, sim: &Simulation, out: &PeriodOutput) -> Result<(), RenderError> {
+        self.frames_started.get_or_insert_with(Instant::now);
+        let t0 = Instant::now();
+        let frame = FrameData::from_period(sim, out, &self.history, self.options.focus, self.view);
+        let (w, h) = self.options.size;
+        let scene = frame_scene(&frame, w, h)?;
+        self.summary.compose_s += t0.elapsed().as_secs_f64();
+        let image = self.renderer.render(&scene)?;
+        self.summary.gpu.add(&self.renderer.last_timings());
+        if let Some(writer) = self.writer.as_mut() {
+            writer.push(image)?;
+            self.summary.frames += 1;
+        }
+        Ok(())
+    }
+
+    /// After the run: wait for the frames, draw `figure.png`, write `render.json`.
+    pub fn finish(mut self, dir: &Path) -> Result<RunPicturesSummary, RenderError> {
+        if let Some(writer) = self.writer.take() {
+            let stats = writer.finish();
+            if let Some(e) = self.error.take() {
+                return Err(e);
+            }
+            self.summary.writer = stats?;
+            self.summary.frames_wall_s = self.frames_started.map_or(0.0, |t| t.elapsed().as_secs_f64());
+        }
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        let (w, h) = self.options.size;
+        let image = self.renderer.render(&figure_scene(&self.figure, w, h)?)?;
+        let path = dir.join("figure.png");
+        write_png_atomic(&path, &image, png::Compression::Fast)?;
+        self.summary.figure = path;
+        let info = self.renderer.adapter_info();
+        let n = self.summary.frames.max(1) as f64;
+        let ms = |s: f64| (1e3 * s / n * 1000.0).round() / 1000.0;
+        let json = serde_json::json!({
+            "adapter": info.name,
+            "backend": format!("{:?}", info.backend),
+            "device_type": format!("{:?}", info.device_type),
+            "driver": info.driver,
+            "software": info.is_software,
+            "size": [w, h],
+            "focus": self.focus_name,
+            "frames": self.summary.frames,
+            "every": self.options.every,
+            "frames_per_s": (self.summary.frames_per_s() * 10.0).round() / 10.0,
+            "ms_per_frame": {
+                "compose": ms(self.summary.compose_s),
+                "prepare": ms(self.summary.gpu.prepare_s),
+                "render": ms(self.summary.gpu.render_s),
+                "readback": ms(self.summary.gpu.readback_s),
+                "encode_all_threads": ms(self.summary.writer.encode_s),
+                "write_all_threads": ms(self.summary.writer.write_s),
+                "queue_wait": ms(self.summary.writer.push_wait_s),
+            },
+        });
+        let text = serde_json::to_string_pretty(&json).unwrap_or_default();
+        write_atomic(&dir.join("render.json"), text.as_bytes())?;
+        Ok(self.summary)
+    }
+}

@@ -1,0 +1,99 @@
+//! Golden-image tests: fixed frames, a decision panel and a paper-style figure must match
+//! `golden/<case>.png` on every backend.
+//!
+//! Run with `WGPU_BACKEND=gl` and `WGPU_BACKEND=vulkan` (the same goldens serve both);
+//! `BDMP_BLESS=1 cargo test --test golden` rewrites the goldens (look at them first);
+//! `BDMP_SKIP_GPU=1` skips, on purpose, only where there is no adapter at all.
+use std::path::Path;
+use std::sync::Mutex;
+
+use bdmp::frame::{figure_of_run, frame_at, FrameData};
+use bdmp::render::compose::{decision_scene, figure_scene, frame_scene, Palette};
+use bdmp::render::draw::Scene;
+use bdmp::render::golden::check_golden;
+use bdmp::render::gpu::{BackendChoice, Renderer};
+use bdmp::render::RenderError;
+use bdmp::scenario::{load_file, Scenario};
+
+const W: u32 = 640;
+const H: u32 = 320;
+
+/// One renderer for all cases (adapter creation is the slow part), used one test at a time.
+static RENDERER: Mutex<Option<Result<Renderer, String>>> = Mutex::new(None);
+
+fn scenario(name: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(format!("{name}.toml"));
+    load_file(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn frame(name: &str, at_s: f64, focus: usize) -> FrameData {
+    frame_at(&scenario(name), at_s, focus).unwrap_or_else(|| panic!("{name} ends before {at_s} s"))
+}
+
+/// Render `scene` and compare it with `golden/<case>.png`.
+fn check(case: &str, scene: &Scene) {
+    let mut slot = RENDERER.lock().unwrap_or_else(|p| p.into_inner());
+    let state = slot.get_or_insert_with(|| match Renderer::new(BackendChoice::Auto) {
+        Ok(renderer) => {
+            eprintln!("adapter: {}", renderer.adapter_info());
+            Ok(renderer)
+        }
+        Err(error @ RenderError::NoAdapter { .. }) if std::env::var("BDMP_SKIP_GPU").is_ok_and(|v| v == "1") => {
+            Err(format!("BDMP_SKIP_GPU=1: skipping golden tests: {error}"))
+        }
+        Err(error) => panic!("{error}"),
+    });
+    let renderer = match state {
+        Ok(renderer) => renderer,
+        Err(skip) => {
+            eprintln!("{skip}");
+            return;
+        }
+    };
+    let image = renderer.render(scene).unwrap_or_else(|e| panic!("{case}: {e}"));
+    if let Err(failure) = check_golden(case, &image, renderer) {
+        panic!("{failure}");
+    }
+}
+
+/// A static disc in front of the robot: its DLs are parallel to the x axis (α = 0).
+#[test]
+fn frame_static_obstacle() {
+    let f = frame("wall", 2.3, 0);
+    let o = f.decision.obstacles.iter().find(|o| o.considered).expect("the wall is considered at 2.3 s");
+    assert!(o.is_static && o.normal[0].abs() < 1e-9, "static: DLs horizontal, normal {:?}", o.normal);
+    check("frame_static_obstacle", &frame_scene(&f, W, H).expect("composes"));
+}
+
+/// A slower obstacle moving ahead: tilted DLs and a non-empty safe part Ψ inside the view.
+#[test]
+fn frame_moving_obstacle() {
+    let f = frame("render/follow_mover", 5.0, 0);
+    let o = f.decision.obstacles.iter().find(|o| o.considered && !o.is_static).expect("the mover is considered at 5 s");
+    assert!(o.normal[0].abs() > 1e-3, "moving: DLs tilted, normal {:?}", o.normal);
+    assert!(o.psi_bound.is_some(), "Ψ is not empty");
+    check("frame_moving_obstacle", &frame_scene(&f, W, H).expect("composes"));
+}
+
+/// Three robots meeting: the other robots are obstacles in the focus robot's decision space.
+#[test]
+fn frame_three_robots() {
+    let f = frame("render/three_robots", 7.6, 2);
+    check("frame_three_robots", &frame_scene(&f, W, H).expect("composes"));
+}
+
+/// The paper-style figure of the crossing scene.
+#[test]
+fn figure_crossing_mover() {
+    let figure = figure_of_run(&scenario("crossing_mover"));
+    check("figure_crossing_mover", &figure_scene(&figure, W, H).expect("composes"));
+}
+
+/// The decision panel alone, as `bdmp decide --png` draws it (the paper's Fig. 8b).
+#[test]
+fn decision_panel_alone() {
+    let f = frame("render/three_robots", 7.6, 2);
+    let names: Vec<&str> = f.obstacles.iter().map(|o| o.name.as_str()).collect();
+    let palette = Palette::new(names, f.robots.iter().map(|r| r.name.as_str()), "R3");
+    check("decision_panel_alone", &decision_scene(&f.decision, &palette, 360, 360).expect("composes"));
+}
