@@ -1,7 +1,7 @@
 // fill.wgsl: triangles (tessellated polygons, half-planes, bands, panel backgrounds) in pixel
 // space, y down, premultiplied colours, clipped to a pixel rectangle. Half-plane and band edges
 // are anti-aliased analytically from up to two edge planes; polygon outlines by an SDF fringe
-// drawn with sdf.wgsl.
+// drawn with sdf.wgsl. Hatched polygons carry their stripe spacing and width in the planes' w.
 
 struct Globals {
     viewport_px: vec2<f32>,
@@ -50,6 +50,15 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     // plane = (unit normal, offset, _) in pixels, signed distance = dot(n, p) - offset.
     let d0 = dot(in.plane0.xy, frag) - in.plane0.z;
     let d1 = dot(in.plane1.xy, frag) - in.plane1.z;
-    let coverage = clamp(0.5 - d0, 0.0, 1.0) * clamp(0.5 - d1, 0.0, 1.0);
+    var coverage = clamp(0.5 - d0, 0.0, 1.0) * clamp(0.5 - d1, 0.0, 1.0);
+    // Hatching: plane0.w = stripe spacing, plane1.w = stripe half width (pixels); stripes run
+    // along the pixel diagonal x - y = const, anti-aliased by their distance.
+    let spacing = in.plane0.w;
+    if spacing > 0.0 {
+        let s = (frag.x - frag.y) * 0.70710678;
+        let m = s - spacing * floor(s / spacing);
+        let d = min(m, spacing - m) - in.plane1.w;
+        coverage = coverage * clamp(0.5 - d, 0.0, 1.0);
+    }
     return in.color * coverage;
 }

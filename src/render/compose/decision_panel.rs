@@ -44,67 +44,6 @@ fn lerp(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
     [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t]
 }
 
-/// Twice the signed area (positive: counter-clockwise).
-fn twice_area(poly: &[[f64; 2]]) -> f64 {
-    (0..poly.len())
-        .map(|i| {
-            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-            a[0] * b[1] - a[1] * b[0]
-        })
-        .sum()
-}
-
-/// The part of the segment `a`-`b` inside the convex polygon `poly` (Cyrus-Beck).
-fn clip_segment_convex(a: [f64; 2], b: [f64; 2], poly: &[[f64; 2]]) -> Option<([f64; 2], [f64; 2])> {
-    let orientation = twice_area(poly).signum();
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    let d = [b[0] - a[0], b[1] - a[1]];
-    for i in 0..poly.len() {
-        let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
-        // Inward normal of edge p-q for a polygon of this orientation.
-        let n = [-(q[1] - p[1]) * orientation, (q[0] - p[0]) * orientation];
-        let num = n[0] * (a[0] - p[0]) + n[1] * (a[1] - p[1]);
-        let den = n[0] * d[0] + n[1] * d[1];
-        if den.abs() < 1e-18 {
-            if num < 0.0 {
-                return None;
-            }
-        } else {
-            let t = -num / den;
-            if den > 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-        }
-    }
-    (t1 > t0).then(|| (lerp(a, b, t0), lerp(a, b, t1)))
-}
-
-/// Diagonal hatch lines clipped to the convex polygon `poly`, spaced `spacing` world units.
-fn hatch(poly: &[[f64; 2]], spacing: f64, color: Rgba, width_px: f32, out: &mut Vec<Item>) {
-    if poly.len() < 3 || spacing.is_nan() || spacing <= 0.0 {
-        return;
-    }
-    // Lines x - y = c over the polygon's range of x - y.
-    let (lo, hi) = poly.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
-        let c = p[0] - p[1];
-        (l.min(c), h.max(c))
-    });
-    let (ymin, ymax) = poly.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p[1]), h.max(p[1])));
-    let mut c = (lo / spacing).ceil() * spacing;
-    let mut count = 0;
-    while c <= hi && count < 400 {
-        let a = [ymin - 1.0 + c, ymin - 1.0];
-        let b = [ymax + 1.0 + c, ymax + 1.0];
-        if let Some((p, q)) = clip_segment_convex(a, b, poly) {
-            out.push(Item::Line { points: vec![p, q], width_px, color, dash: None, closed: false });
-        }
-        c += spacing;
-        count += 1;
-    }
-}
-
 /// The dangerous region of one obstacle as convex pieces: the band (28) clipped to `window`,
 /// or the exact cone (ALGORITHM.md section 6b) split into wedges of at most 90 degrees.
 fn dangerous_region(o: &ObstacleRecord, window: &[[f64; 2]], reach: f64) -> Vec<Vec<[f64; 2]>> {
@@ -195,7 +134,6 @@ pub fn decision_panel(
 ) -> Result<Panel, RenderError> {
     let mut panel = Panel::new(rect_px, decision_window(record));
     panel.equal_aspect = true;
-    panel.background = Some(Rgba::WHITE);
     let map = WorldToPixel::new(PixelRect::from_tuple(rect_px), panel.world, true)?;
     let visible = map.visible_world();
     let corners = map.visible_world_corners();
@@ -233,7 +171,7 @@ pub fn decision_panel(
             }
             if safe.len() >= 3 {
                 items.push(Item::Polygon { points: safe.clone(), fill: Some(color.with_alpha(30)), stroke: None });
-                hatch(&safe, 8.0 * px, color.with_alpha(200), 1.0, &mut items);
+                items.push(Item::Hatch { points: safe, spacing_px: 8.0, width_px: 1.0, color: color.with_alpha(200) });
             }
         }
         for (sign, a, b, side) in decision_lines(o, visible) {
@@ -355,19 +293,4 @@ pub fn decision_scene(
     let rect = layout.plot_rect((0.0, 0.0, width_px as f32, height_px as f32));
     let panel = decision_panel(record, palette, &layout, rect)?;
     Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn segment_is_clipped_to_a_triangle() {
-        let tri = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
-        let (a, b) = clip_segment_convex([-1.0, 0.25], [2.0, 0.25], &tri).expect("crosses");
-        assert!((a[0] - 0.0).abs() < 1e-12 && (b[0] - 0.75).abs() < 1e-12, "{a:?} {b:?}");
-        let cw: Vec<[f64; 2]> = tri.iter().rev().copied().collect();
-        assert!(clip_segment_convex([-1.0, 0.25], [2.0, 0.25], &cw).is_some(), "either orientation");
-        assert!(clip_segment_convex([-1.0, 2.0], [2.0, 2.0], &tri).is_none(), "misses");
-    }
 }

@@ -35,7 +35,6 @@ pub fn world_panel(
 ) -> Result<Panel, RenderError> {
     let mut panel = Panel::new(rect_px, frame.view);
     panel.equal_aspect = true;
-    panel.background = Some(Rgba::WHITE);
     let font = layout.font_px;
     let mut items = Vec::new();
     // Trails under everything.

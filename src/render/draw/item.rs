@@ -155,6 +155,18 @@ pub enum Item {
         /// Fill colour.
         color: Rgba,
     },
+    /// A simple polygon (convex or not) filled with diagonal stripes (hatching), drawn in one
+    /// pass of the fill pipeline: the stripes are anti-aliased, the polygon's edges are not.
+    Hatch {
+        /// Vertices in world units, not repeating the first.
+        points: Vec<[f64; 2]>,
+        /// Distance between stripes, pixels (perpendicular to them).
+        spacing_px: f32,
+        /// Stripe width, pixels.
+        width_px: f32,
+        /// Stripe colour.
+        color: Rgba,
+    },
     /// A marker of fixed pixel size at a world point.
     Marker {
         /// Centre, world units.
@@ -191,6 +203,7 @@ impl Item {
             Item::Polygon { .. } => "Polygon",
             Item::HalfPlane { .. } => "HalfPlane",
             Item::Band { .. } => "Band",
+            Item::Hatch { .. } => "Hatch",
             Item::Marker { .. } => "Marker",
             Item::Text { .. } => "Text",
         }

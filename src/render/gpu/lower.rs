@@ -13,6 +13,8 @@ use crate::render::RenderError;
 
 /// Vertices of the polygon standing in for a circle in a stretched (non equal-aspect) panel.
 const ELLIPSE_VERTICES: usize = 128;
+/// Circles larger than this radius (pixels) are drawn as polygons, not as SDF quads.
+const LARGE_DISC_PX: f32 = 40.0;
 
 /// Which pipeline a run of draws uses, and the range of its instances or vertices.
 #[derive(Clone, Debug, PartialEq)]
@@ -214,6 +216,26 @@ impl Lowerer<'_> {
                 let minus = [-normal[0], -normal[1]];
                 self.half_planes(map, &[(*normal, *hi), (minus, -*lo)], *color);
             }
+            Item::Hatch { points, spacing_px, width_px, color } => {
+                if !points.iter().all(|p| finite_point(*p)) || !spacing_px.is_finite() || !width_px.is_finite() {
+                    return Err(bad("a vertex, the spacing or the width is not finite"));
+                }
+                if *spacing_px <= 0.0 || *width_px <= 0.0 {
+                    return Ok(());
+                }
+                let px: Vec<[f32; 2]> = points.iter().map(|p| map.map_f32(*p)).collect();
+                let triangles = fill_triangles_px(self.tessellator, &px).map_err(|e| {
+                    RenderError::invalid(
+                        location,
+                        format!("the polygon could not be triangulated ({e})"),
+                        "give a simple polygon with finite, distinct vertices",
+                    )
+                })?;
+                let mut planes = [NO_PLANE; 2];
+                planes[0][3] = *spacing_px;
+                planes[1][3] = 0.5 * width_px;
+                self.push_fill(&triangles, *color, planes);
+            }
             Item::Marker { pos, kind, size_px, color } => {
                 if !finite_point(*pos) || !size_px.is_finite() {
                     return Err(bad("the position or size is not finite"));
@@ -315,11 +337,18 @@ impl Lowerer<'_> {
         if radius < 0.0 {
             return;
         }
-        if !map.is_isotropic() {
-            // A circle in a stretched panel is an ellipse: draw it as a polygon.
-            let points: Vec<[f32; 2]> = (0..ELLIPSE_VERTICES)
+        let radius_px = (radius * map.px_per_unit_x.max(map.px_per_unit_y)) as f32;
+        if !map.is_isotropic() || radius_px > LARGE_DISC_PX {
+            // A circle in a stretched panel is an ellipse, and a large circle's SDF quad costs
+            // its whole bounding square of fragments: draw either as a polygon (triangles and a
+            // thin outline), with at most 0.1 px between the polygon and the true circle.
+            let sagitta_px = 0.1f64;
+            let vertices = (std::f64::consts::PI / (1.0 - sagitta_px / f64::from(radius_px).max(1.0)).acos())
+                .ceil()
+                .clamp(ELLIPSE_VERTICES as f64, 1024.0) as usize;
+            let points: Vec<[f32; 2]> = (0..vertices)
                 .map(|i| {
-                    let angle = std::f64::consts::TAU * i as f64 / ELLIPSE_VERTICES as f64;
+                    let angle = std::f64::consts::TAU * i as f64 / vertices as f64;
                     map.map_f32([center[0] + radius * angle.cos(), center[1] + radius * angle.sin()])
                 })
                 .collect();
@@ -337,7 +366,6 @@ impl Lowerer<'_> {
             return;
         }
         let c = map.map_f32(center);
-        let radius_px = (radius * map.px_per_unit_x) as f32;
         let (stroke_color, stroke_half, dash) = match stroke {
             Some(s) if s.width_px > 0.0 && s.color.0[3] > 0 => {
                 let dash = match s.dash {

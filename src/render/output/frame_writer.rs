@@ -10,7 +10,7 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Instant;
 
-use crate::render::output::png_file::{encode_png, write_atomic};
+use crate::render::output::png_file::{encode_png, write_atomic_with};
 use crate::render::output::{OutputError, RgbaImage};
 
 /// Totals over a finished sequence.
@@ -64,7 +64,7 @@ fn worker(receiver: Arc<Mutex<Receiver<Job>>>, errors: Arc<Mutex<Option<OutputEr
             let t1 = Instant::now();
             stats.encode_s += (t1 - t0).as_secs_f64();
             stats.bytes += bytes.len() as u64;
-            let written = write_atomic(&path, &bytes);
+            let written = write_atomic_with(&path, &bytes, false);
             stats.write_s += t1.elapsed().as_secs_f64();
             written
         });

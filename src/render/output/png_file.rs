@@ -47,6 +47,13 @@ fn temp_path(path: &Path) -> PathBuf {
 /// Write `bytes` to `path` atomically: to `NAME.tmp` in the same folder, flushed to disk, then
 /// renamed over `path`, so a reader never sees a half-written file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    write_atomic_with(path, bytes, true)
+}
+
+/// [`write_atomic`], optionally without flushing to disk before the rename: frame sequences
+/// skip the flush (a reader still never sees a partial file under the final name; only a power
+/// cut could leave an empty one).
+pub(crate) fn write_atomic_with(path: &Path, bytes: &[u8], sync: bool) -> Result<(), OutputError> {
     let tmp = temp_path(path);
     let io = |action: &'static str, p: &Path| {
         let p = p.to_path_buf();
@@ -55,7 +62,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let result = (|| {
         let mut file = std::fs::File::create(&tmp).map_err(io("creating", &tmp))?;
         file.write_all(bytes).map_err(io("writing", &tmp))?;
-        file.sync_all().map_err(io("flushing", &tmp))?;
+        if sync {
+            file.sync_all().map_err(io("flushing", &tmp))?;
+        }
         std::fs::rename(&tmp, path).map_err(io("renaming into", path))
     })();
     if result.is_err() {
