@@ -51,6 +51,8 @@ pub struct Renderer {
     tessellator: FillTessellator,
     errors: Arc<Mutex<Vec<String>>>,
     timings: FrameTimings,
+    pending: Option<Pending>,
+    next_slot: usize,
 }
 
 fn lock_errors(errors: &Mutex<Vec<String>>) -> std::sync::MutexGuard<'_, Vec<String>> {
@@ -155,6 +157,8 @@ impl Renderer {
             tessellator: FillTessellator::new(),
             errors,
             timings: FrameTimings::default(),
+            pending: None,
+            next_slot: 0,
         };
         renderer.check_errors("creating pipelines")?;
         Ok(renderer)
@@ -191,6 +195,60 @@ impl Renderer {
 
     /// Render `scene` and read it back as straight-alpha RGBA bytes, rows top to bottom.
     pub fn render(&mut self, scene: &Scene) -> Result<RgbaImage, RenderError> {
+        if let Some(pending) = self.pending.take() {
+            // A pipelined frame is in flight: finish it first (its image is dropped).
+            self.collect(pending)?;
+        }
+        let start = Instant::now();
+        let pending = self.submit(scene)?;
+        let submitted = Instant::now();
+        let (image, wait_s, copy_s) = self.collect_timed(pending)?;
+        self.timings.render_s = (submitted - start).as_secs_f64() - self.timings.prepare_s + wait_s;
+        self.timings.readback_s = copy_s;
+        Ok(image)
+    }
+
+    /// Pipelined rendering of a sequence: submit `scene` and return the image of the scene
+    /// submitted by the previous call (`None` on the first). The GPU (or llvmpipe's threads)
+    /// draws this frame while the caller prepares the next one. Call
+    /// [`Renderer::finish_pipeline`] for the last image.
+    pub fn render_pipelined(&mut self, scene: &Scene) -> Result<Option<RgbaImage>, RenderError> {
+        let start = Instant::now();
+        let same_size =
+            self.targets.as_ref().is_some_and(|t| t.width_px == scene.width_px && t.height_px == scene.height_px);
+        let mut previous = self.pending.take();
+        let mut early = None;
+        if !same_size {
+            if let Some(p) = previous.take() {
+                early = Some(self.collect(p)?);
+            }
+        }
+        let pending = self.submit(scene)?;
+        let submitted = Instant::now();
+        let (image, wait_s, copy_s) = match previous {
+            Some(p) => {
+                let (image, wait_s, copy_s) = self.collect_timed(p)?;
+                (Some(image), wait_s, copy_s)
+            }
+            None => (early, 0.0, 0.0),
+        };
+        self.pending = Some(pending);
+        self.timings.render_s = (submitted - start).as_secs_f64() - self.timings.prepare_s + wait_s;
+        self.timings.readback_s = copy_s;
+        Ok(image)
+    }
+
+    /// The image of the last [`Renderer::render_pipelined`] call, if any is still in flight.
+    pub fn finish_pipeline(&mut self) -> Result<Option<RgbaImage>, RenderError> {
+        match self.pending.take() {
+            Some(p) => Ok(Some(self.collect(p)?)),
+            None => Ok(None),
+        }
+    }
+
+    /// Lower, upload, record the pass and the copy into a read-back buffer, submit, start
+    /// mapping; does not wait.
+    fn submit(&mut self, scene: &Scene) -> Result<Pending, RenderError> {
         let start = Instant::now();
         let lowered = lower_scene(scene, self.max_dimension_px, &mut self.tessellator)?;
         let (width_px, height_px) = (scene.width_px, scene.height_px);
@@ -205,11 +263,13 @@ impl Renderer {
             RenderError::Gpu { adapter: self.summary.to_string(), stage: "preparing text".to_string(), message: e }
         })?;
         self.check_errors("uploading the scene")?;
-        let prepared = Instant::now();
+        self.timings.prepare_s = start.elapsed().as_secs_f64();
 
         let Some(targets) = self.targets.as_ref() else {
             return Err(self.gpu_error("allocating targets", "no render target"));
         };
+        let slot = self.next_slot;
+        self.next_slot = 1 - slot;
         let (sdf_buffer, fill_buffer) = (self.sdf_buffer.buffer(), self.fill_buffer.buffer());
         let [r, g, b, a] = scene.background.to_premultiplied_f32().map(f64::from);
         let mut encoder =
@@ -253,27 +313,6 @@ impl Renderer {
             pass.set_scissor_rect(0, 0, width_px, height_px);
             self.text.render(&mut pass).map_err(|e| self.gpu_error("drawing text", e))?;
         }
-        self.queue.submit(Some(encoder.finish()));
-        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| self.gpu_error("rendering", e))?;
-        self.check_errors("rendering")?;
-        let rendered = Instant::now();
-
-        let image = self.read_back()?;
-        self.text.trim();
-        self.timings = FrameTimings {
-            prepare_s: (prepared - start).as_secs_f64(),
-            render_s: (rendered - prepared).as_secs_f64(),
-            readback_s: rendered.elapsed().as_secs_f64(),
-        };
-        Ok(image)
-    }
-
-    fn read_back(&self) -> Result<RgbaImage, RenderError> {
-        let Some(targets) = self.targets.as_ref() else {
-            return Err(self.gpu_error("reading back", "no render target"));
-        };
-        let mut encoder =
-            self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bdmp readback") });
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &targets.resolved,
@@ -282,7 +321,7 @@ impl Renderer {
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
-                buffer: &targets.readback,
+                buffer: &targets.readback[slot],
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(targets.padded_row_bytes),
@@ -292,32 +331,57 @@ impl Renderer {
             wgpu::Extent3d { width: targets.width_px, height: targets.height_px, depth_or_array_layers: 1 },
         );
         self.queue.submit(Some(encoder.finish()));
-        let readback_error = |reason: String| RenderError::Readback { adapter: self.summary.to_string(), reason };
-        let slice = targets.readback.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            // The receiver only goes away if read_back already failed.
+        targets.readback[slot].slice(..).map_async(wgpu::MapMode::Read, move |result| {
+            // The receiver only goes away if collecting already failed.
             let _ = sender.send(result);
         });
+        self.text.trim();
+        self.check_errors("rendering")?;
+        Ok(Pending { slot, receiver })
+    }
+
+    fn collect(&mut self, pending: Pending) -> Result<RgbaImage, RenderError> {
+        self.collect_timed(pending).map(|(image, _, _)| image)
+    }
+
+    /// Wait for a submitted frame and copy its pixels out: the image, seconds waited, seconds
+    /// copying.
+    fn collect_timed(&mut self, pending: Pending) -> Result<(RgbaImage, f64, f64), RenderError> {
+        let start = Instant::now();
+        let readback_error = |reason: String| RenderError::Readback { adapter: self.summary.to_string(), reason };
+        let Some(targets) = self.targets.as_ref() else {
+            return Err(self.gpu_error("reading back", "no render target"));
+        };
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| readback_error(format!("waiting for the copy: {e}")))?;
-        receiver
+            .map_err(|e| readback_error(format!("waiting for the frame: {e}")))?;
+        pending
+            .receiver
             .recv()
             .map_err(|e| readback_error(format!("map callback never ran: {e}")))?
             .map_err(|e| readback_error(format!("mapping the buffer: {e}")))?;
+        let waited = Instant::now();
+        let buffer = &targets.readback[pending.slot];
         let row_bytes = targets.width_px as usize * 4;
         let mut pixels = Vec::with_capacity(row_bytes * targets.height_px as usize);
         {
-            let mapped = slice.get_mapped_range().map_err(|e| readback_error(format!("mapped range: {e}")))?;
+            let mapped =
+                buffer.slice(..).get_mapped_range().map_err(|e| readback_error(format!("mapped range: {e}")))?;
             for row in mapped.chunks(targets.padded_row_bytes as usize) {
                 pixels.extend_from_slice(&row[..row_bytes]);
             }
         }
-        targets.readback.unmap();
+        buffer.unmap();
         self.check_errors("reading back")?;
         let mut image = RgbaImage { width: targets.width_px, height: targets.height_px, pixels };
         image.unpremultiply();
-        Ok(image)
+        Ok((image, (waited - start).as_secs_f64(), waited.elapsed().as_secs_f64()))
     }
+}
+
+/// A submitted frame whose read-back buffer is being mapped.
+struct Pending {
+    slot: usize,
+    receiver: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
 }

@@ -10,7 +10,8 @@ pub(crate) struct Targets {
     pub(crate) resolved: wgpu::Texture,
     pub(crate) resolved_view: wgpu::TextureView,
     /// Buffer the image is copied to, rows padded to 256 bytes.
-    pub(crate) readback: wgpu::Buffer,
+    /// Two read-back buffers, so that one frame can be read while the next renders.
+    pub(crate) readback: [wgpu::Buffer; 2],
     pub(crate) padded_row_bytes: u32,
 }
 
@@ -41,11 +42,13 @@ impl Targets {
         let resolved_view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
         let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let padded_row_bytes = (width_px * 4).div_ceil(align) * align;
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("bdmp readback"),
-            size: u64::from(padded_row_bytes) * u64::from(height_px),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
+        let readback = [0, 1].map(|_| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("bdmp readback"),
+                size: u64::from(padded_row_bytes) * u64::from(height_px),
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            })
         });
         Targets { width_px, height_px, msaa_view, resolved, resolved_view, readback, padded_row_bytes }
     }

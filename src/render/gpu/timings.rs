@@ -5,7 +5,8 @@
 pub struct FrameTimings {
     /// Lowering the scene to instances/triangles, text shaping and uploads (CPU).
     pub prepare_s: f64,
-    /// Submitting the render pass and waiting for it to finish (rasterisation).
+    /// Recording and submitting the render pass and waiting for the frame (rasterisation; in a
+    /// pipelined sequence only the part not overlapped with the caller's work).
     pub render_s: f64,
     /// Copying the image to a buffer, mapping it and stripping row padding.
     pub readback_s: f64,

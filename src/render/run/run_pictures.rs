@@ -132,9 +132,11 @@ impl RunPictures {
         let (w, h) = self.options.size;
         let scene = frame_scene(&frame, w, h)?;
         self.summary.compose_s += t0.elapsed().as_secs_f64();
-        let image = self.renderer.render(&scene)?;
+        // Pipelined: this frame renders while the simulation runs the next period; the image
+        // coming back is the previous frame's.
+        let image = self.renderer.render_pipelined(&scene)?;
         self.summary.gpu.add(&self.renderer.last_timings());
-        if let Some(writer) = self.writer.as_mut() {
+        if let (Some(image), Some(writer)) = (image, self.writer.as_mut()) {
             writer.push(image)?;
             self.summary.frames += 1;
         }
@@ -143,7 +145,17 @@ impl RunPictures {
 
     /// After the run: wait for the frames, draw `figure.png`, write `render.json`.
     pub fn finish(mut self, dir: &Path) -> Result<RunPicturesSummary, RenderError> {
-        if let Some(writer) = self.writer.take() {
+        if let Some(mut writer) = self.writer.take() {
+            if self.error.is_none() {
+                match self.renderer.finish_pipeline() {
+                    Ok(Some(image)) => match writer.push(image) {
+                        Ok(_) => self.summary.frames += 1,
+                        Err(e) => self.error = Some(e.into()),
+                    },
+                    Ok(None) => {}
+                    Err(e) => self.error = Some(e),
+                }
+            }
             let stats = writer.finish();
             if let Some(e) = self.error.take() {
                 return Err(e);
