@@ -30,8 +30,8 @@ fn frame(name: &str, at_s: f64, focus: usize) -> FrameData {
     frame_at(&scenario(name), at_s, focus).unwrap_or_else(|| panic!("{name} ends before {at_s} s"))
 }
 
-/// Render `scene` and compare it with `golden/<case>.png`.
-fn check(case: &str, scene: &Scene) {
+/// Run `f` with the shared renderer; skips (returns) only for no adapter with `BDMP_SKIP_GPU=1`.
+fn with_renderer(f: impl FnOnce(&mut Renderer)) {
     let mut slot = RENDERER.lock().unwrap_or_else(|p| p.into_inner());
     let state = slot.get_or_insert_with(|| match Renderer::new(BackendChoice::Auto) {
         Ok(renderer) => {
@@ -43,17 +43,20 @@ fn check(case: &str, scene: &Scene) {
         }
         Err(error) => panic!("{error}"),
     });
-    let renderer = match state {
-        Ok(renderer) => renderer,
-        Err(skip) => {
-            eprintln!("{skip}");
-            return;
-        }
-    };
-    let image = renderer.render(scene).unwrap_or_else(|e| panic!("{case}: {e}"));
-    if let Err(failure) = check_golden(case, &image, renderer) {
-        panic!("{failure}");
+    match state {
+        Ok(renderer) => f(renderer),
+        Err(skip) => eprintln!("{skip}"),
     }
+}
+
+/// Render `scene` and compare it with `golden/<case>.png`.
+fn check(case: &str, scene: &Scene) {
+    with_renderer(|renderer| {
+        let image = renderer.render(scene).unwrap_or_else(|e| panic!("{case}: {e}"));
+        if let Err(failure) = check_golden(case, &image, renderer) {
+            panic!("{failure}");
+        }
+    });
 }
 
 /// A static disc in front of the robot: its DLs are parallel to the x axis (α = 0).
@@ -96,4 +99,26 @@ fn decision_panel_alone() {
     let names: Vec<&str> = f.obstacles.iter().map(|o| o.name.as_str()).collect();
     let palette = Palette::new(names, f.robots.iter().map(|r| r.name.as_str()), "R3");
     check("decision_panel_alone", &decision_scene(&f.decision, &palette, 360, 360).expect("composes"));
+}
+
+/// Pipelined rendering (a frame in flight while the next is prepared) gives the same images, in
+/// order, as one frame at a time.
+#[test]
+fn pipelined_frames_match_one_at_a_time() {
+    let scenes: Vec<Scene> = [4.0, 5.0, 6.0]
+        .iter()
+        .map(|&t| frame_scene(&frame("render/follow_mover", t, 0), 320, 160).expect("composes"))
+        .collect();
+    with_renderer(|renderer| {
+        let single: Vec<_> = scenes.iter().map(|s| renderer.render(s).expect("renders")).collect();
+        let mut piped = Vec::new();
+        for s in &scenes {
+            piped.extend(renderer.render_pipelined(s).expect("renders"));
+        }
+        piped.extend(renderer.finish_pipeline().expect("finishes"));
+        assert_eq!(piped.len(), 3, "one image per scene");
+        for (i, (a, b)) in single.iter().zip(&piped).enumerate() {
+            assert!(a == b, "frame {i} differs between pipelined and single rendering");
+        }
+    });
 }
