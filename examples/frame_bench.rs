@@ -39,7 +39,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sim_s = t0.elapsed().as_secs_f64();
     let n = data.len().max(1) as f64;
     let t0 = Instant::now();
-    let scenes = data.iter().map(|f| frame_scene(f, 1600, 800)).collect::<Result<Vec<_>, _>>()?;
+    let mut scenes = data.iter().map(|f| frame_scene(f, 1600, 800)).collect::<Result<Vec<_>, _>>()?;
+    // Experiments: BDMP_BENCH_PANEL=0|1 keeps one panel; BDMP_BENCH_DROP=Hatch,Polygon,... drops
+    // items of those kinds from every panel.
+    if let Ok(keep) = std::env::var("BDMP_BENCH_PANEL") {
+        let keep: usize = keep.parse()?;
+        for scene in &mut scenes {
+            let panel = scene.panels.swap_remove(keep);
+            scene.panels = vec![panel];
+        }
+    }
+    if let Ok(drop) = std::env::var("BDMP_BENCH_DROP") {
+        let kinds: Vec<&str> = drop.split(',').collect();
+        for scene in &mut scenes {
+            for panel in &mut scene.panels {
+                panel.items.retain(|i| !kinds.contains(&i.kind_name()));
+                panel.decorations.retain(|i| !kinds.contains(&i.kind_name()));
+            }
+        }
+    }
     let compose_s = t0.elapsed().as_secs_f64();
     let items: usize = scenes[0].panels.iter().map(|p| p.items.len() + p.decorations.len()).sum();
     let mut renderer = Renderer::new(backend)?;

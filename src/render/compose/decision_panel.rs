@@ -170,7 +170,6 @@ pub fn decision_panel(
                 items.push(Item::Polygon { points: danger, fill: Some(color.with_alpha(75)), stroke: None });
             }
             if safe.len() >= 3 {
-                items.push(Item::Polygon { points: safe.clone(), fill: Some(color.with_alpha(30)), stroke: None });
                 items.push(Item::Hatch { points: safe, spacing_px: 8.0, width_px: 1.0, color: color.with_alpha(200) });
             }
         }

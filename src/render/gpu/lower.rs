@@ -13,6 +13,8 @@ use crate::render::RenderError;
 
 /// Vertices of the polygon standing in for a circle in a stretched (non equal-aspect) panel.
 const ELLIPSE_VERTICES: usize = 128;
+/// Largest distance (pixels) of a dropped polyline vertex from the simplified line.
+const SIMPLIFY_TOLERANCE_PX: f32 = 0.25;
 /// Circles larger than this radius (pixels) are drawn as polygons, not as SDF quads.
 const LARGE_DISC_PX: f32 = 40.0;
 
@@ -290,6 +292,15 @@ impl Lowerer<'_> {
             self.segment(px[0], px[0], width_px, color, [0.0; 2], 0.0);
             return;
         }
+        // Solid open polylines (trails, trajectories) are simplified first: vertices closer than
+        // a quarter pixel to the chord add triangles, not pixels.
+        let simplified;
+        let px = if !closed && dash[0] <= 0.0 && px.len() > 2 {
+            simplified = simplify_polyline_px(px, SIMPLIFY_TOLERANCE_PX);
+            &simplified[..]
+        } else {
+            px
+        };
         let mut arc_px = 0.0f32;
         let count = if closed && px.len() > 2 { px.len() } else { px.len() - 1 };
         for i in 0..count {
@@ -497,6 +508,31 @@ impl Lowerer<'_> {
     }
 }
 
+/// `px` without the vertices that lie within `tolerance_px` of the chord between the kept
+/// vertices around them (greedy; ends kept).
+fn simplify_polyline_px(px: &[[f32; 2]], tolerance_px: f32) -> Vec<[f32; 2]> {
+    let mut out = vec![px[0]];
+    let mut anchor = 0usize;
+    let mut i = 1usize;
+    while i + 1 < px.len() {
+        let (a, b) = (px[anchor], px[i + 1]);
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let length = (dx * dx + dy * dy).sqrt();
+        let fits = length > 1e-6
+            && px[anchor + 1..=i]
+                .iter()
+                .all(|p| ((p[0] - a[0]) * dy - (p[1] - a[1]) * dx).abs() / length <= tolerance_px)
+            && i + 1 - anchor < 512;
+        if !fits {
+            out.push(px[i]);
+            anchor = i;
+        }
+        i += 1;
+    }
+    out.push(px[px.len() - 1]);
+    out
+}
+
 fn check_dash(dash: Option<[f32; 2]>, location: &str) -> Result<[f32; 2], RenderError> {
     match dash {
         None => Ok([0.0; 2]),
@@ -558,6 +594,14 @@ mod tests {
         }]);
         let message = lower_scene(&scene, 8192, &mut FillTessellator::new()).unwrap_err().to_string();
         assert!(message.contains("panels[0].items[0] (Marker)"), "{message}");
+    }
+
+    #[test]
+    fn straight_runs_of_a_polyline_collapse() {
+        let line: Vec<[f32; 2]> = (0..100).map(|i| [i as f32, 0.01 * (i % 2) as f32]).collect();
+        assert_eq!(simplify_polyline_px(&line, 0.25), vec![[0.0, 0.0], [99.0, 0.01]], "one segment");
+        let corner = [[0.0, 0.0], [5.0, 0.0], [10.0, 0.0], [10.0, 5.0]];
+        assert_eq!(simplify_polyline_px(&corner, 0.25), vec![[0.0, 0.0], [10.0, 0.0], [10.0, 5.0]], "corner kept");
     }
 
     #[test]

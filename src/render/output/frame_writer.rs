@@ -1,7 +1,7 @@
 //! Long PNG frame sequences: the caller renders, encoder threads compress and write, overlapped.
 //!
 //! The render thread hands each image to a bounded queue; `encoder_threads` workers take images
-//! off it, encode them (png `Compression::Fast`) and write them atomically. When the encoders
+//! off it, encode them (png `Compression::Fastest`) and write them atomically. When the encoders
 //! fall behind, [`FrameWriter::push`] blocks, so memory holds at most
 //! `queue_capacity + encoder_threads + 1` frames however long the sequence is.
 use std::path::{Path, PathBuf};
@@ -32,6 +32,10 @@ pub struct FrameWriterStats {
 
 type Job = (PathBuf, RgbaImage);
 
+/// PNG compression of frames: `Fastest` (about 1.4 ms and 220 KiB a 1600x800 frame here) rather
+/// than `Fast` (3.1 ms, 175 KiB): encoding is the largest CPU cost of a frame sequence.
+pub const FRAME_COMPRESSION: png::Compression = png::Compression::Fastest;
+
 /// A pipeline writing `PREFIX00000.png`, `PREFIX00001.png`, ... on encoder threads.
 pub struct FrameWriter {
     folder: PathBuf,
@@ -60,7 +64,7 @@ fn worker(receiver: Arc<Mutex<Receiver<Job>>>, errors: Arc<Mutex<Option<OutputEr
         };
         let Ok((path, image)) = job else { break };
         let t0 = Instant::now();
-        let result = encode_png(&image, png::Compression::Fast, &path).and_then(|bytes| {
+        let result = encode_png(&image, FRAME_COMPRESSION, &path).and_then(|bytes| {
             let t1 = Instant::now();
             stats.encode_s += (t1 - t0).as_secs_f64();
             stats.bytes += bytes.len() as u64;

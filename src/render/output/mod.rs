@@ -4,7 +4,7 @@ mod image;
 mod output_error;
 mod png_file;
 
-pub use frame_writer::{FrameWriter, FrameWriterStats};
+pub use frame_writer::{FrameWriter, FrameWriterStats, FRAME_COMPRESSION};
 pub use image::RgbaImage;
 pub use output_error::OutputError;
 pub use png_file::{encode_png, read_png, write_atomic, write_png_atomic};
