@@ -9,10 +9,12 @@
 
 pub mod digest;
 pub mod dynamics;
+pub mod frame;
 pub mod geometry;
 pub mod output;
 pub mod paper;
 pub mod planner;
+pub mod render;
 pub mod scenario;
 pub mod sensing;
 pub mod sim;
