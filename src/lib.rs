@@ -10,11 +10,14 @@
 pub mod digest;
 pub mod dynamics;
 pub mod geometry;
+pub mod interrupt;
 pub mod output;
 pub mod planner;
+pub mod progress;
 pub mod scenario;
 pub mod sensing;
 pub mod sim;
+pub mod video;
 pub mod world;
 
 /// The 2-D vector type used throughout (glam's `DVec2`, the type parry2d-f64 uses).

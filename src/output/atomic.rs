@@ -24,6 +24,9 @@ pub enum OutputError {
         /// Why.
         source: std::io::Error,
     },
+    /// Ctrl-C (or SIGTERM) stopped the run; every file it was writing was removed.
+    #[error("interrupted at the user's request: the run stopped early and its output files were not written")]
+    Interrupted,
     /// A value could not be serialised.
     #[error("cannot serialise {what}: {source}")]
     Serialize {

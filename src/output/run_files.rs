@@ -40,6 +40,7 @@ fn obstacle_rows(sim: &Simulation, t_s: f64, out: &mut String) {
 
 /// Runs `sim` to its end, writing `trajectory.csv`, `obstacles.csv` (when anything moves),
 /// `metrics.json` and optionally `decisions.jsonl` into `dir`. `on_period` sees each period.
+/// Stops with [`OutputError::Interrupted`] once [`crate::interrupt::requested`].
 pub fn run_to_files(
     mut sim: Simulation,
     dir: &Path,
@@ -61,6 +62,10 @@ pub fn run_to_files(
     let mut digest = TrajectoryDigest::default();
     let mut buf = String::new();
     while !sim.is_done() {
+        // Ctrl-C: stop; the AtomicFiles dropped on return remove their temporaries.
+        if crate::interrupt::requested() {
+            return Err(OutputError::Interrupted);
+        }
         let t = sim.time_s();
         let out = sim.step_period();
         buf.clear();
