@@ -144,7 +144,9 @@ fn mp4_has_the_frame_count_by_ffprobe_and_odd_sizes_are_padded() {
         .expect("ffprobe");
     let text = String::from_utf8_lossy(&probe.stdout);
     assert!(probe.status.success(), "ffprobe: {}", String::from_utf8_lossy(&probe.stderr));
-    for line in ["codec_name=h264", "width=34", "height=18", "pix_fmt=yuv420p", "r_frame_rate=10/1", "nb_read_frames=12"] {
+    for line in
+        ["codec_name=h264", "width=34", "height=18", "pix_fmt=yuv420p", "r_frame_rate=10/1", "nb_read_frames=12"]
+    {
         assert!(text.lines().any(|l| l == line), "ffprobe says {line}: {text}");
     }
     std::fs::remove_dir_all(&dir).expect("clean up");
@@ -214,9 +216,8 @@ fn bdmp_video_plays_in_real_time_from_the_runs_metrics_and_quiet_prints_no_progr
     assert!(stderr.contains("encoding: 3 frames, done"), "progress lines when not a terminal: {stderr}");
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(stdout.contains("3 frames, 10x6, 20 frames/s"), "real time from metrics.json: {stdout}");
-    let reader = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&out).expect("open")))
-        .read_info()
-        .expect("png");
+    let reader =
+        png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&out).expect("open"))).read_info().expect("png");
     let fctl = reader.info().frame_control.expect("fcTL");
     assert_eq!((fctl.delay_num, fctl.delay_den), (1, 20), "1/20 s a frame");
 
@@ -274,5 +275,40 @@ fn ctrl_c_during_bdmp_video_leaves_no_final_and_no_temporary_file() {
     assert_eq!(output.status.code(), Some(130), "exit status 130 after Ctrl-C: {stderr}");
     assert!(stderr.contains("interrupted"), "says it was interrupted: {stderr}");
     assert!(names(&out_dir).is_empty(), "no video and no temporary file: {:?}", names(&out_dir));
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+#[test]
+fn ctrl_c_during_bdmp_run_leaves_no_output_file() {
+    let dir = temp_dir("sigint-run");
+    // A robot too slow to arrive: the run would last 10^6 periods.
+    let scenario = dir.join("slow.toml");
+    std::fs::write(
+        &scenario,
+        "name = \"slow\"\nduration_s = 100000.0\n[[robots]]\nname = \"R1\"\nstart = [0.0, 0.0]\ngoal = [6.0, 0.0]\n\
+         max_speed_mps = 0.0001\n",
+    )
+    .expect("scenario");
+    let out = dir.join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_bdmp"))
+        .args(["run", scenario.to_str().expect("utf-8"), "--out", out.to_str().expect("utf-8")])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn bdmp run");
+    let tmp = out.join(format!("trajectory.csv.tmp{}", child.id()));
+    let start = std::time::Instant::now();
+    while !tmp.exists() {
+        assert!(start.elapsed().as_secs() < 60, "the temporary file {} never appeared", tmp.display());
+        assert!(child.try_wait().expect("poll").is_none(), "bdmp run ended before it could be interrupted");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill -INT");
+    assert!(status.success(), "signal sent");
+    let output = child.wait_with_output().expect("wait");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "exit status 130 after Ctrl-C: {stderr}");
+    assert!(stderr.contains("interrupted"), "says it was interrupted: {stderr}");
+    assert!(names(&out).is_empty(), "no output and no temporary file: {:?}", names(&out));
     std::fs::remove_dir_all(&dir).expect("clean up");
 }

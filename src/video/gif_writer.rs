@@ -1,13 +1,12 @@
-//! GIF through the gif crate: each frame gets its own 256-colour palette (exact when the frame
-//! has at most 256 colours, else NeuQuant from the `color_quant` crate), streamed frame by frame.
+//! GIF through the gif crate, streamed frame by frame; each frame gets its own 256-colour
+//! palette (see [`super::gif_palette`]).
 
+use super::gif_palette::GifPalette;
 use super::pending_file::PendingFile;
 use super::{FrameRate, VideoError};
+use std::borrow::Cow;
 use std::fs::File;
 use std::io::BufWriter;
-
-/// NeuQuant sampling: 1 (best, slowest) to 30 (fastest). 10 is the usual compromise.
-const NEUQUANT_SPEED: i32 = 10;
 
 /// A GIF being written; made by [`super::VideoWriter::create`].
 pub(crate) struct GifWriter {
@@ -15,12 +14,13 @@ pub(crate) struct GifWriter {
     encoder: Option<gif::Encoder<BufWriter<File>>>,
     file: PendingFile,
     frame_rate: FrameRate,
-    scratch: Vec<u8>,
+    palette: GifPalette,
+    indices: Vec<u8>,
 }
 
 impl GifWriter {
     pub(crate) fn new(file: PendingFile, frame_rate: FrameRate) -> GifWriter {
-        GifWriter { encoder: None, file, frame_rate, scratch: Vec::new() }
+        GifWriter { encoder: None, file, frame_rate, palette: GifPalette::default(), indices: Vec::new() }
     }
 
     fn encode_error(&self, e: impl std::fmt::Display) -> VideoError {
@@ -36,11 +36,15 @@ impl GifWriter {
             encoder.set_repeat(gif::Repeat::Infinite).map_err(|e| self.encode_error(e))?;
             self.encoder = Some(encoder);
         }
-        // The quantiser rewrites alpha in place: work on a reused copy.
-        self.scratch.clear();
-        self.scratch.extend_from_slice(rgba);
-        let mut frame = gif::Frame::from_rgba_speed(w, h, &mut self.scratch, NEUQUANT_SPEED);
-        frame.delay = self.frame_rate.gif_delay_cs();
+        let palette = self.palette.quantize(rgba, &mut self.indices);
+        let frame = gif::Frame {
+            width: w,
+            height: h,
+            delay: self.frame_rate.gif_delay_cs(),
+            palette: Some(palette),
+            buffer: Cow::Borrowed(&self.indices),
+            ..gif::Frame::default()
+        };
         let result = match self.encoder.as_mut() {
             Some(encoder) => encoder.write_frame(&frame),
             None => Ok(()),

@@ -11,6 +11,7 @@ mod error;
 mod format;
 mod frame_rate;
 mod frames_dir;
+mod gif_palette;
 mod gif_writer;
 mod mp4;
 mod pending_file;
