@@ -1,15 +1,17 @@
-//! The `bdmp` command line: `run`, `decide`, `check`, `figures`.
+//! The `bdmp` command line: `run`, `decide`, `check`, `figures`, `video`.
 
 use anyhow::{bail, Context, Result};
 use bdmp::output::{run_to_files, RunOptions};
+use bdmp::progress::ProgressStyle;
 use bdmp::render::compose::{decision_scene, Palette};
 use bdmp::render::gpu::{BackendChoice, Renderer};
 use bdmp::render::output::write_png_atomic;
 use bdmp::render::run::{parse_size, resolve_focus, PictureOptions, RunPictures};
 use bdmp::scenario::load_file;
 use bdmp::sim::Simulation;
+use bdmp::video::{FrameRate, VideoWriter};
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Behavior-Dynamics-based Motion Planning (Jing 2005): simulate, inspect, check.
@@ -18,6 +20,9 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// No progress bars or progress lines (errors still go to stderr).
+    #[arg(long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -35,14 +40,20 @@ enum Command {
         /// Also write frames/frame_NNNNN.png: world and decision space, one per period.
         #[arg(long)]
         frames: bool,
-        /// With --frames: draw every N-th planning period.
+        /// With --frames or --video: draw every N-th planning period.
         #[arg(long, default_value_t = 1)]
         every: u64,
         /// Data files only: no figure, no frames, no graphics adapter needed.
-        #[arg(long, conflicts_with_all = ["frames", "focus", "size", "backend"])]
+        #[arg(long, conflicts_with_all = ["frames", "focus", "size", "backend", "video"])]
         no_render: bool,
         #[command(flatten)]
         picture: PictureArgs,
+        /// Also write a review video: .png (animated PNG), .gif or .mp4 (needs ffmpeg).
+        #[arg(long, value_name = "FILE")]
+        video: Option<PathBuf>,
+        /// Video frame rate (default: real time, one frame per drawn period).
+        #[arg(long, requires = "video")]
+        fps: Option<f64>,
     },
     /// Run the scene to a time and print one robot's decision record as JSON.
     Decide {
@@ -79,6 +90,22 @@ enum Command {
         /// Scenario files.
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
+    },
+    /// Encode a folder of frame_*.png (in frame order) into a video: .png (animated PNG,
+    /// lossless), .gif or .mp4 (H.264, needs ffmpeg on PATH).
+    Video {
+        /// The folder of frames (e.g. out/NAME/frames).
+        frames_dir: PathBuf,
+        /// The video file; its extension picks the format.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+        /// Frames per second (default: real time from the run's metrics.json beside the
+        /// folder, else 10, real time for the paper's T1 = 0.1 s).
+        #[arg(long, conflicts_with = "period")]
+        fps: Option<f64>,
+        /// Simulated seconds between frames: plays in real time at 1/PERIOD frames/s.
+        #[arg(long, value_name = "SECONDS")]
+        period: Option<f64>,
     },
 }
 
@@ -128,21 +155,40 @@ fn open_renderer(backend: Option<&str>) -> Result<Renderer> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = bdmp::interrupt::install_handler() {
+        eprintln!("warning: Ctrl-C will not stop cleanly ({e})");
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            if bdmp::interrupt::requested() {
+                ExitCode::from(bdmp::interrupt::EXIT_STATUS)
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
 }
 
 fn run(cli: Cli) -> Result<()> {
+    let progress_style = ProgressStyle::detect(cli.quiet);
     match cli.command {
-        Command::Run { scenario, out, decisions, frames, every, no_render, picture } => {
+        Command::Run { scenario, out, decisions, frames, every, no_render, picture, video, fps } => {
             let s = load_file(&scenario)?;
             let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
             let sim = Simulation::new(&s);
+            // Open the video first: a bad extension or a missing ffmpeg fails before any work.
+            let video_writer = match &video {
+                Some(path) => {
+                    let rate = match fps {
+                        Some(f) => FrameRate::new(f)?,
+                        None => FrameRate::real_time(s.planner.period_s * every.max(1) as f64)?,
+                    };
+                    Some(VideoWriter::create(path, rate)?)
+                }
+                None => None,
+            };
             let mut pictures = if no_render {
                 None
             } else {
@@ -160,14 +206,24 @@ fn run(cli: Cli) -> Result<()> {
                 let renderer = open_renderer(picture.backend.as_deref())?;
                 std::fs::create_dir_all(&dir)
                     .with_context(|| format!("cannot create folder {}; fix: choose another --out", dir.display()))?;
-                Some(RunPictures::new(renderer, &sim, &dir, options)?)
+                let p = RunPictures::new(renderer, &sim, &dir, options)?;
+                Some(match video_writer {
+                    Some(v) => p.with_video(v),
+                    None => p,
+                })
             };
-            let summary = run_to_files(sim, &dir, RunOptions { decisions }, |sim, period| {
+            let total = (s.duration_s / s.planner.period_s - 1e-9).ceil().max(0.0) as u64;
+            let mut progress = progress_style.start("simulation", "periods", Some(total));
+            let mut periods = 0;
+            let result = run_to_files(sim, &dir, RunOptions { decisions }, |sim, period| {
+                periods += 1;
+                progress.set_position(periods);
                 if let Some(p) = pictures.as_mut() {
                     p.on_period(sim, period);
                 }
-            })
-            .with_context(|| format!("running {}", scenario.display()))?;
+            });
+            progress.finish(if result.is_ok() { "done" } else { "stopped" });
+            let summary = result.with_context(|| format!("running {}", scenario.display()))?;
             if let Some(p) = pictures {
                 let drawn = p.finish(&dir).context("drawing the run")?;
                 if drawn.frames > 0 {
@@ -192,6 +248,9 @@ fn run(cli: Cli) -> Result<()> {
                     );
                 }
                 println!("wrote {} (adapter {})", drawn.figure.display(), drawn.adapter);
+                if let Some(path) = &video {
+                    println!("wrote {} ({} frames)", path.display(), drawn.frames);
+                }
             }
             let m = &summary.metrics;
             for r in &m.robots {
@@ -281,5 +340,43 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
+        Command::Video { frames_dir, output, fps, period } => {
+            video_command(&frames_dir, &output, fps, period, progress_style)
+        }
     }
+}
+
+/// `bdmp video`: frames on disk into one video, streamed.
+fn video_command(
+    frames_dir: &Path,
+    output: &Path,
+    fps: Option<f64>,
+    period: Option<f64>,
+    progress_style: ProgressStyle,
+) -> Result<()> {
+    let (rate, source) = match (fps, period) {
+        (Some(fps), _) => (FrameRate::new(fps)?, "--fps".to_string()),
+        (None, Some(period_s)) => (FrameRate::real_time(period_s)?, format!("real time: --period {period_s} s")),
+        (None, None) => bdmp::video::real_time_rate(frames_dir).unwrap_or((
+            FrameRate::PAPER_REAL_TIME,
+            "default: real time for T1 = 0.1 s (no metrics.json beside the folder)".to_string(),
+        )),
+    };
+    let frames = bdmp::video::list_frames(frames_dir)?;
+    let video = VideoWriter::create(output, rate)?;
+    let format = video.format();
+    let mut progress = progress_style.start("encoding", "frames", Some(frames.len() as u64));
+    let result = bdmp::video::encode_frames(&frames, video, progress.as_mut());
+    progress.finish(if result.is_ok() { "done" } else { "stopped" });
+    let summary = result?;
+    println!(
+        "wrote {} ({}, {} frames, {}x{}, {} frames/s, {source})",
+        output.display(),
+        format.name(),
+        summary.frames,
+        summary.width,
+        summary.height,
+        rate.fps()
+    );
+    Ok(())
 }

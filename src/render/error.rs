@@ -58,6 +58,9 @@ pub enum RenderError {
     /// Writing an image file failed (a full disk, a missing folder, ...).
     #[error(transparent)]
     Output(#[from] crate::render::output::OutputError),
+    /// The review video could not be written.
+    #[error(transparent)]
+    Video(#[from] crate::video::VideoError),
     /// A picture option (`--size`, `--focus`, `--every`) is wrong.
     #[error("{what}; fix: {fix}")]
     BadOption {

@@ -1,13 +1,14 @@
 //! Drawing a run as it goes: one frame every N planning periods (rendered on this thread,
 //! encoded on encoder threads), the paper-style figure at the end, and `render.json` naming the
 //! adapter and where the time went.
+use crate::video::VideoWriter;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::frame::{fit_view, FigureData, FrameData, RunHistory, ViewBounds};
 use crate::render::compose::{figure_scene, frame_scene};
 use crate::render::gpu::{FrameTimings, Renderer};
-use crate::render::output::{write_atomic, write_png_atomic, FrameWriter, FrameWriterStats};
+use crate::render::output::{write_atomic, write_png_atomic, FrameWriter, FrameWriterStats, RgbaImage};
 use crate::render::run::PictureOptions;
 use crate::render::RenderError;
 use crate::sim::{PeriodOutput, Simulation};
@@ -60,6 +61,7 @@ pub struct RunPictures {
     frames_started: Option<Instant>,
     figure: FigureData,
     focus_name: Option<String>,
+    video: Option<VideoWriter>,
 }
 
 impl RunPictures {
@@ -98,7 +100,25 @@ impl RunPictures {
             summary: RunPicturesSummary { adapter, size: options.size, ..RunPicturesSummary::default() },
             frames_started: None,
             options,
+            video: None,
         })
+    }
+
+    /// Also stream every drawn frame into `video` (a review video: `bdmp run --video`).
+    pub fn with_video(mut self, video: VideoWriter) -> Self {
+        self.video = Some(video);
+        self
+    }
+
+    fn push_image(&mut self, image: RgbaImage) -> Result<(), RenderError> {
+        if let Some(video) = self.video.as_mut() {
+            video.push_frame(image.width, image.height, &image.pixels)?;
+        }
+        if let Some(writer) = self.writer.as_mut() {
+            writer.push(image)?;
+        }
+        self.summary.frames += 1;
+        Ok(())
     }
 
     /// The renderer in use.
@@ -112,7 +132,7 @@ impl RunPictures {
         self.history.record_period(out);
         let due = self.periods.is_multiple_of(self.options.every);
         self.periods += 1;
-        if self.error.is_none() && due && self.writer.is_some() {
+        if self.error.is_none() && due && (self.writer.is_some() || self.video.is_some()) {
             if let Err(e) = self.draw_frame(sim, out) {
                 self.error = Some(e);
             }
@@ -136,31 +156,37 @@ impl RunPictures {
         // coming back is the previous frame's.
         let image = self.renderer.render_pipelined(&scene)?;
         self.summary.gpu.add(&self.renderer.last_timings());
-        if let (Some(image), Some(writer)) = (image, self.writer.as_mut()) {
-            writer.push(image)?;
-            self.summary.frames += 1;
+        if let Some(image) = image {
+            self.push_image(image)?;
         }
         Ok(())
     }
 
     /// After the run: wait for the frames, draw `figure.png`, write `render.json`.
     pub fn finish(mut self, dir: &Path) -> Result<RunPicturesSummary, RenderError> {
-        if let Some(mut writer) = self.writer.take() {
+        if self.writer.is_some() || self.video.is_some() {
             if self.error.is_none() {
                 match self.renderer.finish_pipeline() {
-                    Ok(Some(image)) => match writer.push(image) {
-                        Ok(_) => self.summary.frames += 1,
-                        Err(e) => self.error = Some(e.into()),
-                    },
+                    Ok(Some(image)) => {
+                        if let Err(e) = self.push_image(image) {
+                            self.error = Some(e);
+                        }
+                    }
                     Ok(None) => {}
                     Err(e) => self.error = Some(e),
                 }
             }
-            let stats = writer.finish();
+            let stats = self.writer.take().map(FrameWriter::finish);
+            let video = self.video.take();
             if let Some(e) = self.error.take() {
                 return Err(e);
             }
-            self.summary.writer = stats?;
+            if let Some(stats) = stats {
+                self.summary.writer = stats?;
+            }
+            if let Some(video) = video {
+                video.finish()?;
+            }
             self.summary.frames_wall_s = self.frames_started.map_or(0.0, |t| t.elapsed().as_secs_f64());
         }
         if let Some(e) = self.error.take() {
