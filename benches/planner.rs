@@ -20,20 +20,9 @@ pub fn perception(n: usize) -> Perception {
         let radius = 0.05 + 0.1 * ((i * 3 % 5) as f64 / 5.0);
         let elements = clip_to_range(&Shape::Circle { radius_m: radius }, unit(bearing) * dist, Vec2::ZERO, 1.5);
         let moving = i % 3 == 2;
+        let velocity = if moving { unit(bearing + 2.0) * 0.35 } else { Vec2::ZERO };
         for (part, g) in tangent_cones(&elements, 0.35).into_iter().enumerate() {
-            obstacles.push(PerceivedObstacle {
-                name: format!("O{i}"),
-                part,
-                is_static: !moving,
-                velocity: if moving { unit(bearing + 2.0) * 0.35 } else { Vec2::ZERO },
-                acceleration: Vec2::ZERO,
-                cone_center_rad: g.center_rad,
-                cone_half_width_rad: g.half_width_rad,
-                inside: g.inside,
-                distance_m: g.distance_m,
-                enlarge_m: 0.35,
-                elements: g.elements,
-            });
+            obstacles.push(PerceivedObstacle::from_cone(&format!("O{i}"), part, !moving, velocity, 0.35, g));
         }
     }
     Perception {

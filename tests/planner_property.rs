@@ -55,19 +55,7 @@ fn perception(speed: f64, heading: f64, goal_bearing: f64, goal_dist: f64, obs: 
             (true, false) => unit(heading) * speed + own * 0.15,
         };
         for (part, g) in tangent_cones(&elements, rho).into_iter().enumerate() {
-            obstacles.push(PerceivedObstacle {
-                name: format!("O{i}"),
-                part,
-                is_static: !o.moving,
-                velocity,
-                acceleration: Vec2::ZERO,
-                cone_center_rad: g.center_rad,
-                cone_half_width_rad: g.half_width_rad,
-                inside: g.inside,
-                distance_m: g.distance_m,
-                enlarge_m: rho,
-                elements: g.elements,
-            });
+            obstacles.push(PerceivedObstacle::from_cone(&format!("O{i}"), part, !o.moving, velocity, rho, g));
         }
     }
     Perception {

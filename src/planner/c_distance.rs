@@ -26,20 +26,8 @@ mod tests {
 
     fn disc_at(x: f64, y: f64) -> PerceivedObstacle {
         let els = vec![SensedElement::Arc { center: Vec2::new(x, y), radius_m: 0.4, start_rad: 0.0, span_rad: TAU }];
-        let g = &tangent_cones(&els, 0.35)[0];
-        PerceivedObstacle {
-            name: "O1".into(),
-            part: 0,
-            is_static: true,
-            velocity: Vec2::ZERO,
-            acceleration: Vec2::ZERO,
-            cone_center_rad: g.center_rad,
-            cone_half_width_rad: g.half_width_rad,
-            inside: g.inside,
-            distance_m: g.distance_m,
-            enlarge_m: 0.35,
-            elements: els,
-        }
+        let g = tangent_cones(&els, 0.35).remove(0);
+        PerceivedObstacle::from_cone("O1", 0, true, Vec2::ZERO, 0.35, g)
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! What the planner is given: the robot's own state and what its sensors saw, all local
 //! except the goal direction (ALGORITHM.md section 2).
 
-use crate::sensing::SensedElement;
+use crate::sensing::{ConeGroup, SensedElement};
 use crate::Vec2;
 
 /// One sensed obstacle piece (one tangent cone), as one robot perceives it.
@@ -29,6 +29,32 @@ pub struct PerceivedObstacle {
     pub enlarge_m: f64,
     /// The sensed boundary pieces, relative to the robot's centre.
     pub elements: Vec<SensedElement>,
+}
+
+impl PerceivedObstacle {
+    /// One tangent cone of a sensed obstacle, enlarged by `enlarge_m`, with zero acceleration.
+    pub fn from_cone(
+        name: &str,
+        part: usize,
+        is_static: bool,
+        velocity: Vec2,
+        enlarge_m: f64,
+        cone: ConeGroup,
+    ) -> Self {
+        PerceivedObstacle {
+            name: name.to_string(),
+            part,
+            is_static,
+            velocity,
+            acceleration: Vec2::ZERO,
+            cone_center_rad: cone.center_rad,
+            cone_half_width_rad: cone.half_width_rad,
+            inside: cone.inside,
+            distance_m: cone.distance_m,
+            enlarge_m,
+            elements: cone.elements,
+        }
+    }
 }
 
 /// Everything one planning step knows.

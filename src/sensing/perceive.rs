@@ -65,19 +65,7 @@ pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64
     let mut obstacles = Vec::new();
     let mut push = |name: &str, is_static: bool, velocity: Vec2, elements: Vec<SensedElement>| {
         for (part, g) in tangent_cones(&elements, rho).into_iter().enumerate() {
-            obstacles.push(PerceivedObstacle {
-                name: name.to_string(),
-                part,
-                is_static,
-                velocity,
-                acceleration: Vec2::ZERO,
-                cone_center_rad: g.center_rad,
-                cone_half_width_rad: g.half_width_rad,
-                inside: g.inside,
-                distance_m: g.distance_m,
-                enlarge_m: rho,
-                elements: g.elements,
-            });
+            obstacles.push(PerceivedObstacle::from_cone(name, part, is_static, velocity, rho, g));
         }
     };
     for k in scene.obstacle_grid.query(me.position, range_m) {
