@@ -84,6 +84,25 @@ enum Command {
         /// The scenarios folder holding `paper/` and `beyond/`.
         #[arg(long, default_value = "scenarios")]
         scenarios: PathBuf,
+        /// Data files, claims and SUMMARY.md only: no pictures, no graphics adapter needed.
+        #[arg(long, conflicts_with_all = ["video", "backend"])]
+        no_render: bool,
+        /// Also write a review video per scene: <id>_video.png (animated PNG) unless
+        /// --video-format says gif or mp4 (needs ffmpeg).
+        #[arg(long)]
+        video: bool,
+        /// Format of the --video files: apng, gif or mp4.
+        #[arg(long, requires = "video", default_value = "apng", value_parser = ["apng", "png", "gif", "mp4"])]
+        video_format: String,
+        /// With --video: draw every N-th planning period (played in real time).
+        #[arg(long, requires = "video", default_value_t = 1)]
+        every: u64,
+        /// With --video: frame size WIDTHxHEIGHT.
+        #[arg(long, requires = "video", default_value = "960x480")]
+        video_size: String,
+        /// Graphics backend: auto, vulkan or gl (default: WGPU_BACKEND, else auto).
+        #[arg(long)]
+        backend: Option<String>,
     },
     /// Validate scenario files and report every problem.
     Check {
@@ -309,8 +328,26 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Figures { out, scenarios } => {
-            let report = bdmp::paper::run_figures(&scenarios, &out, |line| println!("{line}"))?;
+        Command::Figures { out, scenarios, no_render, video, video_format, every, video_size, backend } => {
+            let mut drawer = if no_render {
+                None
+            } else {
+                let video = if video {
+                    let extension = if video_format == "apng" { "png" } else { video_format.as_str() };
+                    Some(bdmp::paper::VideoOptions {
+                        extension: extension.to_string(),
+                        every,
+                        size: parse_size(&video_size)?,
+                    })
+                } else {
+                    None
+                };
+                Some(bdmp::paper::FigureDrawer::new(open_renderer(backend.as_deref())?, video)?)
+            };
+            let report = bdmp::paper::run_figures(&scenarios, &out, drawer.as_mut(), |line| println!("{line}"))?;
+            if !report.pictures.is_empty() {
+                println!("wrote {} pictures and videos into {}", report.pictures.len(), out.display());
+            }
             println!("\n{}", bdmp::paper::scene_table(&report.outcomes));
             println!("wrote {} ({:.2} s wall time)", report.summary_path.display(), report.wall_time_s);
             let failures = report.unexpected_failures();

@@ -122,3 +122,34 @@ fn pipelined_frames_match_one_at_a_time() {
         }
     });
 }
+
+/// The paper-style figure of one paper scene (as `bdmp figures` draws `<id>.png`), small: 400 px
+/// wide, the height from the scene's aspect.
+fn paper_figure(id: &str) {
+    let entry = bdmp::paper::scene(id).unwrap_or_else(|| panic!("no scene {id}"));
+    let figure = figure_of_run(&scenario(entry.file.trim_end_matches(".toml")));
+    let (w, h) = bdmp::paper::paper_figure_size(figure.view, 400);
+    check(&format!("paper_{id}"), &figure_scene(&figure, w, h).expect("composes"));
+}
+
+macro_rules! paper_goldens {
+    ($($test:ident => $id:literal),* $(,)?) => {
+        $(
+            #[doc = concat!("The figure of `", $id, "` (`bdmp figures`).")]
+            #[test]
+            fn $test() {
+                paper_figure($id);
+            }
+        )*
+    };
+}
+
+paper_goldens! {
+    paper_fig08 => "fig08",
+    paper_fig09 => "fig09",
+    paper_fig10 => "fig10",
+    paper_fig11 => "fig11",
+    paper_fig12 => "fig12",
+    paper_fig13 => "fig13",
+    paper_fig14 => "fig14",
+}

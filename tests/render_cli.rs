@@ -126,3 +126,35 @@ fn no_adapter_names_the_mesa_packages_and_no_render_needs_none() {
     assert!(dir.join("metrics.json").exists() && !dir.join("figure.png").exists(), "data only");
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+#[test]
+fn figures_draws_every_scene_and_needs_an_adapter_unless_no_render() {
+    let dir = temp_dir("figures");
+    let out = bdmp(&["figures", "--out", dir.to_str().expect("utf-8")], &[]);
+    if skipped_for_no_adapter(&out) {
+        return;
+    }
+    assert!(out.status.success(), "{}", stderr(&out));
+    for id in ["fig08", "fig09", "fig10", "fig11", "fig12", "fig13", "fig14"] {
+        assert!(dir.join(format!("{id}.png")).exists(), "{id}.png");
+        assert!(dir.join(format!("{id}_decisions.png")).exists(), "{id}_decisions.png");
+    }
+    assert!(dir.join("fig12_speed.png").exists(), "fig12_speed.png");
+    for id in ["beyond_u_trap", "beyond_corridor", "beyond_circle8"] {
+        assert!(dir.join(format!("{id}.png")).exists(), "{id}.png");
+    }
+    assert!(dir.join("SUMMARY.md").exists(), "SUMMARY.md");
+    std::fs::remove_dir_all(&dir).expect("clean up");
+    if cfg!(windows) {
+        return;
+    }
+    // Direct3D 12 does not exist on Linux: no adapter. A clear error, exit 1, no picture.
+    let out = bdmp(&["figures", "--out", dir.to_str().expect("utf-8")], &[("WGPU_BACKEND", "dx12")]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("mesa-vulkan-drivers"), "{}", stderr(&out));
+    no_png_left(&dir);
+    let out = bdmp(&["figures", "--out", dir.to_str().expect("utf-8"), "--no-render"], &[("WGPU_BACKEND", "dx12")]);
+    assert!(out.status.success(), "--no-render needs no adapter: {}", stderr(&out));
+    assert!(dir.join("SUMMARY.md").exists() && !dir.join("fig08.png").exists(), "data only");
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}

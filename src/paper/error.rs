@@ -13,4 +13,10 @@ pub enum PaperError {
     /// An output file could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// A picture could not be drawn or written (no graphics adapter, a full disk, ...).
+    #[error(transparent)]
+    Render(#[from] crate::render::RenderError),
+    /// A review video could not be written.
+    #[error(transparent)]
+    Video(#[from] crate::video::VideoError),
 }

@@ -5,8 +5,8 @@ use super::catalogue::{SceneEntry, SCENES};
 use super::claim::ClaimResult;
 use super::error::PaperError;
 use super::evaluate::evaluate_scene;
-use super::render_hook::{decision_snapshots, draw_figures, FigureInputs};
-use super::scene_run::{run_scene, run_scene_to_files, SceneRun};
+use super::render_hook::{decision_snapshots, FigureDrawer, FigureInputs};
+use super::scene_run::{run_scene, run_scene_to_files, run_scene_to_files_with, scene_focus, SceneRun};
 use super::summary::{summary_markdown, SceneOutcome};
 use crate::output::write_atomic;
 use crate::scenario::load_file;
@@ -22,6 +22,8 @@ pub struct FiguresReport {
     pub wall_time_s: f64,
     /// Where SUMMARY.md was written.
     pub summary_path: PathBuf,
+    /// The pictures and videos written, in scene order.
+    pub pictures: Vec<PathBuf>,
 }
 
 impl FiguresReport {
@@ -41,21 +43,34 @@ pub fn check_scene(scenarios_dir: &Path, entry: &SceneEntry) -> Result<(SceneRun
 
 /// Runs every scene of [`SCENES`] from `scenarios_dir`, writing into `out_dir`: per scene a
 /// folder `<id>/` with `metrics.json`, `trajectory.csv` (and `obstacles.csv` where something
-/// moves), the pictures of the renderer hook, and finally `SUMMARY.md`. `progress` gets one
-/// line per scene.
+/// moves); with a `drawer`, the pictures of the renderer hook (`<id>.png`, ...) and videos in
+/// `out_dir`; finally `SUMMARY.md`. `progress` gets one line per scene.
 pub fn run_figures(
     scenarios_dir: &Path,
     out_dir: &Path,
+    mut drawer: Option<&mut FigureDrawer>,
     mut progress: impl FnMut(&str),
 ) -> Result<FiguresReport, PaperError> {
     let started = Instant::now();
     let mut outcomes = Vec::with_capacity(SCENES.len());
+    let mut pictures = Vec::new();
     for (n, entry) in SCENES.iter().enumerate() {
         let scenario = load_file(&scenarios_dir.join(entry.file))?;
-        let run = run_scene_to_files(&scenario, &out_dir.join(entry.id))?;
+        let data_dir = out_dir.join(entry.id);
+        let (run, figure) = match drawer.as_deref_mut() {
+            Some(d) => {
+                let mut recorder = d.start_scene(entry, &scenario, scene_focus(&scenario), out_dir)?;
+                let run = run_scene_to_files_with(&scenario, &data_dir, |sim, out| recorder.on_period(sim, out))?;
+                let (figure, video) = recorder.finish()?;
+                pictures.extend(video);
+                (run, Some(figure))
+            }
+            None => (run_scene_to_files(&scenario, &data_dir)?, None),
+        };
         let claims = evaluate_scene(entry, &run);
-        if let Some(snapshots) = decision_snapshots(&run) {
-            draw_figures(&FigureInputs { entry, run: &run, decision_snapshots: snapshots, dir: out_dir })?;
+        if let (Some(d), Some(figure), Some(snapshots)) = (drawer.as_deref_mut(), &figure, decision_snapshots(&run)) {
+            let inputs = FigureInputs { entry, run: &run, decision_snapshots: snapshots, figure, dir: out_dir };
+            pictures.extend(d.draw(&inputs)?);
         }
         let outcome = SceneOutcome { entry, claims, sim_time_s: run.metrics.sim_time_s, wall_time_s: run.wall_time_s };
         let passed = outcome.claims.iter().filter(|c| c.pass).count();
@@ -74,5 +89,5 @@ pub fn run_figures(
     let wall_time_s = started.elapsed().as_secs_f64();
     let summary_path = out_dir.join("SUMMARY.md");
     write_atomic(&summary_path, summary_markdown(&outcomes, wall_time_s).as_bytes())?;
-    Ok(FiguresReport { outcomes, wall_time_s, summary_path })
+    Ok(FiguresReport { outcomes, wall_time_s, summary_path, pictures })
 }

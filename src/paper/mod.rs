@@ -28,9 +28,13 @@ pub use error::PaperError;
 pub use evaluate::evaluate_scene;
 pub use figure_claims::{figure_claim, passing_side, PASSING_WINDOW_S};
 pub use figures::{check_scene, run_figures, FiguresReport};
-pub use render_hook::{decision_snapshots, draw_figures, speed_profiles, FigureInputs, SpeedProfile};
+pub use render_hook::{
+    decision_snapshots, paper_figure_size, scene_palette, speed_profiles, FigureDrawer, FigureInputs, SceneRecorder,
+    SpeedProfile, VideoOptions, DECISIONS_SIZE_PX, FIGURE_WIDTH_PX, SPEED_SIZE_PX,
+};
 pub use scene_run::{
-    hermite_position, run_scene, run_scene_to_files, PeriodSample, RobotTrack, SceneRun, SensedObstacle,
+    hermite_position, run_scene, run_scene_to_files, run_scene_to_files_with, scene_focus, PeriodSample, RobotTrack,
+    SceneRun, SensedObstacle,
 };
 pub use summary::{scene_table, summary_markdown, SceneOutcome};
 pub use wall_following::{

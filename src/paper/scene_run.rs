@@ -131,7 +131,7 @@ impl Recorder {
     fn new(sim: &Simulation) -> Self {
         let s = sim.scenario();
         let n = sim.robots.len();
-        let focus = s.render.focus.as_ref().and_then(|f| sim.robots.iter().position(|r| &r.name == f)).unwrap_or(0);
+        let focus = scene_focus(s);
         Recorder {
             tracks: sim
                 .robots
@@ -279,9 +279,27 @@ pub fn run_scene(scenario: &Scenario) -> SceneRun {
 /// As [`run_scene`], also writing the run's data files (`metrics.json`, `trajectory.csv`,
 /// `obstacles.csv`) into `dir` through [`run_to_files`]: the same simulation, bit for bit.
 pub fn run_scene_to_files(scenario: &Scenario, dir: &Path) -> Result<SceneRun, OutputError> {
+    run_scene_to_files_with(scenario, dir, |_, _| {})
+}
+
+/// The focus robot of a scene's records and pictures: `render.focus`, default the first.
+pub fn scene_focus(scenario: &Scenario) -> usize {
+    scenario.render.focus.as_ref().and_then(|f| scenario.robots.iter().position(|r| &r.name == f)).unwrap_or(0)
+}
+
+/// As [`run_scene_to_files`], also handing every period to `on_period` (`sim` at the
+/// period's end), e.g. to draw the run's video as it goes.
+pub fn run_scene_to_files_with(
+    scenario: &Scenario,
+    dir: &Path,
+    mut on_period: impl FnMut(&Simulation, &PeriodOutput),
+) -> Result<SceneRun, OutputError> {
     let started = Instant::now();
     let sim = Simulation::new(scenario);
     let mut recorder = Recorder::new(&sim);
-    let summary = run_to_files(sim, dir, RunOptions::default(), |sim, out| recorder.observe(sim, out))?;
+    let summary = run_to_files(sim, dir, RunOptions::default(), |sim, out| {
+        recorder.observe(sim, out);
+        on_period(sim, out);
+    })?;
     Ok(recorder.finish(scenario, summary.metrics, started.elapsed().as_secs_f64()))
 }

@@ -5,6 +5,7 @@ mod figure;
 mod frame_scene;
 mod layout;
 mod palette;
+mod paper_plots;
 mod window_line;
 mod world_panel;
 
@@ -13,5 +14,6 @@ pub use figure::figure_scene;
 pub use frame_scene::frame_scene;
 pub use layout::Layout;
 pub use palette::Palette;
+pub use paper_plots::{decision_pair_scene, figure_size, speed_scene, SpeedSeries};
 pub use window_line::line_in_window;
 pub use world_panel::world_panel;
