@@ -134,7 +134,8 @@ fn figures_draws_every_scene_and_needs_an_adapter_unless_no_render() {
     if skipped_for_no_adapter(&out) {
         return;
     }
-    assert!(out.status.success(), "{}", stderr(&out));
+    // Exit 1 is allowed for failing claims (open findings, see SUMMARY.md), never for drawing.
+    assert!(out.status.success() || stderr(&out).contains("claims failed"), "{}", stderr(&out));
     for id in ["fig08", "fig09", "fig10", "fig11", "fig12", "fig13", "fig14"] {
         assert!(dir.join(format!("{id}.png")).exists(), "{id}.png");
         assert!(dir.join(format!("{id}_decisions.png")).exists(), "{id}_decisions.png");
@@ -154,7 +155,9 @@ fn figures_draws_every_scene_and_needs_an_adapter_unless_no_render() {
     assert!(stderr(&out).contains("mesa-vulkan-drivers"), "{}", stderr(&out));
     no_png_left(&dir);
     let out = bdmp(&["figures", "--out", dir.to_str().expect("utf-8"), "--no-render"], &[("WGPU_BACKEND", "dx12")]);
-    assert!(out.status.success(), "--no-render needs no adapter: {}", stderr(&out));
+    let err = stderr(&out);
+    assert!(out.status.success() || err.contains("claims failed"), "--no-render needs no adapter: {err}");
+    assert!(!err.contains("no graphics adapter"), "--no-render needs no adapter: {err}");
     assert!(dir.join("SUMMARY.md").exists() && !dir.join("fig08.png").exists(), "data only");
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
