@@ -1,6 +1,7 @@
 //! The wgpu side: adapter choice, pipelines (one per kind of primitive), text and read-back.
 mod adapter_summary;
 mod backend;
+mod blended_pipeline;
 mod fill_pipeline;
 mod gpu_buffer;
 mod lower;

@@ -51,34 +51,18 @@ pub(crate) fn create_sdf_pipeline(
         label: Some("bdmp sdf.wgsl"),
         source: wgpu::ShaderSource::Wgsl(include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/sdf.wgsl")).into()),
     });
-    let buffers = [Some(wgpu::VertexBufferLayout {
+    let buffer = wgpu::VertexBufferLayout {
         array_stride: std::mem::size_of::<SdfInstance>() as wgpu::BufferAddress,
         step_mode: wgpu::VertexStepMode::Instance,
         attributes: &ATTRIBUTES,
-    })];
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("bdmp sdf pipeline"),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &buffers,
-        },
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState { count: sample_count, ..Default::default() },
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+    };
+    super::blended_pipeline::create_blended_pipeline(
+        device,
+        layout,
+        "bdmp sdf pipeline",
+        &module,
+        buffer,
+        format,
+        sample_count,
+    )
 }
