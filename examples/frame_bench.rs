@@ -62,6 +62,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let items: usize = scenes[0].panels.iter().map(|p| p.items.len() + p.decorations.len()).sum();
     let mut renderer = Renderer::new(backend)?;
     println!("adapter: {}; {} frames; first frame {items} items", renderer.adapter_info(), data.len());
+    let mut work = Vec::new();
+    for scene in &scenes {
+        work.push(renderer.scene_work(scene)?);
+    }
+    let mean = |f: &dyn Fn(&bdmp::render::gpu::SceneWork) -> f64| work.iter().map(f).sum::<f64>() / n;
+    println!(
+        "per frame: {:.0} fill triangles covering {:.2} Mpx, {:.0} SDF quads covering {:.2} Mpx, {:.0} draws, {:.0} texts \
+         (the image is {:.2} Mpx)",
+        mean(&|w| w.fill_triangles as f64),
+        mean(&|w| w.fill_px) / 1e6,
+        mean(&|w| w.sdf_primitives as f64),
+        mean(&|w| w.sdf_px) / 1e6,
+        mean(&|w| w.draws as f64),
+        mean(&|w| w.texts as f64),
+        f64::from(scenes[0].width_px * scenes[0].height_px) / 1e6
+    );
     for scene in scenes.iter().take(3) {
         renderer.render(scene)?;
     }

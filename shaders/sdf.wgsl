@@ -1,5 +1,8 @@
-// sdf.wgsl: instanced quads drawing segments, circles, rings, boxes, stars and triangles with
+// sdf.wgsl: quads (six vertices each) drawing segments, circles, rings, boxes, stars and triangles with
 // analytic anti-aliasing from signed distances; dashes from the arc length. Pixel space, y down.
+// One vertex stage, one fragment entry point per primitive (fs_segment, fs_segment_dashed,
+// fs_circle, fs_circle_dashed, fs_box, fs_star, fs_triangle), each its own pipeline: llvmpipe
+// evaluates every side of a branch, so one uber-shader cost every primitive the sum of all.
 // Output is premultiplied alpha (blend One, OneMinusSrcAlpha). Colours are sRGB bytes / 255,
 // blended as they are (the target is Rgba8Unorm, not sRGB).
 
@@ -52,7 +55,9 @@ fn corner(vertex_index: u32) -> vec2<f32> {
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32, inst: Instance) -> VsOut {
-    let uv = corner(vertex_index);
+    // Six vertices per primitive, each carrying the primitive's data (no instancing: Mesa's
+    // llvmpipe/lavapipe run their whole vertex pipeline once per instance, ~10 us each).
+    let uv = corner(vertex_index % 6u);
     let p0 = inst.p0_p1.xy;
     let p1 = inst.p0_p1.zw;
     let p2 = inst.p2_size_stroke.xy;
@@ -120,16 +125,19 @@ fn sd_box(p: vec2<f32>, half: f32) -> f32 {
     return length(max(q, vec2<f32>(0.0))) + min(max(q.x, q.y), 0.0);
 }
 
+// The star's mirror directions (module constants: as function-local constant vectors they trip
+// naga's pipeline-constant pass, "ExpressionAlreadyInScope").
+const STAR_K1: vec2<f32> = vec2<f32>(0.809016994375, -0.587785252292);
+const STAR_K2: vec2<f32> = vec2<f32>(-0.809016994375, -0.587785252292);
+
 // Five-pointed star, outer radius r, inner radius factor rf (Inigo Quilez), y up.
 fn sd_star5(p_in: vec2<f32>, r: f32, rf: f32) -> f32 {
-    let k1 = vec2<f32>(0.809016994375, -0.587785252292);
-    let k2 = vec2<f32>(-k1.x, k1.y);
     var p = vec2<f32>(abs(p_in.x), p_in.y);
-    p = p - 2.0 * max(dot(k1, p), 0.0) * k1;
-    p = p - 2.0 * max(dot(k2, p), 0.0) * k2;
+    p = p - 2.0 * max(dot(STAR_K1, p), 0.0) * STAR_K1;
+    p = p - 2.0 * max(dot(STAR_K2, p), 0.0) * STAR_K2;
     p.x = abs(p.x);
     p.y = p.y - r;
-    let ba = rf * vec2<f32>(-k1.y, k1.x) - vec2<f32>(0.0, 1.0);
+    let ba = rf * vec2<f32>(-STAR_K1.y, STAR_K1.x) - vec2<f32>(0.0, 1.0);
     let h = clamp(dot(p, ba) / dot(ba, ba), 0.0, r);
     return length(p - ba * h) * sign(p.y * ba.x - p.x * ba.y);
 }
@@ -160,69 +168,94 @@ fn premultiply(color: vec4<f32>, cov: f32) -> vec4<f32> {
 // Whether the pixel centre `frag` lies in the clip rectangle [x0, y0, x1, y1). The scissor
 // rectangle alone is not enough: Mesa llvmpipe/lavapipe let samples of the pixel column left of a
 // scissor edge through under MSAA.
+// The renderer turns the test off (clip_test = false) when it draws without MSAA, where the
+// scissor rectangle is exact.
+override clip_test: bool = true;
+
 fn inside_clip(frag: vec2<f32>, clip: vec4<f32>) -> bool {
-    return frag.x >= clip.x && frag.y >= clip.y && frag.x < clip.z && frag.y < clip.w;
+    return !clip_test || frag.x >= clip.x && frag.y >= clip.y && frag.x < clip.z && frag.y < clip.w;
 }
 
-@fragment
-fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
-    if !inside_clip(in.clip.xy, in.clip_px) {
-        return vec4<f32>(0.0);
-    }
+fn clip_factor(in: VsOut) -> f32 {
+    return select(0.0, 1.0, inside_clip(in.clip.xy, in.clip_px));
+}
+
+// Segments and polygon-fringe edges; `dashed` is a compile-time constant at each call, so each
+// entry point below compiles to straight-line code (llvmpipe runs both sides of a branch).
+fn segment_color(in: VsOut, dashed: bool) -> vec4<f32> {
     let p0 = in.p0_p1.xy;
     let p1 = in.p0_p1.zw;
     let size = in.p2_size_stroke.z;
+    // Lines thinner than one pixel are drawn one pixel wide and fainter; edges are exact.
+    let is_edge = in.kind == KIND_EDGE;
+    let half = select(max(size, 0.5), size, is_edge);
+    let fade = select(min(size * 2.0, 1.0), 1.0, is_edge);
+    let delta = p1 - p0;
+    let len2 = max(dot(delta, delta), 1e-12);
+    let t = clamp(dot(in.px - p0, delta) / len2, 0.0, 1.0);
+    let d = length(in.px - (p0 + t * delta)) - half;
+    var cov = coverage(d) * fade * clip_factor(in);
+    if dashed {
+        let dir = delta * inverseSqrt(len2);
+        let s = in.dash_s0.z + dot(in.px - p0, dir);
+        cov = cov * dash_coverage(s, in.dash_s0.x, in.dash_s0.y);
+    }
+    return premultiply(in.fill, cov);
+}
+
+@fragment
+fn fs_segment(in: VsOut) -> @location(0) vec4<f32> {
+    return segment_color(in, false);
+}
+
+@fragment
+fn fs_segment_dashed(in: VsOut) -> @location(0) vec4<f32> {
+    return segment_color(in, true);
+}
+
+// A disc with an optional ring stroke of half width p2_size_stroke.w (dashed by arc length).
+fn circle_color(in: VsOut, dashed: bool) -> vec4<f32> {
+    let size = in.p2_size_stroke.z;
     let stroke_half = in.p2_size_stroke.w;
-    let dash_on = in.dash_s0.x;
-    let dash_off = in.dash_s0.y;
-    let s0 = in.dash_s0.z;
-    if in.kind == KIND_SEGMENT || in.kind == KIND_EDGE {
-        // Lines thinner than one pixel are drawn one pixel wide and fainter; edges are exact.
-        var half = max(size, 0.5);
-        var fade = min(size * 2.0, 1.0);
-        if in.kind == KIND_EDGE {
-            half = size;
-            fade = 1.0;
-        }
-        let delta = p1 - p0;
-        let len2 = dot(delta, delta);
-        var t = 0.0;
-        var dir = vec2<f32>(1.0, 0.0);
-        if len2 > 1e-12 {
-            t = clamp(dot(in.px - p0, delta) / len2, 0.0, 1.0);
-            dir = delta / sqrt(len2);
-        }
-        let d = length(in.px - (p0 + t * delta)) - half;
-        let s = s0 + dot(in.px - p0, dir);
-        let cov = coverage(d) * dash_coverage(s, dash_on, dash_off) * fade;
-        return premultiply(in.fill, cov);
+    let rel = in.px - in.p0_p1.xy;
+    let d = length(rel) - size;
+    let keep = clip_factor(in);
+    let fill = premultiply(in.fill, coverage(d) * keep);
+    let half = max(stroke_half, 0.5);
+    let fade = min(stroke_half * 2.0, 1.0);
+    var cov = coverage(abs(d) - half) * fade * keep;
+    if dashed {
+        var angle = atan2(rel.y, rel.x);
+        angle = select(angle, angle + TAU, angle < 0.0);
+        cov = cov * dash_coverage(angle * size, in.dash_s0.x, in.dash_s0.y);
     }
-    if in.kind == KIND_CIRCLE {
-        let rel = in.px - p0;
-        let d = length(rel) - size;
-        let fill = premultiply(in.fill, coverage(d));
-        var stroke = vec4<f32>(0.0);
-        if stroke_half > 0.0 {
-            let half = max(stroke_half, 0.5);
-            let fade = min(stroke_half * 2.0, 1.0);
-            var angle = atan2(rel.y, rel.x);
-            if angle < 0.0 {
-                angle = angle + TAU;
-            }
-            let s = angle * size;
-            let cov = coverage(abs(d) - half) * dash_coverage(s, dash_on, dash_off) * fade;
-            stroke = premultiply(in.stroke, cov);
-        }
-        return stroke + fill * (1.0 - stroke.a);
-    }
-    if in.kind == KIND_BOX {
-        return premultiply(in.fill, coverage(sd_box(in.px - p0, size)));
-    }
-    if in.kind == KIND_STAR {
-        let rel = vec2<f32>(in.px.x - p0.x, p0.y - in.px.y);
-        return premultiply(in.fill, coverage(sd_star5(rel, size, 0.45)));
-    }
-    // KIND_TRIANGLE
-    let d = sd_triangle(in.px, p0, p1, in.p2_size_stroke.xy);
-    return premultiply(in.fill, coverage(d));
+    let stroke = premultiply(in.stroke, cov);
+    return stroke + fill * (1.0 - stroke.a);
+}
+
+@fragment
+fn fs_circle(in: VsOut) -> @location(0) vec4<f32> {
+    return circle_color(in, false);
+}
+
+@fragment
+fn fs_circle_dashed(in: VsOut) -> @location(0) vec4<f32> {
+    return circle_color(in, true);
+}
+
+@fragment
+fn fs_box(in: VsOut) -> @location(0) vec4<f32> {
+    return premultiply(in.fill, coverage(sd_box(in.px - in.p0_p1.xy, in.p2_size_stroke.z)) * clip_factor(in));
+}
+
+@fragment
+fn fs_star(in: VsOut) -> @location(0) vec4<f32> {
+    let rel = vec2<f32>(in.px.x - in.p0_p1.x, in.p0_p1.y - in.px.y);
+    return premultiply(in.fill, coverage(sd_star5(rel, in.p2_size_stroke.z, 0.45)) * clip_factor(in));
+}
+
+@fragment
+fn fs_triangle(in: VsOut) -> @location(0) vec4<f32> {
+    let d = sd_triangle(in.px, in.p0_p1.xy, in.p0_p1.zw, in.p2_size_stroke.xy);
+    return premultiply(in.fill, coverage(d) * clip_factor(in));
 }

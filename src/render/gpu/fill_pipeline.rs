@@ -28,31 +28,53 @@ const ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
     4 => Float32x4,
 ];
 
-/// Create the fill render pipeline.
-pub(crate) fn create_fill_pipeline(
+/// The fragment programs of `fill.wgsl`: plain/edge-planed fills and hatching.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum FillProgram {
+    /// Polygons, half-planes, bands (`fs_main`).
+    Plain,
+    /// Hatched polygons (`fs_hatch`): stripe spacing in `planes[0][3]`, half width in `planes[1][3]`.
+    Hatch,
+}
+
+impl FillProgram {
+    /// The program for triangles carrying `planes`.
+    pub(crate) fn of(planes: &[[f32; 4]; 2]) -> FillProgram {
+        if planes[0][3] > 0.0 {
+            FillProgram::Hatch
+        } else {
+            FillProgram::Plain
+        }
+    }
+}
+
+/// The fill pipelines: `[Plain, Hatch]`.
+pub(crate) fn create_fill_pipelines(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     format: wgpu::TextureFormat,
     sample_count: u32,
-) -> wgpu::RenderPipeline {
+) -> [wgpu::RenderPipeline; 2] {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("bdmp fill.wgsl"),
         source: wgpu::ShaderSource::Wgsl(
             include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/fill.wgsl")).into(),
         ),
     });
-    let buffer = wgpu::VertexBufferLayout {
-        array_stride: std::mem::size_of::<FillVertex>() as wgpu::BufferAddress,
-        step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &ATTRIBUTES,
-    };
-    super::blended_pipeline::create_blended_pipeline(
-        device,
-        layout,
-        "bdmp fill pipeline",
-        &module,
-        buffer,
-        format,
-        sample_count,
-    )
+    ["fs_main", "fs_hatch"].map(|entry| {
+        let buffer = wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<FillVertex>() as wgpu::BufferAddress,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &ATTRIBUTES,
+        };
+        super::blended_pipeline::create_blended_pipeline(
+            device,
+            layout,
+            &format!("bdmp fill {entry}"),
+            &module,
+            (buffer, entry),
+            format,
+            sample_count,
+        )
+    })
 }

@@ -6,9 +6,10 @@ use lyon_tessellation::FillTessellator;
 use crate::render::draw::{
     clip_polygon_half_plane, Anchor, Item, MarkerKind, Panel, PixelRect, Rgba, Scene, Stroke, TextPos, WorldToPixel,
 };
-use crate::render::gpu::fill_pipeline::{FillVertex, NO_PLANE};
-use crate::render::gpu::sdf_pipeline::{kind, SdfInstance};
+use crate::render::gpu::fill_pipeline::{FillProgram, FillVertex, NO_PLANE};
+use crate::render::gpu::sdf_pipeline::{kind, SdfInstance, SdfProgram};
 use crate::render::gpu::tessellate::{fan_triangles_px, fill_triangles_px};
+use crate::render::gpu::SceneWork;
 use crate::render::RenderError;
 
 /// Vertices of the polygon standing in for a circle in a stretched (non equal-aspect) panel.
@@ -21,10 +22,10 @@ const LARGE_DISC_PX: f32 = 40.0;
 /// Which pipeline a run of draws uses, and the range of its instances or vertices.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Batch {
-    /// Instances of the SDF pipeline.
-    Sdf(Range<u32>),
-    /// Vertices of the fill pipeline.
-    Fill(Range<u32>),
+    /// Instances of one SDF program's pipeline.
+    Sdf(SdfProgram, Range<u32>),
+    /// Vertices of one fill program's pipeline.
+    Fill(FillProgram, Range<u32>),
 }
 
 /// A batch drawn with one scissor rectangle `[x, y, w, h]` in pixels.
@@ -52,6 +53,40 @@ pub(crate) struct Lowered {
     pub(crate) fill: Vec<FillVertex>,
     pub(crate) runs: Vec<DrawRun>,
     pub(crate) texts: Vec<TextJob>,
+}
+
+impl Lowered {
+    /// The amount of work in these batches (see [`SceneWork`]).
+    pub(crate) fn work(&self) -> SceneWork {
+        let triangle_px = |t: &[FillVertex]| {
+            let (a, b, c) = (t[0].px, t[1].px, t[2].px);
+            0.5 * f64::from(((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])).abs())
+        };
+        let quad_px = |i: &SdfInstance| {
+            let [x0, y0, x1, y1] = i.p0_p1;
+            let size = i.p2_size_stroke[2];
+            let px = match i.kind {
+                kind::SEGMENT | kind::EDGE => {
+                    let extent = size.max(0.5) + 1.0;
+                    ((x1 - x0).hypot(y1 - y0) + 2.0 * extent) * 2.0 * extent
+                }
+                kind::TRIANGLE => {
+                    let [x2, y2, ..] = i.p2_size_stroke;
+                    (x0.max(x1).max(x2) - x0.min(x1).min(x2) + 2.0) * (y0.max(y1).max(y2) - y0.min(y1).min(y2) + 2.0)
+                }
+                _ => (2.0 * (size + i.p2_size_stroke[3] + 1.0)).powi(2),
+            };
+            f64::from(px)
+        };
+        SceneWork {
+            fill_triangles: self.fill.len() / 3,
+            fill_px: self.fill.chunks_exact(3).map(triangle_px).sum(),
+            sdf_primitives: self.sdf.len(),
+            sdf_px: self.sdf.iter().map(quad_px).sum(),
+            draws: self.runs.len(),
+            texts: self.texts.len(),
+        }
+    }
 }
 
 /// Lowering state: output plus the current scissor.
@@ -134,15 +169,16 @@ impl Lowerer<'_> {
 
     fn push_sdf(&mut self, mut instance: SdfInstance) {
         instance.clip_px = self.clip_px();
+        let program = SdfProgram::of(&instance);
         let index = self.out.sdf.len() as u32;
         self.out.sdf.push(instance);
-        if let Some(DrawRun { scissor, batch: Batch::Sdf(range) }) = self.out.runs.last_mut() {
-            if *scissor == self.scissor && range.end == index {
+        if let Some(DrawRun { scissor, batch: Batch::Sdf(last, range) }) = self.out.runs.last_mut() {
+            if *scissor == self.scissor && *last == program && range.end == index {
                 range.end = index + 1;
                 return;
             }
         }
-        self.out.runs.push(DrawRun { scissor: self.scissor, batch: Batch::Sdf(index..index + 1) });
+        self.out.runs.push(DrawRun { scissor: self.scissor, batch: Batch::Sdf(program, index..index + 1) });
     }
 
     fn push_fill(&mut self, triangles_px: &[[f32; 2]], color: Rgba, planes: [[f32; 4]; 2]) {
@@ -154,13 +190,14 @@ impl Lowerer<'_> {
         let clip_px = self.clip_px();
         self.out.fill.extend(triangles_px.iter().map(|&px| FillVertex { px, color: premultiplied, clip_px, planes }));
         let end = self.out.fill.len() as u32;
-        if let Some(DrawRun { scissor, batch: Batch::Fill(range) }) = self.out.runs.last_mut() {
-            if *scissor == self.scissor && range.end == start {
+        let program = FillProgram::of(&planes);
+        if let Some(DrawRun { scissor, batch: Batch::Fill(last, range) }) = self.out.runs.last_mut() {
+            if *scissor == self.scissor && *last == program && range.end == start {
                 range.end = end;
                 return;
             }
         }
-        self.out.runs.push(DrawRun { scissor: self.scissor, batch: Batch::Fill(start..end) });
+        self.out.runs.push(DrawRun { scissor: self.scissor, batch: Batch::Fill(program, start..end) });
     }
 
     fn item(&mut self, item: &Item, map: &WorldToPixel, location: &str) -> Result<(), RenderError> {
@@ -612,7 +649,7 @@ mod tests {
             Item::Marker { pos: [0.5, 0.5], kind: MarkerKind::Square, size_px: 3.0, color: Rgba::BLACK },
         ]);
         let lowered = lower_scene(&scene, 8192, &mut FillTessellator::new()).unwrap();
-        let kinds: Vec<bool> = lowered.runs.iter().map(|r| matches!(r.batch, Batch::Sdf(_))).collect();
+        let kinds: Vec<bool> = lowered.runs.iter().map(|r| matches!(r.batch, Batch::Sdf(..))).collect();
         assert_eq!(kinds, vec![true, false, true], "sdf, fill, sdf");
     }
 }

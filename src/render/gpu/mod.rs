@@ -17,4 +17,4 @@ pub use adapter_summary::AdapterSummary;
 pub use backend::BackendChoice;
 pub use noise::{is_harmless_driver_message, HARMLESS_DRIVER_MESSAGES};
 pub use renderer::Renderer;
-pub use timings::FrameTimings;
+pub use timings::{FrameTimings, SceneWork};

@@ -6,13 +6,13 @@ use lyon_tessellation::FillTessellator;
 
 use crate::render::draw::Scene;
 use crate::render::gpu::backend::auto_rank;
-use crate::render::gpu::fill_pipeline::create_fill_pipeline;
+use crate::render::gpu::fill_pipeline::{create_fill_pipelines, FillProgram};
 use crate::render::gpu::gpu_buffer::GrowableBuffer;
 use crate::render::gpu::lower::{lower_scene, Batch};
-use crate::render::gpu::sdf_pipeline::create_sdf_pipeline;
+use crate::render::gpu::sdf_pipeline::{create_sdf_pipelines, SdfInstance};
 use crate::render::gpu::targets::{Targets, TARGET_FORMAT};
 use crate::render::gpu::text_layer::TextLayer;
-use crate::render::gpu::{AdapterSummary, BackendChoice, FrameTimings};
+use crate::render::gpu::{AdapterSummary, BackendChoice, FrameTimings, SceneWork};
 use crate::render::output::RgbaImage;
 use crate::render::RenderError;
 
@@ -40,11 +40,15 @@ pub struct Renderer {
     summary: AdapterSummary,
     sample_count: u32,
     max_dimension_px: u32,
-    sdf_pipeline: wgpu::RenderPipeline,
-    fill_pipeline: wgpu::RenderPipeline,
+    /// One pipeline per [`crate::render::gpu::sdf_pipeline::SdfProgram`], in `ALL` order.
+    sdf_pipelines: Vec<wgpu::RenderPipeline>,
+    /// `[Plain, Hatch]` fill pipelines.
+    fill_pipelines: [wgpu::RenderPipeline; 2],
     globals: wgpu::Buffer,
     globals_bind_group: wgpu::BindGroup,
     sdf_buffer: GrowableBuffer,
+    /// The SDF primitives expanded to six vertices each, reused between frames.
+    sdf_vertices: Vec<SdfInstance>,
     fill_buffer: GrowableBuffer,
     text: TextLayer,
     targets: Option<Targets>,
@@ -137,8 +141,8 @@ impl Renderer {
             bind_group_layouts: &[Some(&globals_layout)],
             immediate_size: 0,
         });
-        let sdf_pipeline = create_sdf_pipeline(&device, &layout, TARGET_FORMAT, sample_count);
-        let fill_pipeline = create_fill_pipeline(&device, &layout, TARGET_FORMAT, sample_count);
+        let sdf_pipelines = create_sdf_pipelines(&device, &layout, TARGET_FORMAT, sample_count);
+        let fill_pipelines = create_fill_pipelines(&device, &layout, TARGET_FORMAT, sample_count);
         let text = TextLayer::new(&device, &queue, TARGET_FORMAT, sample_count);
         let renderer = Renderer {
             device,
@@ -146,11 +150,12 @@ impl Renderer {
             summary,
             sample_count,
             max_dimension_px: limits.max_texture_dimension_2d,
-            sdf_pipeline,
-            fill_pipeline,
+            sdf_pipelines,
+            fill_pipelines,
             globals,
             globals_bind_group,
-            sdf_buffer: GrowableBuffer::new("bdmp sdf instances"),
+            sdf_buffer: GrowableBuffer::new("bdmp sdf vertices"),
+            sdf_vertices: Vec::new(),
             fill_buffer: GrowableBuffer::new("bdmp fill vertices"),
             text,
             targets: None,
@@ -191,6 +196,11 @@ impl Renderer {
 
     fn gpu_error(&self, stage: &str, message: impl std::fmt::Display) -> RenderError {
         RenderError::Gpu { adapter: self.summary.to_string(), stage: stage.to_string(), message: message.to_string() }
+    }
+
+    /// How much drawing `scene` asks for, without drawing it (for benchmarks).
+    pub fn scene_work(&mut self, scene: &Scene) -> Result<SceneWork, RenderError> {
+        Ok(lower_scene(scene, self.max_dimension_px, &mut self.tessellator)?.work())
     }
 
     /// Render `scene` and read it back as straight-alpha RGBA bytes, rows top to bottom.
@@ -257,7 +267,11 @@ impl Renderer {
         }
         let globals = Globals { viewport_px: [width_px as f32, height_px as f32], pad: [0.0; 2] };
         self.queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
-        self.sdf_buffer.upload(&self.device, &self.queue, bytemuck::cast_slice(&lowered.sdf));
+        // Each SDF primitive as six vertices of its quad (see sdf.wgsl: instancing is slow on
+        // llvmpipe).
+        self.sdf_vertices.clear();
+        self.sdf_vertices.extend(lowered.sdf.iter().flat_map(|instance| [*instance; 6]));
+        self.sdf_buffer.upload(&self.device, &self.queue, bytemuck::cast_slice(&self.sdf_vertices));
         self.fill_buffer.upload(&self.device, &self.queue, bytemuck::cast_slice(&lowered.fill));
         self.text.prepare(&self.device, &self.queue, &lowered.texts, width_px, height_px).map_err(|e| {
             RenderError::Gpu { adapter: self.summary.to_string(), stage: "preparing text".to_string(), message: e }
@@ -297,13 +311,13 @@ impl Renderer {
                 let [x, y, w, h] = run.scissor;
                 pass.set_scissor_rect(x, y, w, h);
                 match (&run.batch, sdf_buffer, fill_buffer) {
-                    (Batch::Sdf(range), Some(buffer), _) => {
-                        pass.set_pipeline(&self.sdf_pipeline);
+                    (Batch::Sdf(program, range), Some(buffer), _) => {
+                        pass.set_pipeline(&self.sdf_pipelines[program.index()]);
                         pass.set_vertex_buffer(0, buffer.slice(..));
-                        pass.draw(0..6, range.clone());
+                        pass.draw(range.start * 6..range.end * 6, 0..1);
                     }
-                    (Batch::Fill(range), _, Some(buffer)) => {
-                        pass.set_pipeline(&self.fill_pipeline);
+                    (Batch::Fill(program, range), _, Some(buffer)) => {
+                        pass.set_pipeline(&self.fill_pipelines[usize::from(*program == FillProgram::Hatch)]);
                         pass.set_vertex_buffer(0, buffer.slice(..));
                         pass.draw(range.clone(), 0..1);
                     }
@@ -338,7 +352,7 @@ impl Renderer {
         });
         self.text.trim();
         self.check_errors("rendering")?;
-        Ok(Pending { slot, receiver })
+        Ok(Pending { slot, receiver, opaque: scene.background.0[3] == 255 })
     }
 
     fn collect(&mut self, pending: Pending) -> Result<RgbaImage, RenderError> {
@@ -368,14 +382,22 @@ impl Renderer {
         {
             let mapped =
                 buffer.slice(..).get_mapped_range().map_err(|e| readback_error(format!("mapped range: {e}")))?;
-            for row in mapped.chunks(targets.padded_row_bytes as usize) {
-                pixels.extend_from_slice(&row[..row_bytes]);
+            if targets.padded_row_bytes as usize == row_bytes {
+                pixels.extend_from_slice(&mapped[..row_bytes * targets.height_px as usize]);
+            } else {
+                for row in mapped.chunks(targets.padded_row_bytes as usize) {
+                    pixels.extend_from_slice(&row[..row_bytes]);
+                }
             }
         }
         buffer.unmap();
         self.check_errors("reading back")?;
         let mut image = RgbaImage { width: targets.width_px, height: targets.height_px, pixels };
-        image.unpremultiply();
+        if !pending.opaque {
+            // Over an opaque background premultiplied blending keeps every pixel opaque, and
+            // opaque pixels are the same premultiplied or straight.
+            image.unpremultiply();
+        }
         Ok((image, (waited - start).as_secs_f64(), waited.elapsed().as_secs_f64()))
     }
 }
@@ -384,4 +406,6 @@ impl Renderer {
 struct Pending {
     slot: usize,
     receiver: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+    /// The scene's background is opaque, so is every pixel (no unpremultiplying needed).
+    opaque: bool,
 }

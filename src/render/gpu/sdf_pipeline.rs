@@ -10,6 +10,71 @@ pub(crate) mod kind {
     pub(crate) const EDGE: u32 = 5;
 }
 
+/// The fragment programs of `sdf.wgsl`, one pipeline each (see the shader's header: a branchy
+/// uber-shader cost llvmpipe the sum of every branch on every fragment).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum SdfProgram {
+    /// Solid segments and polygon fringe edges.
+    Segment,
+    /// Dashed segments.
+    SegmentDashed,
+    /// Discs with an optional solid ring.
+    Circle,
+    /// Discs with a dashed ring.
+    CircleDashed,
+    /// Square markers.
+    Box,
+    /// Star markers.
+    Star,
+    /// Arrow heads.
+    Triangle,
+}
+
+impl SdfProgram {
+    /// Every program, in pipeline-index order.
+    pub(crate) const ALL: [SdfProgram; 7] = [
+        SdfProgram::Segment,
+        SdfProgram::SegmentDashed,
+        SdfProgram::Circle,
+        SdfProgram::CircleDashed,
+        SdfProgram::Box,
+        SdfProgram::Star,
+        SdfProgram::Triangle,
+    ];
+
+    /// The program that draws `instance`.
+    pub(crate) fn of(instance: &SdfInstance) -> SdfProgram {
+        let dashed = instance.dash_s0[0] > 0.0 && instance.dash_s0[1] > 0.0;
+        match (instance.kind, dashed) {
+            (kind::SEGMENT | kind::EDGE, false) => SdfProgram::Segment,
+            (kind::SEGMENT | kind::EDGE, true) => SdfProgram::SegmentDashed,
+            (kind::CIRCLE, false) => SdfProgram::Circle,
+            (kind::CIRCLE, true) => SdfProgram::CircleDashed,
+            (kind::BOX, _) => SdfProgram::Box,
+            (kind::STAR, _) => SdfProgram::Star,
+            _ => SdfProgram::Triangle,
+        }
+    }
+
+    /// Index into [`SdfProgram::ALL`] (and the renderer's pipelines).
+    pub(crate) fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The WGSL fragment entry point.
+    fn entry_point(self) -> &'static str {
+        match self {
+            SdfProgram::Segment => "fs_segment",
+            SdfProgram::SegmentDashed => "fs_segment_dashed",
+            SdfProgram::Circle => "fs_circle",
+            SdfProgram::CircleDashed => "fs_circle_dashed",
+            SdfProgram::Box => "fs_box",
+            SdfProgram::Star => "fs_star",
+            SdfProgram::Triangle => "fs_triangle",
+        }
+    }
+}
+
 /// One instanced quad of `sdf.wgsl`, in pixels (y down). Colours are straight-alpha floats.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
@@ -40,29 +105,34 @@ const ATTRIBUTES: [wgpu::VertexAttribute; 7] = wgpu::vertex_attr_array![
     6 => Float32x4,
 ];
 
-/// Create the SDF render pipeline.
-pub(crate) fn create_sdf_pipeline(
+/// Create the SDF render pipelines, one per [`SdfProgram`] in [`SdfProgram::ALL`] order.
+pub(crate) fn create_sdf_pipelines(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     format: wgpu::TextureFormat,
     sample_count: u32,
-) -> wgpu::RenderPipeline {
+) -> Vec<wgpu::RenderPipeline> {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("bdmp sdf.wgsl"),
         source: wgpu::ShaderSource::Wgsl(include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/sdf.wgsl")).into()),
     });
-    let buffer = wgpu::VertexBufferLayout {
-        array_stride: std::mem::size_of::<SdfInstance>() as wgpu::BufferAddress,
-        step_mode: wgpu::VertexStepMode::Instance,
-        attributes: &ATTRIBUTES,
-    };
-    super::blended_pipeline::create_blended_pipeline(
-        device,
-        layout,
-        "bdmp sdf pipeline",
-        &module,
-        buffer,
-        format,
-        sample_count,
-    )
+    SdfProgram::ALL
+        .iter()
+        .map(|program| {
+            let buffer = wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<SdfInstance>() as wgpu::BufferAddress,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &ATTRIBUTES,
+            };
+            super::blended_pipeline::create_blended_pipeline(
+                device,
+                layout,
+                &format!("bdmp sdf {}", program.entry_point()),
+                &module,
+                (buffer, program.entry_point()),
+                format,
+                sample_count,
+            )
+        })
+        .collect()
 }

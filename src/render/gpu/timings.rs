@@ -25,3 +25,21 @@ impl FrameTimings {
         self.readback_s += other.readback_s;
     }
 }
+
+/// How much drawing a scene asks for (for benchmarks: llvmpipe's time grows with the shaded
+/// pixels and the number of draws).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SceneWork {
+    /// Filled triangles (polygons, half-planes, bands, hatches).
+    pub fill_triangles: usize,
+    /// Pixels those triangles cover, overlaps counted each time.
+    pub fill_px: f64,
+    /// SDF primitives (segments, circles, markers, arrow heads, fill fringes).
+    pub sdf_primitives: usize,
+    /// Pixels their quads cover (every quad pixel runs the fragment shader).
+    pub sdf_px: f64,
+    /// Draw calls.
+    pub draws: usize,
+    /// Pieces of text.
+    pub texts: usize,
+}
