@@ -386,9 +386,16 @@ impl Lowerer<'_> {
             return;
         }
         let radius_px = (radius * map.px_per_unit_x.max(map.px_per_unit_y)) as f32;
-        if !map.is_isotropic() || radius_px > LARGE_DISC_PX {
-            // A circle in a stretched panel is an ellipse, and a large circle's SDF quad costs
-            // its whole bounding square of fragments: draw either as a polygon (triangles and a
+        if map.is_isotropic() && radius_px > LARGE_DISC_PX && fill.is_some() && stroke.is_some() {
+            // A large circle: the fill as one SDF quad (two triangles; a triangulated polygon
+            // costs llvmpipe far more in thin triangles than the quad's extra corners), the
+            // outline as a polyline (a ring's SDF quad would shade its whole bounding square).
+            self.disc(map, center, radius, fill, None);
+            return self.disc(map, center, radius, None, stroke);
+        }
+        if !map.is_isotropic() || (radius_px > LARGE_DISC_PX && fill.is_none()) {
+            // A circle in a stretched panel is an ellipse, and a large ring's SDF quad costs its
+            // whole bounding square of fragments: draw either as a polygon (triangles and a
             // thin outline), with at most 0.1 px between the polygon and the true circle.
             let sagitta_px = 0.1f64;
             let vertices = (std::f64::consts::PI / (1.0 - sagitta_px / f64::from(radius_px).max(1.0)).acos())
