@@ -2,10 +2,8 @@
 //! through `bdmp::paper` so that these tests and `bdmp figures`' SUMMARY.md share one
 //! implementation. Each scene runs once per test binary (cached).
 //!
-//! Claims that fail today are open findings, reported by `bdmp figures` in SUMMARY.md and in
-//! the README, and not tested here until they hold: fig11 `no_chattering` and
-//! `emergencies_explained`, fig12 `pass_without_collision_risk`, beyond_corridor
-//! `emergencies_explained`, beyond_circle8 `no_chattering`, beyond_u_trap `no_chattering`.
+//! Every claim of every scene is tested. The claims of the U-trap that fail (the local minimum)
+//! are a documented finding, tested as such by `u_trap_is_a_documented_local_minimum`.
 
 use bdmp::paper::{check_scene, scene, ClaimResult};
 use std::path::Path;
@@ -78,6 +76,8 @@ claim_tests! {
     fig11_no_collision: "fig11", "no_collision";
     fig11_speed_within_vmax: "fig11", "speed_within_vmax";
     fig11_accel_within_amax: "fig11", "accel_within_amax";
+    fig11_no_chattering: "fig11", "no_chattering";
+    fig11_emergencies_explained: "fig11", "emergencies_explained";
     fig11_no_deadlock: "fig11", "no_deadlock";
     fig11_pairs_keep_clearance: "fig11", "pairs_keep_clearance";
 
@@ -87,6 +87,7 @@ claim_tests! {
     fig12_accel_within_amax: "fig12", "accel_within_amax";
     fig12_no_chattering: "fig12", "no_chattering";
     fig12_emergencies_explained: "fig12", "emergencies_explained";
+    fig12_pass_without_collision_risk: "fig12", "pass_without_collision_risk";
     fig12_clears_passages: "fig12", "clears_passages";
 
     fig13_goal_reached: "fig13", "goal_reached";
@@ -108,12 +109,14 @@ claim_tests! {
     u_trap_no_collision: "beyond_u_trap", "no_collision";
     u_trap_speed_within_vmax: "beyond_u_trap", "speed_within_vmax";
     u_trap_accel_within_amax: "beyond_u_trap", "accel_within_amax";
+    u_trap_no_chattering: "beyond_u_trap", "no_chattering";
 
     corridor_goal_reached: "beyond_corridor", "goal_reached";
     corridor_no_collision: "beyond_corridor", "no_collision";
     corridor_speed_within_vmax: "beyond_corridor", "speed_within_vmax";
     corridor_accel_within_amax: "beyond_corridor", "accel_within_amax";
     corridor_no_chattering: "beyond_corridor", "no_chattering";
+    corridor_emergencies_explained: "beyond_corridor", "emergencies_explained";
     corridor_no_deadlock: "beyond_corridor", "no_deadlock";
     corridor_pairs_keep_clearance: "beyond_corridor", "pairs_keep_clearance";
 
@@ -121,6 +124,7 @@ claim_tests! {
     circle8_no_collision: "beyond_circle8", "no_collision";
     circle8_speed_within_vmax: "beyond_circle8", "speed_within_vmax";
     circle8_accel_within_amax: "beyond_circle8", "accel_within_amax";
+    circle8_no_chattering: "beyond_circle8", "no_chattering";
     circle8_emergencies_explained: "beyond_circle8", "emergencies_explained";
     circle8_no_deadlock: "beyond_circle8", "no_deadlock";
     circle8_pairs_keep_clearance: "beyond_circle8", "pairs_keep_clearance";

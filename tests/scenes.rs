@@ -123,7 +123,7 @@ fn runs_are_bit_identical() {
 }
 
 /// The numeric golden. Pinned after checking by hand that this run is right: both robots reach
-/// their goals at 16.2 s, pass each other on their right (y < 0 for R1), with clearance 0.053 m
+/// their goals at 16.1 s, pass each other on their right (y < 0 for R1), with clearance 0.055 m
 /// and no emergency (see `two_robots_head_on`). A change here means the simulation drifted:
 /// find out why before re-pinning it.
 #[test]
@@ -132,7 +132,7 @@ fn numeric_golden_head_on() {
     assert_eq!(d, HEAD_ON_DIGEST, "trajectory digest changed: {d:#018x}");
 }
 
-const HEAD_ON_DIGEST: u64 = 0x3241_d3d1_1b41_9869;
+const HEAD_ON_DIGEST: u64 = 0x5546_798e_69a0_840e;
 
 #[test]
 fn model_error_is_absorbed_by_the_tracking_law() {

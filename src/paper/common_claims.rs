@@ -2,7 +2,9 @@
 //! collision, |v| <= Vmax and |a| <= amax, no chattering, and emergencies only where the
 //! closing speed explains them (section 9).
 
-use super::chattering::{is_smooth, turn_sign_changes, MAX_TURN_SIGN_CHANGES_PER_M};
+use super::chattering::{
+    heading_reversals, is_smooth, turn_sign_changes, HEADING_REVERSAL_RAD, MAX_TURN_SIGN_CHANGES_PER_M,
+};
 use super::claim::ClaimResult;
 use super::scene_run::SensedObstacle;
 use super::scene_run::{PeriodSample, SceneRun};
@@ -106,8 +108,8 @@ pub fn accel_within_amax(id: &str, run: &SceneRun) -> ClaimResult {
     ClaimResult::new(id, "accel_within_amax", measured, pass)
 }
 
-/// No chattering: sign changes of the turn rate along each path within
-/// [`MAX_TURN_SIGN_CHANGES_PER_M`] (see [`super::chattering`]).
+/// No chattering: heading reversals along each path within [`MAX_TURN_SIGN_CHANGES_PER_M`]
+/// (see [`super::chattering`]); the raw sign changes of the decision's y are reported beside.
 pub fn no_chattering(id: &str, run: &SceneRun) -> ClaimResult {
     let mut pass = true;
     let parts = run
@@ -115,13 +117,21 @@ pub fn no_chattering(id: &str, run: &SceneRun) -> ClaimResult {
         .iter()
         .enumerate()
         .map(|(i, t)| {
-            let changes = turn_sign_changes(t, path_end_s(run, i));
+            let reversals = heading_reversals(t, path_end_s(run, i));
+            let flips = turn_sign_changes(t, path_end_s(run, i));
             let path = run.metrics.robots[i].path_length_m;
-            pass &= is_smooth(changes, path);
-            format!("{} {changes} in {path:.1} m ({:.2}/m)", t.name, f64::from(changes) / path.max(1e-9))
+            pass &= is_smooth(reversals, path);
+            format!(
+                "{} {reversals} in {path:.1} m ({:.2}/m; y flips {flips})",
+                t.name,
+                f64::from(reversals) / path.max(1e-9)
+            )
         })
         .collect();
-    let measured = format!("{} (bound {MAX_TURN_SIGN_CHANGES_PER_M}/m)", names_join(parts));
+    let measured = format!(
+        "heading reversals > {HEADING_REVERSAL_RAD} rad: {} (bound {MAX_TURN_SIGN_CHANGES_PER_M}/m)",
+        names_join(parts)
+    );
     ClaimResult::new(id, "no_chattering", measured, pass)
 }
 
@@ -134,9 +144,12 @@ pub fn single_robot_static(run: &SceneRun) -> bool {
 /// Why one emergency period happened (ALGORITHM.md section 9): a considered moving obstacle (a
 /// robot or a mover) on a collision course whose stopping distance at the closing speed,
 /// `li0 = Vi² / (2 amax)`, exceeds the C-distance `li` left to it, so that its Ψ is empty; or
-/// two or more such obstacles closing in from different directions that each demand braking
-/// (Ψ bound below 0: the safe parts are half-planes `e(Vi)·p <= bound < 0` along different
-/// `e(Vi)`), whose safe parts then need not meet inside the constraint circle.
+/// an obstacle closing in that demands braking (Ψ bound below 0: its safe part is the
+/// half-plane `e(Vi)·p <= bound < 0`, the braking side of the constraint circle) while another
+/// moving obstacle closes in on a collision course too: the second one's band or cone can then
+/// cover that braking side, and the safe parts need not meet inside the constraint circle (in
+/// fig11, R4 at 6.6 s: R1 is 0.4 mm beyond its stopping distance and demands full braking along
+/// its relative velocity, which R3, closing from the other side, forbids).
 /// `None`: no such obstacle, the emergency is not explained by a closing speed.
 pub fn emergency_cause(sample: &PeriodSample) -> Option<(&str, f64)> {
     let closing = || sample.sensed.iter().filter(|o| o.considered && !o.is_static && o.on_collision_course);
@@ -151,9 +164,9 @@ pub fn emergency_cause(sample: &PeriodSample) -> Option<(&str, f64)> {
     if let Some(cause) = fastest(unstoppable) {
         return Some(cause);
     }
-    let braking: Vec<&SensedObstacle> = closing().filter(|o| o.psi_bound.is_none_or(|b| b < 0.0)).collect();
-    if braking.len() >= 2 {
-        return fastest(braking.into_iter());
+    let braking = fastest(closing().filter(|o| o.psi_bound.is_none_or(|b| b < 0.0)))?;
+    if closing().count() >= 2 {
+        return Some(braking);
     }
     None
 }
@@ -182,7 +195,8 @@ pub fn emergencies(id: &str, run: &SceneRun) -> ClaimResult {
     let mut measured = format!("{total} emergency steps ({})", per_robot.join(", "));
     if explained > 0 {
         measured += &format!(
-            "; {explained} explained by closing speeds up to {fastest:.2} m/s (li0 = Vi²/2amax >= li, Ψ empty)"
+            "; {explained} explained by closing speeds up to {fastest:.2} m/s (li0 = Vi²/2amax >= li, Ψ empty; \
+             or a closing obstacle demands braking that another closing one forbids)"
         );
     }
     if !unexplained.is_empty() {

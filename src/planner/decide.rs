@@ -16,7 +16,7 @@ use super::solver::{solve, DecisionSet};
 use super::stopping_distance::stopping_distance;
 use super::tangent_angles::tangent_angles;
 use crate::geometry::{angle_of, perp, unit};
-use crate::scenario::{LowSpeedModel, PlannerParams};
+use crate::scenario::{LowSpeedModel, OtherRobots, PlannerParams};
 use crate::Vec2;
 
 /// Below this speed the robot counts as at rest and plans with the virtual velocity
@@ -116,9 +116,16 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
             redesigned_tangent_angle(dead_band(gamma_plus, params.dead_band_rad), li_redesign, li0, params.ks);
         let mut dl_minus =
             redesigned_tangent_angle(dead_band(gamma_minus, params.dead_band_rad), li_redesign, li0, params.ks);
-        let use_cone = params.low_speed_model == LowSpeedModel::Cone && vi < 2.0 * radius;
+        // The relative speed the DLs are built with: Vi, or Vi / 2 for another robot avoided
+        // reciprocally (it takes the other half of the change). Not at rest: there Vi is built
+        // from the virtual velocity, which the robot does not have, and half of it moved the
+        // exact cone's apex to a point that backs the robot away (head_on: both backed off and
+        // then drove side by side for metres).
+        let reciprocal = o.is_robot && params.other_robots == OtherRobots::Reciprocal && !virtual_velocity;
+        let dl_speed = if reciprocal { 0.5 * vi } else { vi };
+        let use_cone = params.low_speed_model == LowSpeedModel::Cone && dl_speed < 2.0 * radius;
         (dl_plus, dl_minus) = cut_to_facing_half_plane(gamma_plus, gamma_minus, dl_plus, dl_minus);
-        let band = DangerousBand::new(alpha, vi, dl_plus, dl_minus);
+        let band = DangerousBand::new(alpha, dl_speed, dl_plus, dl_minus);
         // Ψ needs a distance to stop within. Off a collision course the ray misses (li = ∞);
         // there the distance to the enlarged boundary is used instead, so that a decision that
         // turns into the obstacle is only "safe" if stopping is still possible (the paper
@@ -140,7 +147,7 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         if considered {
             constraints.push(ObstacleConstraint {
                 band,
-                cone: use_cone.then(|| ExactCone::new(alpha, vi, dl_plus, dl_minus)),
+                cone: use_cone.then(|| ExactCone::new(alpha, dl_speed, dl_plus, dl_minus)),
                 safe: bound.map(|b| SafePart { direction: psi_direction, bound: b, brake_point }),
             });
         }
@@ -152,6 +159,7 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
             considered,
             distance_m: o.distance_m,
             relative_speed_mps: vi,
+            dl_speed_mps: dl_speed,
             alpha_rad: alpha,
             gamma_plus_rad: gamma_plus,
             gamma_minus_rad: gamma_minus,
@@ -281,4 +289,59 @@ pub fn emergency_point(
     let world = -rel.normalize_or_zero() * radius.min(rel.length());
     let p = Vec2::new(world.dot(e_v), perp(e_v).dot(world));
     Vec2::new(p.x.min(speed_cap_x.max(-radius)), p.y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::PerceivedObstacle;
+    use crate::sensing::{clip_to_range, tangent_cones};
+    use crate::world::Shape;
+
+    /// A robot at the origin at 0.5 m/s along x and, 1.2 m ahead and 0.1 m to the left, a disc
+    /// of radius 0.3 coming the other way at 0.5 m/s: another robot or a plain moving obstacle.
+    fn head_on(is_robot: bool) -> Perception {
+        let at = Vec2::new(1.2, 0.1);
+        let elements = clip_to_range(&Shape::Circle { radius_m: 0.3 }, at, Vec2::ZERO, 1.5);
+        let obstacles = tangent_cones(&elements, 0.35)
+            .into_iter()
+            .map(|g| {
+                let mut o = PerceivedObstacle::from_cone("R2", 0, false, Vec2::new(-0.5, 0.0), 0.35, g);
+                o.is_robot = is_robot;
+                o
+            })
+            .collect();
+        Perception {
+            robot: "R1".into(),
+            time_s: 0.0,
+            position: Vec2::ZERO,
+            velocity: Vec2::new(0.5, 0.0),
+            goal: Vec2::new(5.0, 0.0),
+            max_speed_mps: 0.5,
+            max_accel_mps2: 0.5,
+            obstacles,
+        }
+    }
+
+    #[test]
+    fn a_reciprocal_robot_gets_the_band_of_half_the_relative_speed() {
+        let paper = PlannerParams { other_robots: OtherRobots::Obstacles, ..PlannerParams::default() };
+        let full = &decision_space(&head_on(true), &paper).obstacle_records[0];
+        let half = &decision_space(&head_on(true), &PlannerParams::default()).obstacle_records[0];
+        assert!((full.relative_speed_mps - 1.0).abs() < 1e-12, "closing at 1 m/s");
+        assert_eq!(full.dl_speed_mps, full.relative_speed_mps, "the paper: full relative speed");
+        assert_eq!(half.dl_speed_mps, 0.5 * half.relative_speed_mps, "reciprocal: half");
+        // (27): offsets Vi γ± halve; the tangent angles themselves do not change.
+        assert!(
+            (half.offset_plus - 0.5 * full.offset_plus).abs() < 1e-12,
+            "{} vs {}",
+            half.offset_plus,
+            full.offset_plus
+        );
+        assert!((half.offset_minus - 0.5 * full.offset_minus).abs() < 1e-12);
+        assert_eq!(half.dl_gamma_plus_rad, full.dl_gamma_plus_rad);
+        // A moving obstacle that is not a robot keeps the full speed under either setting.
+        let mover = &decision_space(&head_on(false), &PlannerParams::default()).obstacle_records[0];
+        assert_eq!(mover.dl_speed_mps, mover.relative_speed_mps);
+    }
 }

@@ -13,6 +13,9 @@ pub struct PerceivedObstacle {
     pub part: usize,
     /// Whether the obstacle is static (static ones count only within the static range).
     pub is_static: bool,
+    /// Whether it is another robot planning by the same method (see
+    /// [`crate::scenario::OtherRobots`]).
+    pub is_robot: bool,
     /// Its measured velocity vOi (world frame).
     pub velocity: Vec2,
     /// Its acceleration aOi (taken as zero within a period by the simulator).
@@ -45,6 +48,7 @@ impl PerceivedObstacle {
             name: name.to_string(),
             part,
             is_static,
+            is_robot: false,
             velocity,
             acceleration: Vec2::ZERO,
             cone_center_rad: cone.center_rad,

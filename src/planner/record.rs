@@ -41,6 +41,9 @@ pub struct ObstacleRecord {
     pub distance_m: f64,
     /// Vi.
     pub relative_speed_mps: f64,
+    /// The relative speed its DLs and exact cone are built with: Vi, or Vi / 2 for another
+    /// robot avoided reciprocally (`planner.other_robots`).
+    pub dl_speed_mps: f64,
     /// αi.
     pub alpha_rad: f64,
     /// γi+ as sensed (before the dead band).

@@ -57,6 +57,24 @@ pub enum LowSpeedModel {
     Band,
 }
 
+/// How a robot plans around another robot (ALGORITHM.md section 1: "another robot is, to each
+/// robot, a moving disc obstacle").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum OtherRobots {
+    /// Reciprocal (default): each of two robots takes half of the change of their relative
+    /// velocity that their DLs ask for, as in reciprocal velocity obstacles (van den Berg et al.
+    /// 2008): the other robot, planning by the same rule, takes the other half. Its DLs and
+    /// exact cone are those of relative speed Vi / 2 (the band offsets `Vi γ±` halve; the
+    /// cone's apex moves to `-Vi e(αi) / 2`).
+    #[default]
+    Reciprocal,
+    /// The paper to the letter: another robot is an obstacle that keeps its velocity. Two
+    /// robots that meet both take the whole change, overshoot together and, in contact at low
+    /// relative speed, flip between the two sides of each other's cone every period.
+    Obstacles,
+}
+
 /// The planner's settings. Defaults are the paper's (Sec. 4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -77,6 +95,8 @@ pub struct PlannerParams {
     pub margin_m: f64,
     /// Low relative speed model (ALGORITHM.md section 6b).
     pub low_speed_model: LowSpeedModel,
+    /// How other robots are avoided.
+    pub other_robots: OtherRobots,
 }
 
 impl Default for PlannerParams {
@@ -90,6 +110,7 @@ impl Default for PlannerParams {
             static_range_m: 1.0,
             margin_m: 0.05,
             low_speed_model: LowSpeedModel::Cone,
+            other_robots: OtherRobots::Reciprocal,
         }
     }
 }
@@ -100,11 +121,16 @@ impl Default for PlannerParams {
 pub struct SensorParams {
     /// Sensing range about the robot's centre.
     pub range_m: f64,
+    /// Static obstacles block the view (default): another robot or a moving obstacle is not
+    /// sensed while every line of sight to its near side crosses a static obstacle, as for the
+    /// paper's sonars and camera. `false`: the sensor sees through everything (the paper's
+    /// simulations do not say).
+    pub occlusion: bool,
 }
 
 impl Default for SensorParams {
     fn default() -> Self {
-        Self { range_m: 1.5 }
+        Self { range_m: 1.5, occlusion: true }
     }
 }
 

@@ -4,6 +4,7 @@ use super::clip::clip_to_range;
 use super::element::SensedElement;
 use super::spatial_grid::SpatialGrid;
 use super::tangent_cone::tangent_cones;
+use crate::geometry::{angle_of, distance_to_segment, segments_intersect, unit};
 use crate::planner::{PerceivedObstacle, Perception};
 use crate::world::Shape;
 use crate::Vec2;
@@ -58,21 +59,37 @@ pub struct SceneView<'a> {
 
 /// What robot `index` perceives: every obstacle and other robot within `range_m`, clipped,
 /// enlarged by its radius plus `margin_m`, and grouped into tangent cones. Obstacles come first
-/// (scene order), then other robots (scene order): a fixed order for determinism.
-pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64) -> Perception {
+/// (scene order), then other robots (scene order): a fixed order for determinism. With
+/// `occlusion`, moving obstacles and other robots hidden behind static obstacles are left out
+/// (see [`hidden`]).
+pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64, occlusion: bool) -> Perception {
     let me = &scene.robots[index];
     let rho = me.radius_m + margin_m;
     let mut obstacles = Vec::new();
-    let mut push = |name: &str, is_static: bool, velocity: Vec2, elements: Vec<SensedElement>| {
+    let occluders: Vec<Occluder<'_>> = if occlusion {
+        scene
+            .obstacle_grid
+            .query(me.position, range_m)
+            .into_iter()
+            .map(|k| &scene.obstacles[k])
+            .filter(|o| o.is_static)
+            .map(|o| Occluder { shape: o.shape, origin: o.origin })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut push = |name: &str, is_robot: bool, is_static: bool, velocity: Vec2, elements: Vec<SensedElement>| {
         for (part, g) in tangent_cones(&elements, rho).into_iter().enumerate() {
-            obstacles.push(PerceivedObstacle::from_cone(name, part, is_static, velocity, rho, g));
+            let mut obstacle = PerceivedObstacle::from_cone(name, part, is_static, velocity, rho, g);
+            obstacle.is_robot = is_robot;
+            obstacles.push(obstacle);
         }
     };
     for k in scene.obstacle_grid.query(me.position, range_m) {
         let o = &scene.obstacles[k];
         let elements = clip_to_range(o.shape, o.origin, me.position, range_m);
-        if !elements.is_empty() {
-            push(o.name, o.is_static, o.velocity, elements);
+        if !elements.is_empty() && (o.is_static || !hidden(&sight_points(&elements), me.position, &occluders)) {
+            push(o.name, false, o.is_static, o.velocity, elements);
         }
     }
     for k in scene.robot_grid.query(me.position, range_m) {
@@ -82,8 +99,10 @@ pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64
         let r = &scene.robots[k];
         let disc = Shape::Circle { radius_m: r.radius_m };
         let elements = clip_to_range(&disc, r.position, me.position, range_m);
-        if !elements.is_empty() {
-            push(&r.name, false, r.velocity, elements);
+        if !elements.is_empty()
+            && !hidden(&near_side_points(r.position - me.position, r.radius_m), me.position, &occluders)
+        {
+            push(&r.name, true, false, r.velocity, elements);
         }
     }
     Perception {
@@ -95,5 +114,129 @@ pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64
         max_speed_mps: me.max_speed_mps,
         max_accel_mps2: me.max_accel_mps2,
         obstacles,
+    }
+}
+
+/// A static obstacle that blocks lines of sight.
+struct Occluder<'a> {
+    shape: &'a Shape,
+    origin: Vec2,
+}
+
+impl Occluder<'_> {
+    /// Whether the open line of sight from `eye` to `target` (world frame) crosses the
+    /// obstacle's true boundary.
+    fn blocks(&self, eye: Vec2, target: Vec2) -> bool {
+        match self.shape {
+            Shape::Circle { radius_m } => {
+                let c = self.origin;
+                // Blocked where the segment passes within the radius of the centre.
+                distance_to_segment(c, eye, target) < *radius_m
+            }
+            shape => shape.segments(self.origin).iter().any(|&(a, b)| segments_intersect(eye, target, a, b)),
+        }
+    }
+}
+
+/// Points on the near side of a disc at `center` (relative to the eye) of `radius_m`: the point
+/// facing the eye and points 40° and 80° to either side of it about the disc's centre.
+fn near_side_points(center: Vec2, radius_m: f64) -> Vec<Vec2> {
+    let toward = angle_of(-center);
+    [0.0_f64, 40.0, -40.0, 80.0, -80.0].iter().map(|deg| center + unit(toward + deg.to_radians()) * radius_m).collect()
+}
+
+/// Points of sensed elements (relative to the eye) to look at: each element's nearest point,
+/// ends and middle.
+fn sight_points(elements: &[SensedElement]) -> Vec<Vec2> {
+    let mut points = Vec::new();
+    for e in elements {
+        points.push(e.nearest_point());
+        match *e {
+            SensedElement::Segment { a, b } => points.extend([a, b, 0.5 * (a + b)]),
+            SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+                points.extend([0.0, 0.5, 1.0].map(|f| center + unit(start_rad + f * span_rad) * radius_m))
+            }
+        }
+    }
+    points
+}
+
+/// Whether every line of sight from `eye` (world frame) to `points` (relative to the eye) is
+/// blocked by one of `occluders`. A point inside an occluder counts as blocked.
+fn hidden(points: &[Vec2], eye: Vec2, occluders: &[Occluder<'_>]) -> bool {
+    !occluders.is_empty()
+        && points
+            .iter()
+            .all(|&p| occluders.iter().any(|o| o.blocks(eye, eye + p) || o.shape.contains(o.origin, eye + p)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn robot(name: &str, x: f64, y: f64) -> RobotView {
+        RobotView {
+            name: name.to_string(),
+            position: Vec2::new(x, y),
+            velocity: Vec2::ZERO,
+            radius_m: 0.3,
+            goal: Vec2::new(5.0, 0.0),
+            max_speed_mps: 0.5,
+            max_accel_mps2: 0.5,
+        }
+    }
+
+    /// R1 at the origin, R2 1.2 m to its right; optionally a static wall between them (a
+    /// segment from (0.6, y0) to (0.6, y1)) and a mover M beside R2.
+    fn sensed(wall: Option<(f64, f64)>, occlusion: bool) -> Vec<(String, bool)> {
+        let robots = [robot("R1", 0.0, 0.0), robot("R2", 1.2, 0.0)];
+        let wall_shape =
+            Shape::Polyline(vec![Vec2::new(0.0, wall.map_or(0.0, |w| w.0)), Vec2::new(0.0, wall.map_or(0.0, |w| w.1))]);
+        let mover = Shape::Circle { radius_m: 0.2 };
+        let mut obstacles = vec![ObstacleView {
+            name: "M",
+            shape: &mover,
+            origin: Vec2::new(1.2, 0.5),
+            velocity: Vec2::new(-0.35, 0.0),
+            is_static: false,
+        }];
+        if wall.is_some() {
+            obstacles.push(ObstacleView {
+                name: "W",
+                shape: &wall_shape,
+                origin: Vec2::new(0.6, 0.0),
+                velocity: Vec2::ZERO,
+                is_static: true,
+            });
+        }
+        let robot_grid = SpatialGrid::build(
+            1.0,
+            robots.iter().enumerate().map(|(i, r)| (i, (r.position - Vec2::splat(0.3), r.position + Vec2::splat(0.3)))),
+        );
+        let obstacle_grid =
+            SpatialGrid::build(1.0, obstacles.iter().enumerate().map(|(i, o)| (i, o.shape.bounds(o.origin))));
+        let scene = SceneView {
+            time_s: 0.0,
+            robots: &robots,
+            obstacles: &obstacles,
+            robot_grid: &robot_grid,
+            obstacle_grid: &obstacle_grid,
+        };
+        perceive(&scene, 0, 1.5, 0.05, occlusion).obstacles.into_iter().map(|o| (o.name, o.is_robot)).collect()
+    }
+
+    #[test]
+    fn a_wall_hides_the_robot_and_mover_behind_it() {
+        let names = |v: Vec<(String, bool)>| v.into_iter().map(|(n, _)| n).collect::<Vec<_>>();
+        assert_eq!(names(sensed(None, true)), ["M", "R2"], "open view: both seen");
+        assert_eq!(names(sensed(Some((-1.0, 1.0)), true)), ["W"], "a 2 m wall hides both");
+        assert_eq!(names(sensed(Some((-1.0, 1.0)), false)), ["M", "W", "R2"], "occlusion off: seen through");
+        // A short wall hides the middle of R2 but not its top and bottom: still seen.
+        assert_eq!(names(sensed(Some((-0.05, 0.05)), true)), ["M", "W", "R2"], "partly hidden is seen");
+    }
+
+    #[test]
+    fn other_robots_are_marked_as_robots() {
+        assert_eq!(sensed(None, true), [("M".to_string(), false), ("R2".to_string(), true)]);
     }
 }

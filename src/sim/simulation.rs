@@ -153,9 +153,10 @@ impl Simulation {
             obstacle_grid: &obstacle_grid,
         };
         let params = &self.scenario.planner;
-        let (range, margin) = (self.scenario.sensor.range_m, params.margin_m);
+        let sensor = &self.scenario.sensor;
+        let (range, margin, occlusion) = (sensor.range_m, params.margin_m, sensor.occlusion);
         let plan_one = |i: usize| {
-            let perception = perceive(&scene, i, range, margin);
+            let perception = perceive(&scene, i, range, margin, occlusion);
             let started = Instant::now();
             let d = decide(&perception, params);
             (d, started.elapsed().as_secs_f64() * 1e6)

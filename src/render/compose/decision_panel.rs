@@ -48,7 +48,7 @@ fn lerp(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
 /// or the exact cone (ALGORITHM.md section 6b) split into wedges of at most 90 degrees.
 fn dangerous_region(o: &ObstacleRecord, window: &[[f64; 2]], reach: f64) -> Vec<Vec<[f64; 2]>> {
     if o.model == "cone" {
-        let apex = [-o.relative_speed_mps * o.alpha_rad.cos(), -o.relative_speed_mps * o.alpha_rad.sin()];
+        let apex = [-o.dl_speed_mps * o.alpha_rad.cos(), -o.dl_speed_mps * o.alpha_rad.sin()];
         let (lo, hi) = (o.alpha_rad + o.dl_gamma_minus_rad, o.alpha_rad + o.dl_gamma_plus_rad);
         if hi - lo >= 2.0 * PI {
             return vec![window.to_vec()];
@@ -98,7 +98,7 @@ type LabelledLine = (&'static str, [f64; 2], [f64; 2], [f64; 2]);
 fn decision_lines(o: &ObstacleRecord, window: (f64, f64, f64, f64)) -> Vec<LabelledLine> {
     let mut out = Vec::new();
     if o.model == "cone" {
-        let apex = [-o.relative_speed_mps * o.alpha_rad.cos(), -o.relative_speed_mps * o.alpha_rad.sin()];
+        let apex = [-o.dl_speed_mps * o.alpha_rad.cos(), -o.dl_speed_mps * o.alpha_rad.sin()];
         if o.dl_gamma_plus_rad - o.dl_gamma_minus_rad >= 2.0 * PI {
             return out;
         }
