@@ -263,26 +263,13 @@ fn run_video_streams_one_frame_per_drawn_period() {
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
 
-#[test]
-fn ctrl_c_during_bdmp_video_leaves_no_final_and_no_temporary_file() {
-    let dir = temp_dir("sigint");
-    let frames = dir.join("frames");
-    write_frame_files(&frames, 400, 200, 150);
-    let out_dir = dir.join("out");
-    std::fs::create_dir_all(&out_dir).expect("out dir");
-    let out = out_dir.join("v.gif");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_bdmp"))
-        .args(["video", frames.to_str().expect("utf-8"), "-o", out.to_str().expect("utf-8")])
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("spawn bdmp video");
-    // Wait until encoding has begun (its temporary file exists), then interrupt.
-    let tmp = out_dir.join(format!("v.gif.tmp{}", child.id()));
+/// Wait until `tmp` exists (the child has started writing), send SIGINT, and check that the
+/// child exits with 130 saying it was interrupted.
+fn interrupt_once_file_appears(mut child: std::process::Child, tmp: &Path, what: &str) {
     let start = std::time::Instant::now();
     while !tmp.exists() {
         assert!(start.elapsed().as_secs() < 60, "the temporary file {} never appeared", tmp.display());
-        assert!(child.try_wait().expect("poll").is_none(), "bdmp video ended before it could be interrupted");
+        assert!(child.try_wait().expect("poll").is_none(), "{what} ended before it could be interrupted");
         std::thread::sleep(std::time::Duration::from_millis(2));
     }
     let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill -INT");
@@ -291,6 +278,25 @@ fn ctrl_c_during_bdmp_video_leaves_no_final_and_no_temporary_file() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(130), "exit status 130 after Ctrl-C: {stderr}");
     assert!(stderr.contains("interrupted"), "says it was interrupted: {stderr}");
+}
+
+#[test]
+fn ctrl_c_during_bdmp_video_leaves_no_final_and_no_temporary_file() {
+    let dir = temp_dir("sigint");
+    let frames = dir.join("frames");
+    write_frame_files(&frames, 400, 200, 150);
+    let out_dir = dir.join("out");
+    std::fs::create_dir_all(&out_dir).expect("out dir");
+    let out = out_dir.join("v.gif");
+    let child = Command::new(env!("CARGO_BIN_EXE_bdmp"))
+        .args(["video", frames.to_str().expect("utf-8"), "-o", out.to_str().expect("utf-8")])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn bdmp video");
+    // Wait until encoding has begun (its temporary file exists), then interrupt.
+    let tmp = out_dir.join(format!("v.gif.tmp{}", child.id()));
+    interrupt_once_file_appears(child, &tmp, "bdmp video");
     assert!(names(&out_dir).is_empty(), "no video and no temporary file: {:?}", names(&out_dir));
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
@@ -307,25 +313,14 @@ fn ctrl_c_during_bdmp_run_leaves_no_output_file() {
     )
     .expect("scenario");
     let out = dir.join("out");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_bdmp"))
+    let child = Command::new(env!("CARGO_BIN_EXE_bdmp"))
         .args(["run", scenario.to_str().expect("utf-8"), "--out", out.to_str().expect("utf-8")])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("spawn bdmp run");
     let tmp = out.join(format!("trajectory.csv.tmp{}", child.id()));
-    let start = std::time::Instant::now();
-    while !tmp.exists() {
-        assert!(start.elapsed().as_secs() < 60, "the temporary file {} never appeared", tmp.display());
-        assert!(child.try_wait().expect("poll").is_none(), "bdmp run ended before it could be interrupted");
-        std::thread::sleep(std::time::Duration::from_millis(2));
-    }
-    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill -INT");
-    assert!(status.success(), "signal sent");
-    let output = child.wait_with_output().expect("wait");
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(130), "exit status 130 after Ctrl-C: {stderr}");
-    assert!(stderr.contains("interrupted"), "says it was interrupted: {stderr}");
+    interrupt_once_file_appears(child, &tmp, "bdmp run");
     assert!(names(&out).is_empty(), "no output and no temporary file: {:?}", names(&out));
     std::fs::remove_dir_all(&dir).expect("clean up");
 }

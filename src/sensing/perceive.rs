@@ -66,12 +66,10 @@ pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64
     let me = &scene.robots[index];
     let rho = me.radius_m + margin_m;
     let mut obstacles = Vec::new();
+    let near = scene.obstacle_grid.query(me.position, range_m);
     let occluders: Vec<Occluder<'_>> = if occlusion {
-        scene
-            .obstacle_grid
-            .query(me.position, range_m)
-            .into_iter()
-            .map(|k| &scene.obstacles[k])
+        near.iter()
+            .map(|&k| &scene.obstacles[k])
             .filter(|o| o.is_static)
             .map(|o| Occluder { shape: o.shape, origin: o.origin })
             .collect()
@@ -85,10 +83,10 @@ pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64
             obstacles.push(obstacle);
         }
     };
-    for k in scene.obstacle_grid.query(me.position, range_m) {
+    for k in near {
         let o = &scene.obstacles[k];
         let elements = clip_to_range(o.shape, o.origin, me.position, range_m);
-        if !elements.is_empty() && (o.is_static || !hidden(&sight_points(&elements), me.position, &occluders)) {
+        if !elements.is_empty() && (o.is_static || !hidden(me.position, &occluders, || sight_points(&elements))) {
             push(o.name, false, o.is_static, o.velocity, elements);
         }
     }
@@ -100,7 +98,7 @@ pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64
         let disc = Shape::Circle { radius_m: r.radius_m };
         let elements = clip_to_range(&disc, r.position, me.position, range_m);
         if !elements.is_empty()
-            && !hidden(&near_side_points(r.position - me.position, r.radius_m), me.position, &occluders)
+            && !hidden(me.position, &occluders, || near_side_points(r.position - me.position, r.radius_m))
         {
             push(&r.name, true, false, r.velocity, elements);
         }
@@ -161,11 +159,12 @@ fn sight_points(elements: &[SensedElement]) -> Vec<Vec2> {
     points
 }
 
-/// Whether every line of sight from `eye` (world frame) to `points` (relative to the eye) is
-/// blocked by one of `occluders`. A point inside an occluder counts as blocked.
-fn hidden(points: &[Vec2], eye: Vec2, occluders: &[Occluder<'_>]) -> bool {
+/// Whether every line of sight from `eye` (world frame) to the points `points()` gives
+/// (relative to the eye) is blocked by one of `occluders`; the points are only built when there
+/// is an occluder. A point inside an occluder counts as blocked.
+fn hidden(eye: Vec2, occluders: &[Occluder<'_>], points: impl FnOnce() -> Vec<Vec2>) -> bool {
     !occluders.is_empty()
-        && points
+        && points()
             .iter()
             .all(|&p| occluders.iter().any(|o| o.blocks(eye, eye + p) || o.shape.contains(o.origin, eye + p)))
 }

@@ -35,14 +35,7 @@ pub fn figure_scene(figure: &FigureData, width_px: u32, height_px: u32) -> Resul
             } else {
                 items.push(geometry_items(geometry, Some(Rgba::new(0, 0, 0, 18)), Stroke::solid(BLACK, 1.0)));
                 let c = geometry.center();
-                let v = snapshot.velocity;
-                items.push(Item::Arrow {
-                    from: c,
-                    to: [c[0] + v[0] * ARROW_TIME_S, c[1] + v[1] * ARROW_TIME_S],
-                    width_px: 1.0,
-                    head_px: 7.0,
-                    color: BLACK,
-                });
+                items.push(velocity_arrow(c, snapshot.velocity));
                 items.push(label(c, snapshot.number.to_string(), Anchor::CENTER));
             }
         }
@@ -63,13 +56,7 @@ pub fn figure_scene(figure: &FigureData, width_px: u32, height_px: u32) -> Resul
                 fill: None,
                 stroke: Some(Stroke::solid(BLACK, 1.0)),
             });
-            items.push(Item::Arrow {
-                from: p,
-                to: [p[0] + v[0] * ARROW_TIME_S, p[1] + v[1] * ARROW_TIME_S],
-                width_px: 1.0,
-                head_px: 7.0,
-                color: BLACK,
-            });
+            items.push(velocity_arrow(p, v));
             // The number sits beside the disc, to the left of the velocity.
             let speed = (v[0] * v[0] + v[1] * v[1]).sqrt();
             let side = if speed > 1e-6 { [-v[1] / speed, v[0] / speed] } else { [0.0, 1.0] };
@@ -108,4 +95,15 @@ pub fn figure_scene(figure: &FigureData, width_px: u32, height_px: u32) -> Resul
     };
     axes(&panel, &spec)?.apply_to(&mut panel);
     Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
+}
+
+/// The thin black velocity arrow of a snapshot at `from`: `v` drawn over [`ARROW_TIME_S`].
+fn velocity_arrow(from: [f64; 2], v: [f64; 2]) -> Item {
+    Item::Arrow {
+        from,
+        to: [from[0] + v[0] * ARROW_TIME_S, from[1] + v[1] * ARROW_TIME_S],
+        width_px: 1.0,
+        head_px: 7.0,
+        color: BLACK,
+    }
 }

@@ -46,6 +46,11 @@ impl FillProgram {
             FillProgram::Plain
         }
     }
+
+    /// Index into the renderer's `[Plain, Hatch]` pipelines.
+    pub(crate) fn index(self) -> usize {
+        self as usize
+    }
 }
 
 /// The fill pipelines: `[Plain, Hatch]`.

@@ -6,7 +6,7 @@ use lyon_tessellation::FillTessellator;
 
 use crate::render::draw::Scene;
 use crate::render::gpu::backend::auto_rank;
-use crate::render::gpu::fill_pipeline::{create_fill_pipelines, FillProgram};
+use crate::render::gpu::fill_pipeline::create_fill_pipelines;
 use crate::render::gpu::gpu_buffer::GrowableBuffer;
 use crate::render::gpu::lower::{lower_scene, Batch};
 use crate::render::gpu::sdf_pipeline::{create_sdf_pipelines, SdfInstance};
@@ -317,7 +317,7 @@ impl Renderer {
                         pass.draw(range.start * 6..range.end * 6, 0..1);
                     }
                     (Batch::Fill(program, range), _, Some(buffer)) => {
-                        pass.set_pipeline(&self.fill_pipelines[usize::from(*program == FillProgram::Hatch)]);
+                        pass.set_pipeline(&self.fill_pipelines[program.index()]);
                         pass.set_vertex_buffer(0, buffer.slice(..));
                         pass.draw(range.clone(), 0..1);
                     }
