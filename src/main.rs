@@ -251,7 +251,8 @@ fn run(cli: Cli) -> Result<()> {
                     println!(
                         "frames: {} in {:.2} s ({:.1} frames/s) at {}x{}; per frame: compose {:.2} ms, prepare {:.2} ms, \
                          render {:.2} ms, readback {:.2} ms (this thread); encode {:.2} ms, write {:.2} ms \
-                         (encoder threads); waited for encoders {:.2} ms",
+                         (encoder threads); waited for encoders {:.2} ms; cached layer reused in {} frames, \
+                         drawn in {}",
                         drawn.frames,
                         drawn.frames_wall_s,
                         drawn.frames_per_s(),
@@ -264,6 +265,8 @@ fn run(cli: Cli) -> Result<()> {
                         ms(drawn.writer.encode_s),
                         ms(drawn.writer.write_s),
                         ms(drawn.writer.push_wait_s),
+                        drawn.gpu.layer_reused,
+                        drawn.gpu.layer_drawn,
                     );
                 }
                 println!("wrote {} (adapter {})", drawn.figure.display(), drawn.adapter);

@@ -123,6 +123,72 @@ fn pipelined_frames_match_one_at_a_time() {
     });
 }
 
+/// The layer cache (leading items shared with the previous scene drawn once, then copied)
+/// changes no pixel: a sequence of frames drawn with it equals the same frames drawn from a
+/// clear, and it is in use (the frames share the grid, the constraint disc, static obstacles).
+#[test]
+fn layer_cache_changes_no_pixel() {
+    let scenes: Vec<Scene> = [2.0, 2.1, 2.2, 2.3, 2.4, 6.0]
+        .iter()
+        .map(|&t| frame_scene(&frame("render/bench_crowd", t, 0), 480, 240).expect("composes"))
+        .collect();
+    with_renderer(|renderer| {
+        renderer.set_layer_cache(true);
+        let mut cached = Vec::new();
+        let (mut reused, mut drawn) = (0, 0);
+        for s in &scenes {
+            cached.push(renderer.render(s).expect("renders"));
+            reused += renderer.last_timings().layer_reused;
+            drawn += renderer.last_timings().layer_drawn;
+        }
+        renderer.set_layer_cache(false);
+        let plain: Vec<_> = scenes.iter().map(|s| renderer.render(s).expect("renders")).collect();
+        renderer.set_layer_cache(true);
+        assert!(drawn >= 1 && reused >= 3, "the layer was drawn {drawn} times and reused {reused} times");
+        for (i, (a, b)) in cached.iter().zip(&plain).enumerate() {
+            assert!(a == b, "frame {i} differs with the layer cache");
+        }
+    });
+}
+
+/// Where a panel's decorations reach into a later panel, drawing the layers first would put
+/// that panel's cached shapes under them instead of over them: the renderer draws such scenes
+/// whole, and the pixels are those of drawing from a clear.
+#[test]
+fn layer_cache_steps_aside_where_panels_overlap() {
+    use bdmp::render::draw::{Item, Panel, Rgba};
+    let disc = Item::Disc { center: [0.5, 0.5], radius: 0.4, fill: Some(Rgba::rgb(200, 210, 250)), stroke: None };
+    let mut left = Panel::new((10.0, 10.0, 100.0, 100.0), (0.0, 1.0, 0.0, 1.0));
+    left.items = vec![disc.clone()];
+    // A decoration of the left panel running across the right one.
+    left.decorations = vec![Item::Line {
+        points: vec![[0.0, 0.5], [2.2, 0.5]],
+        width_px: 3.0,
+        color: Rgba::BLACK,
+        dash: None,
+        closed: false,
+    }];
+    let mut right = Panel::new((130.0, 10.0, 100.0, 100.0), (0.0, 1.0, 0.0, 1.0));
+    right.items = vec![disc];
+    let scene = Scene { width_px: 240, height_px: 120, background: Rgba::WHITE, panels: vec![left, right] };
+    with_renderer(|renderer| {
+        renderer.set_layer_cache(true);
+        let _ = renderer.render(&scene).expect("renders");
+        let second = renderer.render(&scene).expect("renders");
+        let used = renderer.last_timings().layer_reused + renderer.last_timings().layer_drawn;
+        renderer.set_layer_cache(false);
+        let plain = renderer.render(&scene).expect("renders");
+        renderer.set_layer_cache(true);
+        assert_eq!(used, 0, "the layer must not be used when a decoration crosses a later panel");
+        assert!(second == plain, "pixels differ from drawing from a clear");
+        // In painter's order the right panel's disc covers the left panel's decoration; the
+        // layer first would have put the line on top.
+        let pixel = |x: usize, y: usize| &second.pixels[(y * 240 + x) * 4..][..3];
+        assert_eq!(pixel(180, 60), [200, 210, 250], "the disc is over the line");
+        assert!(pixel(120, 60).iter().all(|&c| c < 80), "the line is drawn between the panels");
+    });
+}
+
 /// The paper-style figure of one paper scene (as `bdmp figures` draws `<id>.png`), small: 400 px
 /// wide, the height from the scene's aspect.
 fn paper_figure(id: &str) {

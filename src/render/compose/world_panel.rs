@@ -37,7 +37,16 @@ pub fn world_panel(
     panel.equal_aspect = true;
     let font = layout.font_px;
     let mut items = Vec::new();
-    // Trails under everything.
+    // Static obstacles first, then the trails, then moving obstacles: what never changes
+    // leads the panel, so frame sequences reuse it (the renderer's layer cache); trails run
+    // outside obstacles, so the order between the two shows nowhere.
+    let obstacle_items = |statics: bool| {
+        frame.obstacles.iter().filter(move |o| o.is_static == statics).map(|o| {
+            let color = palette.color(&o.name);
+            geometry_items(&o.geometry, Some(color.with_alpha(90)), Stroke::solid(color, layout.thin_px * 1.5))
+        })
+    };
+    items.extend(obstacle_items(true));
     for r in &frame.robots {
         if r.trail.len() >= 2 {
             items.push(Item::Line {
@@ -49,11 +58,7 @@ pub fn world_panel(
             });
         }
     }
-    // Obstacles, with velocity arrows on moving ones.
-    for o in &frame.obstacles {
-        let color = palette.color(&o.name);
-        items.push(geometry_items(&o.geometry, Some(color.with_alpha(90)), Stroke::solid(color, layout.thin_px * 1.5)));
-    }
+    items.extend(obstacle_items(false));
     let focus = frame.robots.get(frame.focus);
     // The focus robot's sensor range and tangent lines L± to each sensed obstacle.
     if let Some(f) = focus {

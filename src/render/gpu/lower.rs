@@ -53,6 +53,50 @@ pub(crate) struct Lowered {
     pub(crate) fill: Vec<FillVertex>,
     pub(crate) runs: Vec<DrawRun>,
     pub(crate) texts: Vec<TextJob>,
+    /// Per panel, the pixel box `[x0, y0, x1, y1]` of the shapes its decorations drew (`None`
+    /// for none): decorations are clipped only to the image, so they may reach other panels.
+    pub(crate) decoration_bounds: Vec<Option<[f32; 4]>>,
+}
+
+/// Which part of a scene to lower. The renderer caches a layer of the shapes that stay the same
+/// from frame to frame (see `Renderer`'s layer cache) and draws the rest over a copy of it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Part<'a> {
+    /// Everything, in painter's order.
+    All,
+    /// The cached layer: every panel's background, then the shapes among its first
+    /// `prefix[panel]` items (their text, and the decorations, are not in the layer).
+    Layer(&'a [usize]),
+    /// What is drawn over the layer: no backgrounds; of the first `prefix[panel]` items only the
+    /// text; then the other items and the decorations.
+    Rest(&'a [usize]),
+}
+
+/// The pixel box `[x0, y0, x1, y1]` an SDF primitive's quad covers (as `sdf.wgsl`'s vertex
+/// stage builds it).
+fn sdf_bounds(i: &SdfInstance) -> [f32; 4] {
+    let [x0, y0, x1, y1] = i.p0_p1;
+    let [x2, y2, size, stroke_half] = i.p2_size_stroke;
+    match i.kind {
+        kind::SEGMENT | kind::EDGE => {
+            let e = size.max(0.5) + 1.0;
+            [x0.min(x1) - e, y0.min(y1) - e, x0.max(x1) + e, y0.max(y1) + e]
+        }
+        kind::TRIANGLE => {
+            [x0.min(x1).min(x2) - 1.0, y0.min(y1).min(y2) - 1.0, x0.max(x1).max(x2) + 1.0, y0.max(y1).max(y2) + 1.0]
+        }
+        _ => {
+            let e = size + stroke_half + 1.0;
+            [x0 - e, y0 - e, x0 + e, y0 + e]
+        }
+    }
+}
+
+fn union_bounds(a: Option<[f32; 4]>, b: [f32; 4]) -> Option<[f32; 4]> {
+    Some(match a {
+        None => b,
+        Some(a) => [a[0].min(b[0]), a[1].min(b[1]), a[2].max(b[2]), a[3].max(b[3])],
+    })
 }
 
 impl Lowered {
@@ -107,6 +151,16 @@ pub(crate) fn lower_scene(
     max_dimension_px: u32,
     tessellator: &mut FillTessellator,
 ) -> Result<Lowered, RenderError> {
+    lower_scene_part(scene, max_dimension_px, tessellator, Part::All)
+}
+
+/// Lower `part` of `scene` (see [`Part`]).
+pub(crate) fn lower_scene_part(
+    scene: &Scene,
+    max_dimension_px: u32,
+    tessellator: &mut FillTessellator,
+    part: Part<'_>,
+) -> Result<Lowered, RenderError> {
     let (w, h) = (scene.width_px, scene.height_px);
     if w == 0 || h == 0 || w > max_dimension_px || h > max_dimension_px {
         return Err(RenderError::invalid(
@@ -118,13 +172,13 @@ pub(crate) fn lower_scene(
     let full = [0, 0, w, h];
     let mut lowerer = Lowerer { out: Lowered::default(), scissor: full, clip: [0, 0, w as i32, h as i32], tessellator };
     for (panel_index, panel) in scene.panels.iter().enumerate() {
-        lowerer.panel(panel_index, panel, w, h)?;
+        lowerer.panel(panel_index, panel, w, h, part)?;
     }
     Ok(lowerer.out)
 }
 
 impl Lowerer<'_> {
-    fn panel(&mut self, index: usize, panel: &Panel, w: u32, h: u32) -> Result<(), RenderError> {
+    fn panel(&mut self, index: usize, panel: &Panel, w: u32, h: u32, part: Part<'_>) -> Result<(), RenderError> {
         let rect = PixelRect::from_tuple(panel.rect_px);
         let map = WorldToPixel::new(rect, panel.world, panel.equal_aspect).map_err(|e| match e {
             RenderError::InvalidScene { what, fix, .. } => {
@@ -140,7 +194,7 @@ impl Lowerer<'_> {
         if x1 > x0 && y1 > y0 {
             self.scissor = [x0, y0, x1 - x0, y1 - y0];
             self.clip = [x0 as i32, y0 as i32, x1 as i32, y1 as i32];
-            if let Some(color) = panel.background {
+            if let (Some(color), false) = (panel.background, matches!(part, Part::Rest(_))) {
                 let corners = [
                     [rect.x, rect.y],
                     [rect.x + rect.w, rect.y],
@@ -149,17 +203,38 @@ impl Lowerer<'_> {
                 ];
                 self.push_fill(&fan_triangles_px(&corners), color, [NO_PLANE; 2]);
             }
+            let prefix = match part {
+                Part::All => 0,
+                Part::Layer(p) | Part::Rest(p) => p.get(index).copied().unwrap_or(0),
+            };
             for (item_index, item) in panel.items.iter().enumerate() {
+                let in_layer = item_index < prefix && !matches!(item, Item::Text { .. });
+                let skip = match part {
+                    Part::All => false,
+                    Part::Layer(_) => !in_layer,
+                    Part::Rest(_) => in_layer,
+                };
+                if skip {
+                    continue;
+                }
                 let location = format!("panels[{index}].items[{item_index}] ({})", item.kind_name());
                 self.item(item, &map, &location)?;
             }
         }
         self.scissor = [0, 0, w, h];
         self.clip = [0, 0, w as i32, h as i32];
-        for (item_index, item) in panel.decorations.iter().enumerate() {
-            let location = format!("panels[{index}].decorations[{item_index}] ({})", item.kind_name());
-            self.item(item, &map, &location)?;
+        let (sdf_start, fill_start) = (self.out.sdf.len(), self.out.fill.len());
+        if !matches!(part, Part::Layer(_)) {
+            for (item_index, item) in panel.decorations.iter().enumerate() {
+                let location = format!("panels[{index}].decorations[{item_index}] ({})", item.kind_name());
+                self.item(item, &map, &location)?;
+            }
         }
+        let mut bounds = self.out.sdf[sdf_start..].iter().map(sdf_bounds).fold(None, union_bounds);
+        for v in &self.out.fill[fill_start..] {
+            bounds = union_bounds(bounds, [v.px[0], v.px[1], v.px[0], v.px[1]]);
+        }
+        self.out.decoration_bounds.push(bounds);
         Ok(())
     }
 

@@ -4,6 +4,7 @@ mod backend;
 mod blended_pipeline;
 mod fill_pipeline;
 mod gpu_buffer;
+mod layer_cache;
 mod lower;
 mod noise;
 mod renderer;

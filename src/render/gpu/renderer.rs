@@ -8,7 +8,8 @@ use crate::render::draw::Scene;
 use crate::render::gpu::backend::auto_rank;
 use crate::render::gpu::fill_pipeline::create_fill_pipelines;
 use crate::render::gpu::gpu_buffer::GrowableBuffer;
-use crate::render::gpu::lower::{lower_scene, Batch};
+use crate::render::gpu::layer_cache::{reorder_is_exact, LayerKey};
+use crate::render::gpu::lower::{lower_scene, lower_scene_part, Batch, DrawRun, Lowered, Part};
 use crate::render::gpu::sdf_pipeline::{create_sdf_pipelines, SdfInstance};
 use crate::render::gpu::targets::{Targets, TARGET_FORMAT};
 use crate::render::gpu::text_layer::TextLayer;
@@ -34,6 +35,12 @@ struct Globals {
 ///
 /// Render target: `Rgba8Unorm` (not sRGB). Colours are sRGB bytes blended as they are, like
 /// matplotlib; see [`crate::render::draw::Rgba`].
+///
+/// Layer cache (on by default, without MSAA): the leading items each panel shares with the
+/// previous scene (grid lines, the constraint disc, static obstacles) are drawn once into a
+/// texture; later scenes that begin with the same items start from a copy of it and draw only
+/// the rest. The pixels are the same as drawing everything (see `layer_cache`); it saves
+/// llvmpipe the large fills that every frame of a sequence repeats.
 pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
@@ -57,6 +64,71 @@ pub struct Renderer {
     timings: FrameTimings,
     pending: Option<Pending>,
     next_slot: usize,
+    layer_cache: bool,
+    /// What the cached layer texture holds, if anything.
+    layer_key: Option<LayerKey>,
+    /// The last scene drawn (all its items), to find what the next one shares with it.
+    previous: Option<LayerKey>,
+    layer_sdf_buffer: GrowableBuffer,
+    layer_fill_buffer: GrowableBuffer,
+}
+
+/// How a frame uses the cached layer.
+enum LayerUse {
+    /// Drawn from a clear, all of it.
+    None,
+    /// Starts from a copy of the layer as it is.
+    Reuse,
+    /// Draws the layer (lowered here, described by the key) first, then starts from it.
+    Redraw(Lowered, LayerKey),
+}
+
+/// Record `runs` into `pass` with the renderer's pipelines and the given vertex buffers.
+fn draw_runs(
+    pass: &mut wgpu::RenderPass<'_>,
+    runs: &[DrawRun],
+    (sdf_pipelines, fill_pipelines): (&[wgpu::RenderPipeline], &[wgpu::RenderPipeline; 2]),
+    (sdf_buffer, fill_buffer): (Option<&wgpu::Buffer>, Option<&wgpu::Buffer>),
+) {
+    for run in runs {
+        let [x, y, w, h] = run.scissor;
+        pass.set_scissor_rect(x, y, w, h);
+        match (&run.batch, sdf_buffer, fill_buffer) {
+            (Batch::Sdf(program, range), Some(buffer), _) => {
+                pass.set_pipeline(&sdf_pipelines[program.index()]);
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                pass.draw(range.start * 6..range.end * 6, 0..1);
+            }
+            (Batch::Fill(program, range), _, Some(buffer)) => {
+                pass.set_pipeline(&fill_pipelines[program.index()]);
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                pass.draw(range.clone(), 0..1);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// A render pass into one colour attachment.
+fn pass_descriptor<'a>(
+    label: &'a str,
+    attachments: &'a [Option<wgpu::RenderPassColorAttachment<'a>>],
+) -> wgpu::RenderPassDescriptor<'a> {
+    wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: attachments,
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    }
+}
+
+/// Each SDF primitive as the six vertices of its quad (see sdf.wgsl: instancing is slow on
+/// llvmpipe), into `out`.
+fn expand_sdf(lowered: &Lowered, out: &mut Vec<SdfInstance>) {
+    out.clear();
+    out.extend(lowered.sdf.iter().flat_map(|instance| [*instance; 6]));
 }
 
 fn lock_errors(errors: &Mutex<Vec<String>>) -> std::sync::MutexGuard<'_, Vec<String>> {
@@ -164,6 +236,11 @@ impl Renderer {
             timings: FrameTimings::default(),
             pending: None,
             next_slot: 0,
+            layer_cache: true,
+            layer_key: None,
+            previous: None,
+            layer_sdf_buffer: GrowableBuffer::new("bdmp layer sdf vertices"),
+            layer_fill_buffer: GrowableBuffer::new("bdmp layer fill vertices"),
         };
         renderer.check_errors("creating pipelines")?;
         Ok(renderer)
@@ -196,6 +273,46 @@ impl Renderer {
 
     fn gpu_error(&self, stage: &str, message: impl std::fmt::Display) -> RenderError {
         RenderError::Gpu { adapter: self.summary.to_string(), stage: stage.to_string(), message: message.to_string() }
+    }
+
+    /// Turn the layer cache (see [`Renderer`]) on or off; on by default. Off, every scene is
+    /// drawn from a clear (for comparisons and benchmarks).
+    pub fn set_layer_cache(&mut self, on: bool) {
+        self.layer_cache = on;
+        self.layer_key = None;
+        self.previous = None;
+    }
+
+    /// Decide how `scene` uses the cached layer: the layer as it is when `scene` begins with
+    /// it, else a new one of what `scene` shares with the previous scene (if that has shapes).
+    fn plan_layer(&mut self, scene: &Scene) -> Option<(LayerKey, bool)> {
+        if !self.layer_cache || self.sample_count != 1 {
+            return None;
+        }
+        let previous = self.previous.replace(LayerKey::whole(scene));
+        if let Some(key) = self.layer_key.as_ref().filter(|k| k.matches(scene)) {
+            return Some((key.clone(), false));
+        }
+        let key = LayerKey::of(scene, &previous?.common_prefix(scene)?);
+        (key.shapes() > 0).then_some((key, true))
+    }
+
+    /// Lower `scene`: all of it, or the part over the cached layer (and the layer, when it is
+    /// to be redrawn).
+    fn lower_with_layer(&mut self, scene: &Scene) -> Result<(Lowered, LayerUse), RenderError> {
+        if let Some((key, redraw)) = self.plan_layer(scene) {
+            let prefix = key.prefix();
+            let rest = lower_scene_part(scene, self.max_dimension_px, &mut self.tessellator, Part::Rest(&prefix))?;
+            if reorder_is_exact(scene, &rest.decoration_bounds) {
+                if !redraw {
+                    return Ok((rest, LayerUse::Reuse));
+                }
+                let layer =
+                    lower_scene_part(scene, self.max_dimension_px, &mut self.tessellator, Part::Layer(&prefix))?;
+                return Ok((rest, LayerUse::Redraw(layer, key)));
+            }
+        }
+        Ok((lower_scene(scene, self.max_dimension_px, &mut self.tessellator)?, LayerUse::None))
     }
 
     /// How much drawing `scene` asks for, without drawing it (for benchmarks).
@@ -260,17 +377,21 @@ impl Renderer {
     /// mapping; does not wait.
     fn submit(&mut self, scene: &Scene) -> Result<Pending, RenderError> {
         let start = Instant::now();
-        let lowered = lower_scene(scene, self.max_dimension_px, &mut self.tessellator)?;
         let (width_px, height_px) = (scene.width_px, scene.height_px);
         if self.targets.as_ref().is_none_or(|t| t.width_px != width_px || t.height_px != height_px) {
             self.targets = Some(Targets::new(&self.device, width_px, height_px, self.sample_count));
+            // A new layer texture holds nothing yet.
+            self.layer_key = None;
         }
+        let (lowered, layer) = self.lower_with_layer(scene)?;
         let globals = Globals { viewport_px: [width_px as f32, height_px as f32], pad: [0.0; 2] };
         self.queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
-        // Each SDF primitive as six vertices of its quad (see sdf.wgsl: instancing is slow on
-        // llvmpipe).
-        self.sdf_vertices.clear();
-        self.sdf_vertices.extend(lowered.sdf.iter().flat_map(|instance| [*instance; 6]));
+        if let LayerUse::Redraw(layer_lowered, _) = &layer {
+            expand_sdf(layer_lowered, &mut self.sdf_vertices);
+            self.layer_sdf_buffer.upload(&self.device, &self.queue, bytemuck::cast_slice(&self.sdf_vertices));
+            self.layer_fill_buffer.upload(&self.device, &self.queue, bytemuck::cast_slice(&layer_lowered.fill));
+        }
+        expand_sdf(&lowered, &mut self.sdf_vertices);
         self.sdf_buffer.upload(&self.device, &self.queue, bytemuck::cast_slice(&self.sdf_vertices));
         self.fill_buffer.upload(&self.device, &self.queue, bytemuck::cast_slice(&lowered.fill));
         self.text.prepare(&self.device, &self.queue, &lowered.texts, width_px, height_px).map_err(|e| {
@@ -278,52 +399,51 @@ impl Renderer {
         })?;
         self.check_errors("uploading the scene")?;
         self.timings.prepare_s = start.elapsed().as_secs_f64();
+        self.timings.layer_reused = u32::from(matches!(layer, LayerUse::Reuse));
+        self.timings.layer_drawn = u32::from(matches!(layer, LayerUse::Redraw(..)));
 
         let Some(targets) = self.targets.as_ref() else {
             return Err(self.gpu_error("allocating targets", "no render target"));
         };
         let slot = self.next_slot;
         self.next_slot = 1 - slot;
-        let (sdf_buffer, fill_buffer) = (self.sdf_buffer.buffer(), self.fill_buffer.buffer());
+        let pipelines = (&self.sdf_pipelines[..], &self.fill_pipelines);
         let [r, g, b, a] = scene.background.to_premultiplied_f32().map(f64::from);
+        let clear = wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a });
         let mut encoder =
             self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bdmp render") });
+        let attachment = |view, resolve_target, load, store| wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target,
+            ops: wgpu::Operations { load, store },
+        };
+        if let LayerUse::Redraw(layer_lowered, _) = &layer {
+            let attachments = [Some(attachment(&targets.layer_view, None, clear, wgpu::StoreOp::Store))];
+            let mut pass = encoder.begin_render_pass(&pass_descriptor("bdmp cached layer", &attachments));
+            pass.set_bind_group(0, &self.globals_bind_group, &[]);
+            let buffers = (self.layer_sdf_buffer.buffer(), self.layer_fill_buffer.buffer());
+            draw_runs(&mut pass, &layer_lowered.runs, pipelines, buffers);
+        }
+        let load = if matches!(layer, LayerUse::None) {
+            clear
+        } else {
+            encoder.copy_texture_to_texture(
+                targets.layer.as_image_copy(),
+                targets.resolved.as_image_copy(),
+                wgpu::Extent3d { width: width_px, height: height_px, depth_or_array_layers: 1 },
+            );
+            wgpu::LoadOp::Load
+        };
         {
             let (view, resolve_target, store) = match &targets.msaa_view {
                 Some(msaa) => (msaa, Some(&targets.resolved_view), wgpu::StoreOp::Discard),
                 None => (&targets.resolved_view, None, wgpu::StoreOp::Store),
             };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("bdmp scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }), store },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let attachments = [Some(attachment(view, resolve_target, load, store))];
+            let mut pass = encoder.begin_render_pass(&pass_descriptor("bdmp scene", &attachments));
             pass.set_bind_group(0, &self.globals_bind_group, &[]);
-            for run in &lowered.runs {
-                let [x, y, w, h] = run.scissor;
-                pass.set_scissor_rect(x, y, w, h);
-                match (&run.batch, sdf_buffer, fill_buffer) {
-                    (Batch::Sdf(program, range), Some(buffer), _) => {
-                        pass.set_pipeline(&self.sdf_pipelines[program.index()]);
-                        pass.set_vertex_buffer(0, buffer.slice(..));
-                        pass.draw(range.start * 6..range.end * 6, 0..1);
-                    }
-                    (Batch::Fill(program, range), _, Some(buffer)) => {
-                        pass.set_pipeline(&self.fill_pipelines[program.index()]);
-                        pass.set_vertex_buffer(0, buffer.slice(..));
-                        pass.draw(range.clone(), 0..1);
-                    }
-                    _ => {}
-                }
-            }
+            draw_runs(&mut pass, &lowered.runs, pipelines, (self.sdf_buffer.buffer(), self.fill_buffer.buffer()));
             pass.set_scissor_rect(0, 0, width_px, height_px);
             self.text.render(&mut pass).map_err(|e| self.gpu_error("drawing text", e))?;
         }
@@ -344,7 +464,7 @@ impl Renderer {
             },
             wgpu::Extent3d { width: targets.width_px, height: targets.height_px, depth_or_array_layers: 1 },
         );
-        self.queue.submit(Some(encoder.finish()));
+        let submission = self.queue.submit(Some(encoder.finish()));
         let (sender, receiver) = std::sync::mpsc::channel();
         targets.readback[slot].slice(..).map_async(wgpu::MapMode::Read, move |result| {
             // The receiver only goes away if collecting already failed.
@@ -352,7 +472,10 @@ impl Renderer {
         });
         self.text.trim();
         self.check_errors("rendering")?;
-        Ok(Pending { slot, receiver, opaque: scene.background.0[3] == 255 })
+        if let LayerUse::Redraw(_, key) = layer {
+            self.layer_key = Some(key);
+        }
+        Ok(Pending { slot, submission, receiver, opaque: scene.background.0[3] == 255 })
     }
 
     fn collect(&mut self, pending: Pending) -> Result<RgbaImage, RenderError> {
@@ -367,8 +490,10 @@ impl Renderer {
         let Some(targets) = self.targets.as_ref() else {
             return Err(self.gpu_error("reading back", "no render target"));
         };
+        // Wait for this frame's submission only: waiting for the latest one would also wait for
+        // the frame submitted after it and leave the rasteriser idle while the next is composed.
         self.device
-            .poll(wgpu::PollType::wait_indefinitely())
+            .poll(wgpu::PollType::Wait { submission_index: Some(pending.submission.clone()), timeout: None })
             .map_err(|e| readback_error(format!("waiting for the frame: {e}")))?;
         pending
             .receiver
@@ -405,6 +530,8 @@ impl Renderer {
 /// A submitted frame whose read-back buffer is being mapped.
 struct Pending {
     slot: usize,
+    /// The queue submission that draws and copies this frame.
+    submission: wgpu::SubmissionIndex,
     receiver: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
     /// The scene's background is opaque, so is every pixel (no unpremultiplying needed).
     opaque: bool,

@@ -9,6 +9,9 @@ pub(crate) struct Targets {
     /// Single-sample texture holding the final image.
     pub(crate) resolved: wgpu::Texture,
     pub(crate) resolved_view: wgpu::TextureView,
+    /// The cached layer (see `layer_cache`), copied into `resolved` at the start of a frame.
+    pub(crate) layer: wgpu::Texture,
+    pub(crate) layer_view: wgpu::TextureView,
     /// Buffer the image is copied to, rows padded to 256 bytes.
     /// Two read-back buffers, so that one frame can be read while the next renders.
     pub(crate) readback: [wgpu::Buffer; 2],
@@ -37,9 +40,11 @@ impl Targets {
             texture("bdmp msaa target", sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT)
                 .create_view(&wgpu::TextureViewDescriptor::default())
         });
-        let resolved =
-            texture("bdmp resolved target", 1, wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC);
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+        let resolved = texture("bdmp resolved target", 1, usage | wgpu::TextureUsages::COPY_DST);
         let resolved_view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
+        let layer = texture("bdmp cached layer", 1, usage);
+        let layer_view = layer.create_view(&wgpu::TextureViewDescriptor::default());
         let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let padded_row_bytes = (width_px * 4).div_ceil(align) * align;
         let readback = [0, 1].map(|_| {
@@ -50,6 +55,16 @@ impl Targets {
                 mapped_at_creation: false,
             })
         });
-        Targets { width_px, height_px, msaa_view, resolved, resolved_view, readback, padded_row_bytes }
+        Targets {
+            width_px,
+            height_px,
+            msaa_view,
+            resolved,
+            resolved_view,
+            layer,
+            layer_view,
+            readback,
+            padded_row_bytes,
+        }
     }
 }

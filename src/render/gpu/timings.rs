@@ -10,6 +10,10 @@ pub struct FrameTimings {
     pub render_s: f64,
     /// Copying the image to a buffer, mapping it and stripping row padding.
     pub readback_s: f64,
+    /// Frames that started from the cached layer of unchanged shapes (see `Renderer`).
+    pub layer_reused: u32,
+    /// Frames that (re)drew the cached layer first.
+    pub layer_drawn: u32,
 }
 
 impl FrameTimings {
@@ -23,6 +27,8 @@ impl FrameTimings {
         self.prepare_s += other.prepare_s;
         self.render_s += other.render_s;
         self.readback_s += other.readback_s;
+        self.layer_reused += other.layer_reused;
+        self.layer_drawn += other.layer_drawn;
     }
 }
 

@@ -220,6 +220,10 @@ impl RunPictures {
                 "write_all_threads": ms(self.summary.writer.write_s),
                 "queue_wait": ms(self.summary.writer.push_wait_s),
             },
+            "cached_layer": {
+                "reused_frames": self.summary.gpu.layer_reused,
+                "drawn_frames": self.summary.gpu.layer_drawn,
+            },
         });
         let text = serde_json::to_string_pretty(&json).unwrap_or_default();
         write_atomic(&dir.join("render.json"), text.as_bytes())?;
