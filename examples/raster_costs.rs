@@ -101,6 +101,32 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .collect(),
         ),
         (
+            "40 dots, 1 draw",
+            (0..40)
+                .map(|i| Item::Marker {
+                    pos: [0.02 * i as f64, 0.5],
+                    kind: bdmp::render::draw::MarkerKind::Dot,
+                    size_px: 5.0,
+                    color: Rgba::BLACK,
+                })
+                .collect(),
+        ),
+        (
+            "40 dots and stars alternating, 40 draws",
+            (0..40)
+                .map(|i| Item::Marker {
+                    pos: [0.02 * i as f64, 0.5],
+                    kind: if i % 2 == 0 {
+                        bdmp::render::draw::MarkerKind::Dot
+                    } else {
+                        bdmp::render::draw::MarkerKind::Star
+                    },
+                    size_px: 5.0,
+                    color: Rgba::BLACK,
+                })
+                .collect(),
+        ),
+        (
             "200 short segs",
             vec![Item::Line {
                 points: (0..200).map(|i| [0.005 * i as f64, 0.5 + 0.1 * ((i as f64) * 0.3).sin()]).collect(),
