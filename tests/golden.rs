@@ -118,7 +118,19 @@ fn pipelined_frames_match_one_at_a_time() {
         piped.extend(renderer.finish_pipeline().expect("finishes"));
         assert_eq!(piped.len(), 3, "one image per scene");
         for (i, (a, b)) in single.iter().zip(&piped).enumerate() {
-            assert!(a == b, "frame {i} differs between pipelined and single rendering");
+            assert_eq!((a.width, a.height), (b.width, b.height), "frame {i} size");
+            assert!(a.pixels == b.pixels(), "frame {i} differs between pipelined and single rendering");
+        }
+        // Frames read in place hand their buffers back when dropped: a longer sequence reuses
+        // them and still gives the same pixels.
+        drop(piped);
+        for _ in 0..2 {
+            let mut again = Vec::new();
+            for s in &scenes {
+                again.extend(renderer.render_pipelined(s).expect("renders").map(|f| f.into_image()));
+            }
+            again.extend(renderer.finish_pipeline().expect("finishes").map(|f| f.into_image()));
+            assert!(again == single, "a second pass over reused read-back buffers differs");
         }
     });
 }

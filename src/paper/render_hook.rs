@@ -234,7 +234,7 @@ impl SceneRecorder<'_> {
         let Some((video, _, _, (w, h))) = self.video.as_mut() else { return Ok(()) };
         let frame = FrameData::from_period(sim, out, &self.history, self.focus, self.view);
         if let Some(image) = self.renderer.render_pipelined(&frame_scene(&frame, *w, *h)?)? {
-            video.push_frame(image.width, image.height, &image.pixels)?;
+            video.push_frame(image.width, image.height, image.pixels())?;
         }
         Ok(())
     }
@@ -248,7 +248,7 @@ impl SceneRecorder<'_> {
                 return Err(e);
             }
             if let Some(image) = self.renderer.finish_pipeline()? {
-                video.push_frame(image.width, image.height, &image.pixels)?;
+                video.push_frame(image.width, image.height, image.pixels())?;
             }
             video.finish()?;
             path = Some(p);

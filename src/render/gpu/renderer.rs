@@ -14,7 +14,7 @@ use crate::render::gpu::sdf_pipeline::{create_sdf_pipelines, SdfInstance};
 use crate::render::gpu::targets::{Targets, TARGET_FORMAT};
 use crate::render::gpu::text_layer::TextLayer;
 use crate::render::gpu::{AdapterSummary, BackendChoice, FrameTimings, SceneWork};
-use crate::render::output::RgbaImage;
+use crate::render::output::{RenderedFrame, RgbaImage, RgbaPixels};
 use crate::render::RenderError;
 
 /// Samples per pixel of the render target. Everything anti-aliases analytically (SDF shapes,
@@ -63,7 +63,6 @@ pub struct Renderer {
     errors: Arc<Mutex<Vec<String>>>,
     timings: FrameTimings,
     pending: Option<Pending>,
-    next_slot: usize,
     layer_cache: bool,
     /// What the cached layer texture holds, if anything.
     layer_key: Option<LayerKey>,
@@ -235,7 +234,6 @@ impl Renderer {
             errors,
             timings: FrameTimings::default(),
             pending: None,
-            next_slot: 0,
             layer_cache: true,
             layer_key: None,
             previous: None,
@@ -329,17 +327,21 @@ impl Renderer {
         let start = Instant::now();
         let pending = self.submit(scene)?;
         let submitted = Instant::now();
-        let (image, wait_s, copy_s) = self.collect_timed(pending)?;
+        let (image, wait_s, copy_s) = self.collect_timed(pending, false)?;
         self.timings.render_s = (submitted - start).as_secs_f64() - self.timings.prepare_s + wait_s;
         self.timings.readback_s = copy_s;
-        Ok(image)
+        Ok(image.into_image())
     }
 
     /// Pipelined rendering of a sequence: submit `scene` and return the image of the scene
     /// submitted by the previous call (`None` on the first). The GPU (or llvmpipe's threads)
     /// draws this frame while the caller prepares the next one. Call
     /// [`Renderer::finish_pipeline`] for the last image.
-    pub fn render_pipelined(&mut self, scene: &Scene) -> Result<Option<RgbaImage>, RenderError> {
+    ///
+    /// Over an opaque background the frame's pixels are read in place from the mapped
+    /// read-back buffer, not copied; the buffer is reused once the frame is dropped, so drop
+    /// frames when done with them (the renderer makes a new buffer while all are held).
+    pub fn render_pipelined(&mut self, scene: &Scene) -> Result<Option<RenderedFrame>, RenderError> {
         let start = Instant::now();
         let same_size =
             self.targets.as_ref().is_some_and(|t| t.width_px == scene.width_px && t.height_px == scene.height_px);
@@ -347,14 +349,14 @@ impl Renderer {
         let mut early = None;
         if !same_size {
             if let Some(p) = previous.take() {
-                early = Some(self.collect(p)?);
+                early = Some(self.collect_timed(p, true)?.0);
             }
         }
         let pending = self.submit(scene)?;
         let submitted = Instant::now();
         let (image, wait_s, copy_s) = match previous {
             Some(p) => {
-                let (image, wait_s, copy_s) = self.collect_timed(p)?;
+                let (image, wait_s, copy_s) = self.collect_timed(p, true)?;
                 (Some(image), wait_s, copy_s)
             }
             None => (early, 0.0, 0.0),
@@ -366,9 +368,9 @@ impl Renderer {
     }
 
     /// The image of the last [`Renderer::render_pipelined`] call, if any is still in flight.
-    pub fn finish_pipeline(&mut self) -> Result<Option<RgbaImage>, RenderError> {
+    pub fn finish_pipeline(&mut self) -> Result<Option<RenderedFrame>, RenderError> {
         match self.pending.take() {
-            Some(p) => Ok(Some(self.collect(p)?)),
+            Some(p) => Ok(Some(self.collect_timed(p, true)?.0)),
             None => Ok(None),
         }
     }
@@ -402,11 +404,12 @@ impl Renderer {
         self.timings.layer_reused = u32::from(matches!(layer, LayerUse::Reuse));
         self.timings.layer_drawn = u32::from(matches!(layer, LayerUse::Redraw(..)));
 
+        let Some(readback) = self.targets.as_mut().map(|t| t.readback.take(&self.device)) else {
+            return Err(self.gpu_error("allocating targets", "no render target"));
+        };
         let Some(targets) = self.targets.as_ref() else {
             return Err(self.gpu_error("allocating targets", "no render target"));
         };
-        let slot = self.next_slot;
-        self.next_slot = 1 - slot;
         let pipelines = (&self.sdf_pipelines[..], &self.fill_pipelines);
         let [r, g, b, a] = scene.background.to_premultiplied_f32().map(f64::from);
         let clear = wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a });
@@ -455,7 +458,7 @@ impl Renderer {
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
-                buffer: &targets.readback[slot],
+                buffer: &readback,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(targets.padded_row_bytes),
@@ -466,7 +469,7 @@ impl Renderer {
         );
         let submission = self.queue.submit(Some(encoder.finish()));
         let (sender, receiver) = std::sync::mpsc::channel();
-        targets.readback[slot].slice(..).map_async(wgpu::MapMode::Read, move |result| {
+        readback.slice(..).map_async(wgpu::MapMode::Read, move |result| {
             // The receiver only goes away if collecting already failed.
             let _ = sender.send(result);
         });
@@ -475,21 +478,19 @@ impl Renderer {
         if let LayerUse::Redraw(_, key) = layer {
             self.layer_key = Some(key);
         }
-        Ok(Pending { slot, submission, receiver, opaque: scene.background.0[3] == 255 })
+        Ok(Pending { buffer: readback, submission, receiver, opaque: scene.background.0[3] == 255 })
     }
 
     fn collect(&mut self, pending: Pending) -> Result<RgbaImage, RenderError> {
-        self.collect_timed(pending).map(|(image, _, _)| image)
+        self.collect_timed(pending, false).map(|(image, _, _)| image.into_image())
     }
 
-    /// Wait for a submitted frame and copy its pixels out: the image, seconds waited, seconds
-    /// copying.
-    fn collect_timed(&mut self, pending: Pending) -> Result<(RgbaImage, f64, f64), RenderError> {
+    /// Wait for a submitted frame and take its pixels: in place from the mapped buffer when
+    /// `hold` and nothing needs converting (opaque background, no row padding), else copied
+    /// out. Returns the image, seconds waited, seconds copying.
+    fn collect_timed(&mut self, pending: Pending, hold: bool) -> Result<(RenderedFrame, f64, f64), RenderError> {
         let start = Instant::now();
         let readback_error = |reason: String| RenderError::Readback { adapter: self.summary.to_string(), reason };
-        let Some(targets) = self.targets.as_ref() else {
-            return Err(self.gpu_error("reading back", "no render target"));
-        };
         // Wait for this frame's submission only: waiting for the latest one would also wait for
         // the frame submitted after it and leave the rasteriser idle while the next is composed.
         self.device
@@ -501,35 +502,68 @@ impl Renderer {
             .map_err(|e| readback_error(format!("map callback never ran: {e}")))?
             .map_err(|e| readback_error(format!("mapping the buffer: {e}")))?;
         let waited = Instant::now();
-        let buffer = &targets.readback[pending.slot];
-        let row_bytes = targets.width_px as usize * 4;
-        let mut pixels = Vec::with_capacity(row_bytes * targets.height_px as usize);
-        {
-            let mapped =
-                buffer.slice(..).get_mapped_range().map_err(|e| readback_error(format!("mapped range: {e}")))?;
-            if targets.padded_row_bytes as usize == row_bytes {
-                pixels.extend_from_slice(&mapped[..row_bytes * targets.height_px as usize]);
-            } else {
-                for row in mapped.chunks(targets.padded_row_bytes as usize) {
-                    pixels.extend_from_slice(&row[..row_bytes]);
-                }
-            }
+        let Some(targets) = self.targets.as_mut() else {
+            return Err(readback_error("no render target".to_string()));
+        };
+        let (width, height) = (targets.width_px, targets.height_px);
+        let row_bytes = width as usize * 4;
+        let buffer = pending.buffer;
+        let mapped = buffer.slice(..).get_mapped_range().map_err(|e| readback_error(format!("mapped range: {e}")))?;
+        if hold && pending.opaque && targets.padded_row_bytes as usize == row_bytes {
+            let held = MappedReadback {
+                len: row_bytes * height as usize,
+                view: Some(mapped),
+                buffer,
+                home: targets.readback.home(),
+            };
+            return Ok((RenderedFrame::held(width, height, Box::new(held)), (waited - start).as_secs_f64(), 0.0));
         }
+        let mut pixels = Vec::with_capacity(row_bytes * height as usize);
+        for row in mapped.chunks(targets.padded_row_bytes as usize).take(height as usize) {
+            pixels.extend_from_slice(&row[..row_bytes]);
+        }
+        drop(mapped);
         buffer.unmap();
+        targets.readback.put(buffer);
         self.check_errors("reading back")?;
-        let mut image = RgbaImage { width: targets.width_px, height: targets.height_px, pixels };
+        let mut image = RgbaImage { width, height, pixels };
         if !pending.opaque {
             // Over an opaque background premultiplied blending keeps every pixel opaque, and
             // opaque pixels are the same premultiplied or straight.
             image.unpremultiply();
         }
-        Ok((image, (waited - start).as_secs_f64(), waited.elapsed().as_secs_f64()))
+        Ok((image.into(), (waited - start).as_secs_f64(), waited.elapsed().as_secs_f64()))
+    }
+}
+
+/// A frame's pixels read in place from its mapped read-back buffer; dropping it unmaps the
+/// buffer and sends it back to the renderer's pool.
+struct MappedReadback {
+    view: Option<wgpu::BufferView>,
+    buffer: wgpu::Buffer,
+    len: usize,
+    home: std::sync::mpsc::Sender<wgpu::Buffer>,
+}
+
+impl RgbaPixels for MappedReadback {
+    fn rgba(&self) -> &[u8] {
+        self.view.as_deref().map_or(&[], |v| &v[..self.len])
+    }
+}
+
+impl Drop for MappedReadback {
+    fn drop(&mut self) {
+        self.view = None;
+        self.buffer.unmap();
+        // The renderer may be gone already; then the buffer is simply freed.
+        let _ = self.home.send(self.buffer.clone());
     }
 }
 
 /// A submitted frame whose read-back buffer is being mapped.
 struct Pending {
-    slot: usize,
+    /// The read-back buffer the frame is copied into.
+    buffer: wgpu::Buffer,
     /// The queue submission that draws and copies this frame.
     submission: wgpu::SubmissionIndex,
     receiver: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,

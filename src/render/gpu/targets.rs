@@ -12,9 +12,9 @@ pub(crate) struct Targets {
     /// The cached layer (see `layer_cache`), copied into `resolved` at the start of a frame.
     pub(crate) layer: wgpu::Texture,
     pub(crate) layer_view: wgpu::TextureView,
-    /// Buffer the image is copied to, rows padded to 256 bytes.
-    /// Two read-back buffers, so that one frame can be read while the next renders.
-    pub(crate) readback: [wgpu::Buffer; 2],
+    /// Buffers the image is copied to, rows padded to 256 bytes: one per frame in flight or
+    /// still held by the caller.
+    pub(crate) readback: ReadbackPool,
     pub(crate) padded_row_bytes: u32,
 }
 
@@ -47,14 +47,7 @@ impl Targets {
         let layer_view = layer.create_view(&wgpu::TextureViewDescriptor::default());
         let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let padded_row_bytes = (width_px * 4).div_ceil(align) * align;
-        let readback = [0, 1].map(|_| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("bdmp readback"),
-                size: u64::from(padded_row_bytes) * u64::from(height_px),
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            })
-        });
+        let readback = ReadbackPool::new(u64::from(padded_row_bytes) * u64::from(height_px));
         Targets {
             width_px,
             height_px,
@@ -66,5 +59,46 @@ impl Targets {
             readback,
             padded_row_bytes,
         }
+    }
+}
+
+/// Read-back buffers of one image size, reused: a frame read in place from its mapped buffer
+/// (see `MappedReadback` in the renderer) sends the buffer back when it is dropped, so a
+/// sequence needs as many buffers as frames are in flight or held at once (for `bdmp run
+/// --frames`: the frame rendering, the one read, the encoder queue and the encoders).
+pub(crate) struct ReadbackPool {
+    size_bytes: u64,
+    free: Vec<wgpu::Buffer>,
+    home: std::sync::mpsc::Sender<wgpu::Buffer>,
+    returned: std::sync::mpsc::Receiver<wgpu::Buffer>,
+}
+
+impl ReadbackPool {
+    fn new(size_bytes: u64) -> ReadbackPool {
+        let (home, returned) = std::sync::mpsc::channel();
+        ReadbackPool { size_bytes, free: Vec::new(), home, returned }
+    }
+
+    /// A free, unmapped buffer (a new one when every buffer is in use).
+    pub(crate) fn take(&mut self, device: &wgpu::Device) -> wgpu::Buffer {
+        self.free.extend(self.returned.try_iter());
+        self.free.pop().unwrap_or_else(|| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("bdmp readback"),
+                size: self.size_bytes,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            })
+        })
+    }
+
+    /// Give back an unmapped buffer taken from this pool.
+    pub(crate) fn put(&mut self, buffer: wgpu::Buffer) {
+        self.free.push(buffer);
+    }
+
+    /// Where a frame held in place sends its buffer back once unmapped.
+    pub(crate) fn home(&self) -> std::sync::mpsc::Sender<wgpu::Buffer> {
+        self.home.clone()
     }
 }

@@ -10,8 +10,8 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Instant;
 
-use crate::render::output::png_file::{encode_png, write_atomic_with};
-use crate::render::output::{OutputError, RgbaImage};
+use crate::render::output::png_file::{encode_png_rgba, write_atomic_with};
+use crate::render::output::{OutputError, RenderedFrame};
 
 /// Totals over a finished sequence.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -30,7 +30,7 @@ pub struct FrameWriterStats {
     pub bytes: u64,
 }
 
-type Job = (PathBuf, RgbaImage);
+type Job = (PathBuf, RenderedFrame);
 
 /// PNG compression of frames: `Fastest` (about 1.4 ms and 220 KiB a 1600x800 frame here) rather
 /// than `Fast` (3.1 ms, 175 KiB): encoding is the largest CPU cost of a frame sequence.
@@ -64,7 +64,11 @@ fn worker(receiver: Arc<Mutex<Receiver<Job>>>, errors: Arc<Mutex<Option<OutputEr
         };
         let Ok((path, image)) = job else { break };
         let t0 = Instant::now();
-        let result = encode_png(&image, FRAME_COMPRESSION, &path).and_then(|bytes| {
+        let size = (image.width, image.height);
+        let encoded = encode_png_rgba(size, image.pixels(), FRAME_COMPRESSION, &path);
+        // Release the pixels (a read-back buffer goes back to the renderer) before writing.
+        drop(image);
+        let result = encoded.and_then(|bytes| {
             let t1 = Instant::now();
             stats.encode_s += (t1 - t0).as_secs_f64();
             stats.bytes += bytes.len() as u64;
@@ -124,7 +128,8 @@ impl FrameWriter {
 
     /// Queue the next frame (blocks while the queue is full); returns the path it will have.
     /// Reports the first failure of an earlier frame, if any.
-    pub fn push(&mut self, image: RgbaImage) -> Result<PathBuf, OutputError> {
+    pub fn push(&mut self, image: impl Into<RenderedFrame>) -> Result<PathBuf, OutputError> {
+        let image = image.into();
         if let Some(error) = take_error(&self.first_error) {
             return Err(error);
         }
@@ -170,7 +175,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("bdmp_frames_{}", std::process::id()));
         let mut writer = FrameWriter::new(&dir, "f", 2, 2).unwrap();
         for i in 0..5u8 {
-            let image = RgbaImage { width: 4, height: 4, pixels: vec![i; 64] };
+            let image = crate::render::output::RgbaImage { width: 4, height: 4, pixels: vec![i; 64] };
             writer.push(image).unwrap();
         }
         let stats = writer.finish().unwrap();

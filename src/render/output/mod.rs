@@ -3,8 +3,10 @@ mod frame_writer;
 mod image;
 mod output_error;
 mod png_file;
+mod rendered_frame;
 
 pub use frame_writer::{FrameWriter, FrameWriterStats, FRAME_COMPRESSION};
 pub use image::RgbaImage;
 pub use output_error::OutputError;
-pub use png_file::{encode_png, read_png, write_atomic, write_png_atomic};
+pub use png_file::{encode_png, encode_png_rgba, read_png, write_atomic, write_png_atomic};
+pub use rendered_frame::{RenderedFrame, RgbaPixels};

@@ -10,14 +10,19 @@ pub fn encode_png(
     compression: png::Compression,
     path_for_errors: &Path,
 ) -> Result<Vec<u8>, OutputError> {
-    let expected = image.width as usize * image.height as usize * 4;
-    if image.pixels.len() != expected || image.width == 0 || image.height == 0 {
-        return Err(OutputError::BadImage {
-            path: path_for_errors.to_path_buf(),
-            width: image.width,
-            height: image.height,
-            len: image.pixels.len(),
-        });
+    encode_png_rgba((image.width, image.height), &image.pixels, compression, path_for_errors)
+}
+
+/// Encode `width x height` straight-alpha RGBA bytes as an 8-bit RGBA PNG.
+pub fn encode_png_rgba(
+    (width, height): (u32, u32),
+    pixels: &[u8],
+    compression: png::Compression,
+    path_for_errors: &Path,
+) -> Result<Vec<u8>, OutputError> {
+    let expected = width as usize * height as usize * 4;
+    if pixels.len() != expected || width == 0 || height == 0 {
+        return Err(OutputError::BadImage { path: path_for_errors.to_path_buf(), width, height, len: pixels.len() });
     }
     let png_error = |e: png::EncodingError| OutputError::Png {
         action: "encoding",
@@ -26,12 +31,12 @@ pub fn encode_png(
     };
     let mut bytes = Vec::with_capacity(expected / 4);
     {
-        let mut encoder = png::Encoder::new(&mut bytes, image.width, image.height);
+        let mut encoder = png::Encoder::new(&mut bytes, width, height);
         encoder.set_color(png::ColorType::Rgba);
         encoder.set_depth(png::BitDepth::Eight);
         encoder.set_compression(compression);
         let mut writer = encoder.write_header().map_err(png_error)?;
-        writer.write_image_data(&image.pixels).map_err(png_error)?;
+        writer.write_image_data(pixels).map_err(png_error)?;
         writer.finish().map_err(png_error)?;
     }
     Ok(bytes)

@@ -8,7 +8,7 @@ use std::time::Instant;
 use crate::frame::{fit_view, FigureData, FrameData, RunHistory, ViewBounds};
 use crate::render::compose::{figure_scene, frame_scene};
 use crate::render::gpu::{FrameTimings, Renderer};
-use crate::render::output::{write_atomic, write_png_atomic, FrameWriter, FrameWriterStats, RgbaImage};
+use crate::render::output::{write_atomic, write_png_atomic, FrameWriter, FrameWriterStats, RenderedFrame};
 use crate::render::run::PictureOptions;
 use crate::render::RenderError;
 use crate::sim::{PeriodOutput, Simulation};
@@ -110,9 +110,9 @@ impl RunPictures {
         self
     }
 
-    fn push_image(&mut self, image: RgbaImage) -> Result<(), RenderError> {
+    fn push_image(&mut self, image: RenderedFrame) -> Result<(), RenderError> {
         if let Some(video) = self.video.as_mut() {
-            video.push_frame(image.width, image.height, &image.pixels)?;
+            video.push_frame(image.width, image.height, image.pixels())?;
         }
         if let Some(writer) = self.writer.as_mut() {
             writer.push(image)?;
