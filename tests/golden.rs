@@ -201,6 +201,44 @@ fn layer_cache_steps_aside_where_panels_overlap() {
     });
 }
 
+/// Text whose glyphs overflow the glyph atlas: the atlas starts afresh (and grows when one
+/// image needs more), and the same scene gives the same pixels whatever the atlas held before.
+#[test]
+fn text_survives_a_full_glyph_atlas() {
+    use bdmp::render::draw::{Anchor, Item, Panel, Rgba, TextPos};
+    let text_scene = |lines: &[&str], size_px: f32| {
+        let mut panel = Panel::new((0.0, 0.0, 1600.0, 2000.0), (0.0, 1.0, 0.0, 1.0));
+        panel.decorations = lines
+            .iter()
+            .enumerate()
+            .map(|(i, line)| Item::Text {
+                pos: TextPos::Px([10.0, 10.0 + i as f32 * size_px * 1.3]),
+                text: line.to_string(),
+                size_px,
+                color: Rgba::BLACK,
+                anchor: Anchor { h: bdmp::render::draw::HAlign::Left, v: bdmp::render::draw::VAlign::Top },
+            })
+            .collect();
+        Scene { width_px: 1600, height_px: 2000, background: Rgba::WHITE, panels: vec![panel] }
+    };
+    // Each set alone fits the first 1024 x 1024 atlas, the two together do not; the last scene
+    // needs a larger one.
+    let upper = text_scene(&["ABCDEFGHIJKLM", "NOPQRSTUVWXYZ"], 190.0);
+    let lower = text_scene(&["abcdefghijklm", "nopqrstuvwxyz", "0123456789"], 190.0);
+    let all = text_scene(&["ABCDEFGHIJKLMNOP", "QRSTUVWXYZ", "abcdefghijklmnop", "qrstuvwxyz", "0123456789"], 260.0);
+    with_renderer(|renderer| {
+        let first = renderer.render(&upper).expect("upper case renders");
+        let _ = renderer.render(&lower).expect("lower case renders (the atlas starts afresh)");
+        let again = renderer.render(&upper).expect("upper case renders again");
+        assert!(first == again, "the same text differs after the atlas was refilled");
+        let big = renderer.render(&all).expect("a scene needing a larger atlas renders");
+        let dark = big.pixels.chunks_exact(4).filter(|p| p[0] < 64).count();
+        assert!(dark > 100_000, "the large glyphs are drawn ({dark} dark pixels)");
+        let after = renderer.render(&upper).expect("upper case renders in the grown atlas");
+        assert!(first == after, "the same text differs in the grown atlas");
+    });
+}
+
 /// The paper-style figure of one paper scene (as `bdmp figures` draws `<id>.png`), small: 400 px
 /// wide, the height from the scene's aspect.
 fn paper_figure(id: &str) {

@@ -20,7 +20,7 @@ fn every_wgsl_file_validates() {
             .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));
         checked.push(path);
     }
-    assert!(checked.len() >= 2, "expected sdf.wgsl and fill.wgsl, found {checked:?}");
+    assert!(checked.len() >= 3, "expected sdf.wgsl, fill.wgsl and text.wgsl, found {checked:?}");
 }
 
 /// Every entry point of every shader survives wgpu's pipeline-constant pass with each value of

@@ -214,7 +214,8 @@ impl Renderer {
         });
         let sdf_pipelines = create_sdf_pipelines(&device, &layout, TARGET_FORMAT, sample_count);
         let fill_pipelines = create_fill_pipelines(&device, &layout, TARGET_FORMAT, sample_count);
-        let text = TextLayer::new(&device, &queue, TARGET_FORMAT, sample_count);
+        let text =
+            TextLayer::new(&device, &globals_layout, TARGET_FORMAT, sample_count, limits.max_texture_dimension_2d);
         let renderer = Renderer {
             device,
             queue,
@@ -448,7 +449,7 @@ impl Renderer {
             pass.set_bind_group(0, &self.globals_bind_group, &[]);
             draw_runs(&mut pass, &lowered.runs, pipelines, (self.sdf_buffer.buffer(), self.fill_buffer.buffer()));
             pass.set_scissor_rect(0, 0, width_px, height_px);
-            self.text.render(&mut pass).map_err(|e| self.gpu_error("drawing text", e))?;
+            self.text.render(&mut pass, &self.globals_bind_group);
         }
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
@@ -473,7 +474,6 @@ impl Renderer {
             // The receiver only goes away if collecting already failed.
             let _ = sender.send(result);
         });
-        self.text.trim();
         self.check_errors("rendering")?;
         if let LayerUse::Redraw(_, key) = layer {
             self.layer_key = Some(key);
