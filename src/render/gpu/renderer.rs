@@ -18,7 +18,7 @@ use crate::render::output::{RenderedFrame, RgbaImage, RgbaPixels};
 use crate::render::RenderError;
 
 /// Samples per pixel of the render target. Everything anti-aliases analytically (SDF shapes,
-/// half-plane/band edge planes, SDF fringes on polygon outlines, glyphon text), so MSAA is off:
+/// half-plane/band edge planes, SDF fringes on polygon outlines, glyph masks), so MSAA is off:
 /// 4x MSAA cost 2.5x the rasterisation time on llvmpipe (61 vs 24 ms a 1600x800 frame). The
 /// multisampled path stays supported: set this to 4 to use it.
 const PREFERRED_SAMPLE_COUNT: u32 = 1;
