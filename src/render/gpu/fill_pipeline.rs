@@ -78,8 +78,7 @@ pub(crate) fn create_fill_pipelines(
             &format!("bdmp fill {entry}"),
             &module,
             (buffer, entry),
-            format,
-            sample_count,
+            super::blended_pipeline::PipelineTarget::premultiplied(format, sample_count),
         )
     })
 }

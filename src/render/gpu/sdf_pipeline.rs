@@ -130,8 +130,7 @@ pub(crate) fn create_sdf_pipelines(
                 &format!("bdmp sdf {}", program.entry_point()),
                 &module,
                 (buffer, program.entry_point()),
-                format,
-                sample_count,
+                super::blended_pipeline::PipelineTarget::premultiplied(format, sample_count),
             )
         })
         .collect()

@@ -10,6 +10,7 @@ use cosmic_text::{
 };
 
 use crate::render::draw::{HAlign, VAlign};
+use crate::render::gpu::blended_pipeline::{create_blended_pipeline, PipelineTarget};
 use crate::render::gpu::gpu_buffer::GrowableBuffer;
 use crate::render::gpu::lower::TextJob;
 
@@ -212,37 +213,19 @@ impl TextLayer {
                 include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/text.wgsl")).into(),
             ),
         });
-        let buffers = [Some(wgpu::VertexBufferLayout {
+        let buffer = wgpu::VertexBufferLayout {
             array_stride: std::mem::size_of::<TextVertex>() as wgpu::BufferAddress,
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &ATTRIBUTES,
-        })];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("bdmp text"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &buffers,
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState { count: sample_count, ..Default::default() },
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    // Straight colour and alpha blending, as glyphon draws text.
-                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        };
+        let pipeline = create_blended_pipeline(
+            device,
+            &layout,
+            "bdmp text",
+            &module,
+            (buffer, "fs_main"),
+            PipelineTarget::straight(format, sample_count),
+        );
         let side = ATLAS_START_PX.min(max_side_px);
         TextLayer {
             font_system: bundled_font_system(),
