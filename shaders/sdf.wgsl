@@ -1,7 +1,7 @@
 // sdf.wgsl: quads (six vertices each) drawing segments, circles, rings, boxes, stars and triangles with
 // analytic anti-aliasing from signed distances; dashes from the arc length. Pixel space, y down.
 // One vertex stage, one fragment entry point per primitive (fs_segment, fs_segment_dashed,
-// fs_circle, fs_circle_dashed, fs_box, fs_star, fs_triangle), each its own pipeline: llvmpipe
+// fs_circle, fs_circle_dashed, fs_box, fs_star, fs_arrow), each its own pipeline: llvmpipe
 // evaluates every side of a branch, so one uber-shader cost every primitive the sum of all.
 // Output is premultiplied alpha (blend One, OneMinusSrcAlpha). Colours are sRGB bytes / 255,
 // blended as they are (the target is Rgba8Unorm, not sRGB).
@@ -20,6 +20,9 @@ const KIND_STAR: u32 = 3u;
 const KIND_TRIANGLE: u32 = 4u;
 // A segment of exact half width (may be 0): anti-aliasing fringe of a polygon fill's outline.
 const KIND_EDGE: u32 = 5u;
+// An arrow's shaft: a solid segment drawn by fs_arrow with the arrow heads (one draw for a run
+// of arrows instead of two per arrow).
+const KIND_ARROW_SHAFT: u32 = 6u;
 const TAU: f32 = 6.283185307179586;
 
 struct Instance {
@@ -64,7 +67,7 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32, inst: Instance) -> VsOut {
     let size = inst.p2_size_stroke.z;
     let stroke_half = inst.p2_size_stroke.w;
     var px: vec2<f32>;
-    if inst.kind == KIND_SEGMENT || inst.kind == KIND_EDGE {
+    if inst.kind == KIND_SEGMENT || inst.kind == KIND_EDGE || inst.kind == KIND_ARROW_SHAFT {
         let delta = p1 - p0;
         let len = length(delta);
         var dir = vec2<f32>(1.0, 0.0);
@@ -254,8 +257,13 @@ fn fs_star(in: VsOut) -> @location(0) vec4<f32> {
     return premultiply(in.fill, coverage(sd_star5(rel, in.p2_size_stroke.z, 0.45)) * clip_factor(in));
 }
 
-@fragment
-fn fs_triangle(in: VsOut) -> @location(0) vec4<f32> {
+fn triangle_color(in: VsOut) -> vec4<f32> {
     let d = sd_triangle(in.px, in.p0_p1.xy, in.p0_p1.zw, in.p2_size_stroke.xy);
     return premultiply(in.fill, coverage(d) * clip_factor(in));
+}
+
+// Arrows: heads (triangles) and shafts (solid segments), each computed as by its own program.
+@fragment
+fn fs_arrow(in: VsOut) -> @location(0) vec4<f32> {
+    return select(triangle_color(in), segment_color(in, false), in.kind == KIND_ARROW_SHAFT);
 }

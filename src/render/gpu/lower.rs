@@ -78,7 +78,7 @@ fn sdf_bounds(i: &SdfInstance) -> [f32; 4] {
     let [x0, y0, x1, y1] = i.p0_p1;
     let [x2, y2, size, stroke_half] = i.p2_size_stroke;
     match i.kind {
-        kind::SEGMENT | kind::EDGE => {
+        kind::SEGMENT | kind::EDGE | kind::ARROW_SHAFT => {
             let e = size.max(0.5) + 1.0;
             [x0.min(x1) - e, y0.min(y1) - e, x0.max(x1) + e, y0.max(y1) + e]
         }
@@ -110,7 +110,7 @@ impl Lowered {
             let [x0, y0, x1, y1] = i.p0_p1;
             let size = i.p2_size_stroke[2];
             let px = match i.kind {
-                kind::SEGMENT | kind::EDGE => {
+                kind::SEGMENT | kind::EDGE | kind::ARROW_SHAFT => {
                     let extent = size.max(0.5) + 1.0;
                     ((x1 - x0).hypot(y1 - y0) + 2.0 * extent) * 2.0 * extent
                 }
@@ -385,11 +385,23 @@ impl Lowerer<'_> {
     }
 
     fn segment(&mut self, a: [f32; 2], b: [f32; 2], width_px: f32, color: Rgba, dash: [f32; 2], s0: f32) {
+        self.segment_of_kind(kind::SEGMENT, (a, b), width_px, color, (dash, s0));
+    }
+
+    /// A segment drawn as `kind` (a plain segment or an arrow's shaft), dashed by `(dash, s0)`.
+    fn segment_of_kind(
+        &mut self,
+        kind: u32,
+        (a, b): ([f32; 2], [f32; 2]),
+        width_px: f32,
+        color: Rgba,
+        (dash, s0): ([f32; 2], f32),
+    ) {
         self.push_sdf(SdfInstance {
             p0_p1: [a[0], a[1], b[0], b[1]],
             p2_size_stroke: [0.0, 0.0, 0.5 * width_px, 0.0],
             dash_s0: [dash[0], dash[1], s0],
-            kind: kind::SEGMENT,
+            kind,
             fill: color.to_f32(),
             stroke: [0.0; 4],
             clip_px: [0.0; 4],
@@ -440,7 +452,8 @@ impl Lowerer<'_> {
             // The shaft ends inside the head so that no seam shows.
             let overlap = (0.3 * head).min(1.0);
             let shaft_end = [base[0] + dir[0] * overlap, base[1] + dir[1] * overlap];
-            self.segment(from, shaft_end, width_px, color, [0.0; 2], 0.0);
+            // Drawn by the arrow program with the heads: a run of arrows is one draw.
+            self.segment_of_kind(kind::ARROW_SHAFT, (from, shaft_end), width_px, color, ([0.0; 2], 0.0));
         }
         if head > 0.0 {
             let half = 0.35 * head;

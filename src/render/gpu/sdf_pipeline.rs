@@ -8,6 +8,7 @@ pub(crate) mod kind {
     pub(crate) const STAR: u32 = 3;
     pub(crate) const TRIANGLE: u32 = 4;
     pub(crate) const EDGE: u32 = 5;
+    pub(crate) const ARROW_SHAFT: u32 = 6;
 }
 
 /// The fragment programs of `sdf.wgsl`, one pipeline each (see the shader's header: a branchy
@@ -26,8 +27,8 @@ pub(crate) enum SdfProgram {
     Box,
     /// Star markers.
     Star,
-    /// Arrow heads.
-    Triangle,
+    /// Arrows: heads (triangles) and shafts, so that a run of arrows is one draw.
+    Arrow,
 }
 
 impl SdfProgram {
@@ -39,7 +40,7 @@ impl SdfProgram {
         SdfProgram::CircleDashed,
         SdfProgram::Box,
         SdfProgram::Star,
-        SdfProgram::Triangle,
+        SdfProgram::Arrow,
     ];
 
     /// The program that draws `instance`.
@@ -52,7 +53,7 @@ impl SdfProgram {
             (kind::CIRCLE, true) => SdfProgram::CircleDashed,
             (kind::BOX, _) => SdfProgram::Box,
             (kind::STAR, _) => SdfProgram::Star,
-            _ => SdfProgram::Triangle,
+            _ => SdfProgram::Arrow,
         }
     }
 
@@ -70,7 +71,7 @@ impl SdfProgram {
             SdfProgram::CircleDashed => "fs_circle_dashed",
             SdfProgram::Box => "fs_box",
             SdfProgram::Star => "fs_star",
-            SdfProgram::Triangle => "fs_triangle",
+            SdfProgram::Arrow => "fs_arrow",
         }
     }
 }
