@@ -23,6 +23,17 @@ impl PipelineTarget {
     }
 }
 
+/// The layout of a vertex buffer of `V`s with `attributes`.
+pub(crate) fn vertex_buffer_layout<V>(
+    attributes: &'static [wgpu::VertexAttribute],
+) -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<V>() as wgpu::BufferAddress,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes,
+    }
+}
+
 /// A pipeline for `module` reading one vertex buffer laid out as `buffer.0`, shading fragments
 /// with the entry point `buffer.1`.
 pub(crate) fn create_blended_pipeline(

@@ -67,11 +67,7 @@ pub(crate) fn create_fill_pipelines(
         ),
     });
     ["fs_main", "fs_hatch"].map(|entry| {
-        let buffer = wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<FillVertex>() as wgpu::BufferAddress,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &ATTRIBUTES,
-        };
+        let buffer = super::blended_pipeline::vertex_buffer_layout::<FillVertex>(&ATTRIBUTES);
         super::blended_pipeline::create_blended_pipeline(
             device,
             layout,

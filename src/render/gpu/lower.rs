@@ -107,18 +107,17 @@ impl Lowered {
             0.5 * f64::from(((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])).abs())
         };
         let quad_px = |i: &SdfInstance| {
-            let [x0, y0, x1, y1] = i.p0_p1;
-            let size = i.p2_size_stroke[2];
             let px = match i.kind {
+                // Segments' quads run along the segment; every other quad is its bounding box.
                 kind::SEGMENT | kind::EDGE | kind::ARROW_SHAFT => {
-                    let extent = size.max(0.5) + 1.0;
+                    let [x0, y0, x1, y1] = i.p0_p1;
+                    let extent = i.p2_size_stroke[2].max(0.5) + 1.0;
                     ((x1 - x0).hypot(y1 - y0) + 2.0 * extent) * 2.0 * extent
                 }
-                kind::TRIANGLE => {
-                    let [x2, y2, ..] = i.p2_size_stroke;
-                    (x0.max(x1).max(x2) - x0.min(x1).min(x2) + 2.0) * (y0.max(y1).max(y2) - y0.min(y1).min(y2) + 2.0)
+                _ => {
+                    let [x0, y0, x1, y1] = sdf_bounds(i);
+                    (x1 - x0) * (y1 - y0)
                 }
-                _ => (2.0 * (size + i.p2_size_stroke[3] + 1.0)).powi(2),
             };
             f64::from(px)
         };

@@ -284,28 +284,28 @@ impl Renderer {
 
     /// Decide how `scene` uses the cached layer: the layer as it is when `scene` begins with
     /// it, else a new one of what `scene` shares with the previous scene (if that has shapes).
-    fn plan_layer(&mut self, scene: &Scene) -> Option<(LayerKey, bool)> {
+    /// Returns the leading items per panel in the layer, and the new layer's key to draw.
+    fn plan_layer(&mut self, scene: &Scene) -> Option<(Vec<usize>, Option<LayerKey>)> {
         if !self.layer_cache || self.sample_count != 1 {
             return None;
         }
         let previous = self.previous.replace(LayerKey::whole(scene));
         if let Some(key) = self.layer_key.as_ref().filter(|k| k.matches(scene)) {
-            return Some((key.clone(), false));
+            return Some((key.prefix(), None));
         }
         let key = LayerKey::of(scene, &previous?.common_prefix(scene)?);
-        (key.shapes() > 0).then_some((key, true))
+        (key.shapes() > 0).then(|| (key.prefix(), Some(key)))
     }
 
     /// Lower `scene`: all of it, or the part over the cached layer (and the layer, when it is
     /// to be redrawn).
     fn lower_with_layer(&mut self, scene: &Scene) -> Result<(Lowered, LayerUse), RenderError> {
-        if let Some((key, redraw)) = self.plan_layer(scene) {
-            let prefix = key.prefix();
+        if let Some((prefix, redraw)) = self.plan_layer(scene) {
             let rest = lower_scene_part(scene, self.max_dimension_px, &mut self.tessellator, Part::Rest(&prefix))?;
             if reorder_is_exact(scene, &rest.decoration_bounds) {
-                if !redraw {
+                let Some(key) = redraw else {
                     return Ok((rest, LayerUse::Reuse));
-                }
+                };
                 let layer =
                     lower_scene_part(scene, self.max_dimension_px, &mut self.tessellator, Part::Layer(&prefix))?;
                 return Ok((rest, LayerUse::Redraw(layer, key)));

@@ -120,11 +120,7 @@ pub(crate) fn create_sdf_pipelines(
     SdfProgram::ALL
         .iter()
         .map(|program| {
-            let buffer = wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<SdfInstance>() as wgpu::BufferAddress,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &ATTRIBUTES,
-            };
+            let buffer = super::blended_pipeline::vertex_buffer_layout::<SdfInstance>(&ATTRIBUTES);
             super::blended_pipeline::create_blended_pipeline(
                 device,
                 layout,

@@ -213,11 +213,7 @@ impl TextLayer {
                 include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/text.wgsl")).into(),
             ),
         });
-        let buffer = wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<TextVertex>() as wgpu::BufferAddress,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &ATTRIBUTES,
-        };
+        let buffer = super::blended_pipeline::vertex_buffer_layout::<TextVertex>(&ATTRIBUTES);
         let pipeline = create_blended_pipeline(
             device,
             &layout,
