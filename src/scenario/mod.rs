@@ -9,6 +9,6 @@ mod validate;
 pub use error::{Problem, ScenarioError};
 pub use load::{load_file, parse_str};
 pub use model::{
-    ControlParams, LowSpeedModel, ObstacleSpec, OtherRobots, PathMode, PathSpec, PlannerParams, RenderSpec, RobotSpec,
-    Scenario, SensorParams, ShapeSpec,
+    ControlParams, Fallback, LowSpeedModel, ObstacleSpec, OnContact, OtherRobots, PathMode, PathSpec, PlannerParams,
+    RenderSpec, RobotSpec, Scenario, SensorParams, ShapeSpec, SimParams,
 };

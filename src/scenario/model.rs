@@ -27,6 +27,9 @@ pub struct Scenario {
     /// The tracking controller and its control rate (ALGORITHM.md section 7).
     #[serde(default)]
     pub control: ControlParams,
+    /// The simulator's own settings (what a contact does).
+    #[serde(default)]
+    pub sim: SimParams,
     /// The robots; at least one.
     #[serde(default)]
     pub robots: Vec<RobotSpec>,
@@ -75,6 +78,21 @@ pub enum OtherRobots {
     Obstacles,
 }
 
+/// What the planner does when neither `Ū_avoid ∩ Ωfea` nor `Ū_safe ∩ Ωfea` has a point (the
+/// paper falls back to all of Ωfea, ignoring the obstacles).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Fallback {
+    /// Full braking of the sum of the relative velocities of the threats on a collision course
+    /// (default): blind to static obstacles beside them.
+    #[default]
+    Braking,
+    /// The point of Ωfea whose braking manoeuvre keeps the most clearance: first to static
+    /// obstacles (never closer to one within the margin), then to moving ones and robots, then
+    /// the least J (`planner::fallback`).
+    Clearance,
+}
+
 /// The planner's settings. Defaults are the paper's (Sec. 4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -97,6 +115,8 @@ pub struct PlannerParams {
     pub low_speed_model: LowSpeedModel,
     /// How other robots are avoided.
     pub other_robots: OtherRobots,
+    /// The fallback when no avoid or safe point exists.
+    pub fallback: Fallback,
 }
 
 impl Default for PlannerParams {
@@ -111,6 +131,7 @@ impl Default for PlannerParams {
             margin_m: 0.05,
             low_speed_model: LowSpeedModel::Cone,
             other_robots: OtherRobots::Reciprocal,
+            fallback: Fallback::Braking,
         }
     }
 }
@@ -132,6 +153,27 @@ impl Default for SensorParams {
     fn default() -> Self {
         Self { range_m: 1.5, occlusion: true }
     }
+}
+
+/// What the simulator does when a robot's true disc touches an obstacle or another robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum OnContact {
+    /// The robot halts at the contact point and stays there for the rest of the run (default):
+    /// a collision ends its episode, as in CrowdNav and ir-sim. To the others it is then a
+    /// static disc.
+    #[default]
+    Stop,
+    /// The robot is pushed back to the surface and loses its velocity into it; it may go on.
+    Slide,
+}
+
+/// The simulator's settings (`[sim]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimParams {
+    /// What a contact does.
+    pub on_contact: OnContact,
 }
 
 /// The computed-torque tracking controller (13), (17c)-(17d).

@@ -26,6 +26,9 @@ pub struct RobotView {
     pub max_speed_mps: f64,
     /// amax.
     pub max_accel_mps2: f64,
+    /// Halted for good after a contact (`[sim] on_contact = "stop"`): to the others a static
+    /// disc, not a robot that avoids them reciprocally.
+    pub halted: bool,
 }
 
 /// An obstacle at the start of a period.
@@ -100,7 +103,9 @@ pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64
         if !elements.is_empty()
             && !hidden(me.position, &occluders, || near_side_points(r.position - me.position, r.radius_m))
         {
-            push(&r.name, true, false, r.velocity, elements);
+            // A halted robot is a static disc: always considered within range like a mover (it
+            // is not a wall the static range was made for), never reciprocal.
+            push(&r.name, !r.halted, false, r.velocity, elements);
         }
     }
     Perception {
@@ -182,6 +187,7 @@ mod tests {
             goal: Vec2::new(5.0, 0.0),
             max_speed_mps: 0.5,
             max_accel_mps2: 0.5,
+            halted: false,
         }
     }
 

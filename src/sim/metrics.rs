@@ -15,16 +15,22 @@ pub const TURN_THRESHOLD_FRACTION: f64 = 0.1;
 pub struct RobotMetrics {
     /// Name.
     pub name: String,
-    /// Whether it came within the goal tolerance.
+    /// Whether it is at its goal (within the tolerance) at the end of the run.
     pub reached_goal: bool,
-    /// When it first did (`null`: never).
+    /// When it arrived for good: the start of its last stay within the tolerance, which lasted
+    /// to the end (`null`: not at its goal at the end).
     pub time_to_goal_s: Option<f64>,
-    /// Distance travelled until the goal was reached (or the run ended).
+    /// Distance from its centre to its goal at the end of the run.
+    pub final_distance_to_goal_m: f64,
+    /// Distance travelled until it arrived for good (or until the run ended).
     pub path_length_m: f64,
+    /// Its first contact with an obstacle or another robot (`null`: none). See
+    /// `[sim] on_contact`.
+    pub contact: Option<super::Contact>,
     /// Least clearance between its true disc and any true obstacle or robot within sensor
     /// range (`null`: nothing ever came within range); negative: overlap.
     pub min_clearance_m: Option<f64>,
-    /// Number of collision events (a new overlap with an obstacle or robot).
+    /// Number of collision events (a new touch with an obstacle or robot: closer than 1 µm).
     pub collisions: u32,
     /// Largest speed.
     pub max_speed_mps: f64,

@@ -1,10 +1,12 @@
 //! The simulation core: fixed planning periods, a faster control rate, obstacle motion,
 //! collision detection on true shapes, and metrics.
 
+mod contact;
 mod metrics;
 mod simulation;
 mod state;
 
+pub use contact::{Contact, CONTACT_GAP_M, TOUCH_M};
 pub use metrics::{DecideTiming, Metrics, RobotMetrics, TURN_THRESHOLD_FRACTION};
 pub use simulation::{PeriodOutput, Simulation};
 pub use state::{ObstacleInstance, RobotState};

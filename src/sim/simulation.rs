@@ -1,6 +1,7 @@
 //! The simulation loop: every period each robot senses, plans (BDMP) and then tracks its
 //! plan at the control rate; obstacles move; clearances are measured on the true shapes.
 
+use super::contact::{earliest_contact, resolve, Contact, ObstacleBody, Other, RobotBody, TOUCH_M};
 use super::metrics::{DecideTiming, Metrics, RobotMetrics};
 use super::state::{ObstacleInstance, RobotState};
 use crate::dynamics::{computed_torque, reference_at, tracking_control, PlantState, Reference};
@@ -23,8 +24,13 @@ pub struct PeriodOutput {
 
 #[derive(Debug, Clone, Default)]
 struct Accumulator {
-    reached_at_s: Option<f64>,
+    /// Since when the robot has been within the goal tolerance without leaving it (`None`:
+    /// not at its goal now).
+    arrived_at_s: Option<f64>,
+    /// The distance travelled when it last arrived.
+    path_at_arrival_m: f64,
     path_length_m: f64,
+    contact: Option<Contact>,
     min_clearance_m: Option<f64>,
     collisions: u32,
     touching: Vec<u64>,
@@ -49,6 +55,8 @@ pub struct Simulation {
     acc: Vec<Accumulator>,
     decide_us: Vec<f64>,
     grid_cell_m: f64,
+    /// Robots halted for good by a contact (`[sim] on_contact = "stop"`).
+    halted: Vec<bool>,
 }
 
 const ROBOT_ID_BASE: u64 = 1 << 40;
@@ -65,6 +73,7 @@ impl Simulation {
             scenario: scenario.clone(),
             obstacles: scenario.obstacles.iter().map(ObstacleInstance::from_spec).collect(),
             acc: vec![Accumulator::default(); robots.len()],
+            halted: vec![false; robots.len()],
             robots,
             periods: 0,
             decide_us: Vec::new(),
@@ -84,9 +93,21 @@ impl Simulation {
         self.periods as f64 * self.scenario.planner.period_s
     }
 
-    /// Whether the run is over: every robot has reached its goal, or the duration is spent.
+    /// Whether the run is over: every robot is at its goal at the same time (a robot halted by
+    /// a contact never will be, and is not waited for), or the duration is spent.
     pub fn is_done(&self) -> bool {
-        self.acc.iter().all(|a| a.reached_at_s.is_some()) || self.time_s() >= self.scenario.duration_s - 1e-9
+        self.acc.iter().zip(&self.halted).all(|(a, &h)| h || a.arrived_at_s.is_some())
+            || self.time_s() >= self.scenario.duration_s - 1e-9
+    }
+
+    /// Whether robot `index` has been halted for good by a contact.
+    pub fn is_halted(&self, index: usize) -> bool {
+        self.halted[index]
+    }
+
+    /// The first contact of robot `index`, if it had one.
+    pub fn contact(&self, index: usize) -> Option<&Contact> {
+        self.acc[index].contact.as_ref()
     }
 
     /// Obstacle positions and velocities at `t_s`.
@@ -97,7 +118,8 @@ impl Simulation {
     fn robot_views(&self) -> Vec<RobotView> {
         self.robots
             .iter()
-            .map(|r| RobotView {
+            .enumerate()
+            .map(|(i, r)| RobotView {
                 name: r.name.clone(),
                 position: r.state.position,
                 velocity: r.state.velocity,
@@ -105,6 +127,7 @@ impl Simulation {
                 goal: r.goal,
                 max_speed_mps: r.max_speed_mps,
                 max_accel_mps2: r.max_accel_mps2,
+                halted: self.halted[i],
             })
             .collect()
     }
@@ -197,7 +220,8 @@ impl Simulation {
         let radius_frac = super::metrics::TURN_THRESHOLD_FRACTION;
         for (i, d) in out.decisions.iter().enumerate() {
             let r = &mut self.robots[i];
-            r.planned_accel = d.acceleration;
+            // A halted robot plans (its record shows what it saw) but does not move.
+            r.planned_accel = if self.halted[i] { Vec2::ZERO } else { d.acceleration };
             let a = &mut self.acc[i];
             if d.set == DecisionSet::Emergency {
                 a.emergency_steps += 1;
@@ -225,18 +249,90 @@ impl Simulation {
         for k in 0..n {
             let tau_s = f64::from(k) * dt;
             let mut before = Vec::with_capacity(self.robots.len());
-            for (r, reference) in self.robots.iter_mut().zip(&references) {
+            for ((r, reference), &halted) in self.robots.iter_mut().zip(&references).zip(&self.halted) {
+                before.push(r.state);
+                if halted {
+                    r.state.velocity = Vec2::ZERO;
+                    continue;
+                }
                 let desired = reference_at(reference, tau_s);
                 let u = tracking_control(reference, &desired, &r.state, k2, k3);
                 let torque = computed_torque(&r.estimate, u, r.state.velocity);
-                before.push(r.state);
                 r.state = r.plant.step(r.state, torque, dt);
             }
             let t = t0 + f64::from(k + 1) * dt;
+            self.resolve_contacts(&before, t - dt, t, &neighbours);
             self.measure(t, Some((&before, dt)), Some(&neighbours));
         }
         self.periods += 1;
         out
+    }
+
+    /// Finds and resolves every penetration of the control step from `before` (at `t_a`) to the
+    /// robots' states now (at `t_b`), earliest first (see [`super::contact`]).
+    fn resolve_contacts(&mut self, before: &[PlantState], t_a: f64, t_b: f64, near: &[(Vec<usize>, Vec<usize>)]) {
+        let start = self.obstacle_states(t_a);
+        let end = self.obstacle_states(t_b);
+        let obstacles: Vec<ObstacleBody<'_>> = self
+            .obstacles
+            .iter()
+            .zip(start.iter().zip(&end))
+            .map(|(o, (a, b))| ObstacleBody {
+                shape: &o.shape,
+                from: a.0,
+                to: b.0,
+                velocity: b.1,
+                is_static: o.motion.is_static(),
+            })
+            .collect();
+        let mut bodies: Vec<RobotBody> = self
+            .robots
+            .iter()
+            .zip(before)
+            .zip(&self.halted)
+            .map(|((r, b), &halted)| RobotBody {
+                from: b.position,
+                to: r.state.position,
+                velocity: r.state.velocity,
+                radius_m: r.radius_m,
+                halted,
+            })
+            .collect();
+        let Some(mut event) = earliest_contact(&bodies, &obstacles, near) else {
+            return;
+        };
+        let mode = self.scenario.sim.on_contact;
+        let obstacle_name = |o: Other| match o {
+            Other::Obstacle(k) => self.obstacles[k].name.clone(),
+            Other::Robot(j) => self.robots[j].name.clone(),
+        };
+        let robot_name = |j: usize| self.robots[j].name.clone();
+        let mut recorded: Vec<(usize, Contact)> = Vec::new();
+        // Each resolution removes one overlap; a body squeezed between others may need several.
+        // The bound only guards against a cycle of pushes (a robot wedged by a mover).
+        for _ in 0..4 * (bodies.len() + obstacles.len()) {
+            let touched =
+                resolve(event, &mut bodies, &obstacles, mode, (&obstacle_name, &robot_name), |s| t_a + s * (t_b - t_a));
+            recorded.extend(touched);
+            match earliest_contact(&bodies, &obstacles, near) {
+                Some(e) => event = e,
+                None => break,
+            }
+        }
+        for (i, c) in recorded {
+            if self.acc[i].contact.is_none() {
+                self.acc[i].contact = Some(c);
+            }
+        }
+        for (i, b) in bodies.iter().enumerate() {
+            let r = &mut self.robots[i];
+            r.state.position = b.to;
+            r.state.velocity = b.velocity;
+            if b.halted {
+                self.halted[i] = true;
+                r.state.velocity = Vec2::ZERO;
+            }
+        }
     }
 
     /// For each robot, the obstacles and other robots that can come within sensor range of it
@@ -294,7 +390,7 @@ impl Simulation {
                 }
                 let c = sd - r.radius_m;
                 min_c = Some(min_c.map_or(c, |m| m.min(c)));
-                if c < 0.0 {
+                if c < TOUCH_M {
                     touching.push(k as u64);
                 }
             }
@@ -306,7 +402,7 @@ impl Simulation {
                 }
                 let c = d - r.radius_m - other.radius_m;
                 min_c = Some(min_c.map_or(c, |m| m.min(c)));
-                if c < 0.0 {
+                if c < TOUCH_M {
                     touching.push(ROBOT_ID_BASE + j as u64);
                 }
             }
@@ -321,12 +417,16 @@ impl Simulation {
             if let Some((before, dt)) = step {
                 let b = before[i];
                 a.max_accel_mps2 = a.max_accel_mps2.max((r.state.velocity - b.velocity).length() / dt);
-                if a.reached_at_s.is_none() {
-                    a.path_length_m += (r.state.position - b.position).length();
-                }
+                a.path_length_m += (r.state.position - b.position).length();
             }
-            if a.reached_at_s.is_none() && (r.goal - p).length() <= tol {
-                a.reached_at_s = Some(t_s);
+            // At the goal means within the tolerance now; the arrival that counts is the last.
+            if (r.goal - p).length() <= tol {
+                if a.arrived_at_s.is_none() {
+                    a.arrived_at_s = Some(t_s);
+                    a.path_at_arrival_m = a.path_length_m;
+                }
+            } else {
+                a.arrived_at_s = None;
             }
         }
     }
@@ -343,9 +443,11 @@ impl Simulation {
                 .zip(&self.acc)
                 .map(|(r, a)| RobotMetrics {
                     name: r.name.clone(),
-                    reached_goal: a.reached_at_s.is_some(),
-                    time_to_goal_s: a.reached_at_s,
-                    path_length_m: a.path_length_m,
+                    reached_goal: a.arrived_at_s.is_some(),
+                    time_to_goal_s: a.arrived_at_s,
+                    final_distance_to_goal_m: (r.goal - r.state.position).length(),
+                    path_length_m: if a.arrived_at_s.is_some() { a.path_at_arrival_m } else { a.path_length_m },
+                    contact: a.contact.clone(),
                     min_clearance_m: a.min_clearance_m,
                     collisions: a.collisions,
                     max_speed_mps: a.max_speed_mps,
