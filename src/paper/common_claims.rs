@@ -164,7 +164,13 @@ pub fn emergency_cause(sample: &PeriodSample) -> Option<(&str, f64)> {
     if let Some(cause) = fastest(unstoppable) {
         return Some(cause);
     }
-    let braking = fastest(closing().filter(|o| o.psi_bound.is_none_or(|b| b < 0.0)))?;
+    // Braking is demanded by an obstacle whose Ψ excludes coasting: (35) itself, or for another
+    // robot the mutual-braking test (coasting one more period, then braking together, would
+    // bring the two within their margins).
+    let braking = fastest(
+        closing()
+            .filter(|o| o.psi_bound.is_none_or(|b| b < 0.0) || o.mutual_coast_clearance_m.is_some_and(|c| c < 0.0)),
+    )?;
     if closing().count() >= 2 {
         return Some(braking);
     }

@@ -31,6 +31,9 @@ pub struct SensedObstacle {
     pub stop_distance_m: Option<f64>,
     /// Ψ bound (`None`: no safe part).
     pub psi_bound: Option<f64>,
+    /// Another robot: clearance of coasting one period, then braking together (`None`: not a
+    /// robot avoided reciprocally).
+    pub mutual_coast_clearance_m: Option<f64>,
 }
 
 /// One robot at the start of one planning period.
@@ -189,6 +192,7 @@ impl Recorder {
                     c_distance_m: o.c_distance_m,
                     stop_distance_m: o.stop_distance_m,
                     psi_bound: o.psi_bound,
+                    mutual_coast_clearance_m: o.mutual_coast_clearance_m,
                 })
                 .collect();
             self.tracks[i].samples.push(PeriodSample {

@@ -2,6 +2,7 @@
 //! or the exact cone of ALGORITHM.md section 6b at low relative speed) and its safe part Ψi.
 
 use super::decision_line::{DangerousBand, DecisionLine};
+use super::mutual_stop::MutualStop;
 use crate::geometry::{perp, unit};
 use crate::Vec2;
 use std::f64::consts::PI;
@@ -109,6 +110,9 @@ pub struct ObstacleConstraint {
     pub cone: Option<ExactCone>,
     /// Ψi; `None` where no point of the dangerous region is safe.
     pub safe: Option<SafePart>,
+    /// For another robot: Ψi holds only where braking together keeps the two apart
+    /// (see [`MutualStop`]).
+    pub mutual: Option<MutualStop>,
 }
 
 impl ObstacleConstraint {
@@ -127,7 +131,7 @@ impl ObstacleConstraint {
 
     /// `p ∈ U_safe^i = R² \ (Di \ Ψi)` (39).
     pub fn allows_safe(&self, p: Vec2) -> bool {
-        !self.in_danger(p) || self.safe.is_some_and(|s| s.contains(p))
+        !self.in_danger(p) || (self.safe.is_some_and(|s| s.contains(p)) && self.mutual.is_none_or(|m| m.allows(p)))
     }
 
     /// The boundary lines that can hold the minimiser: the DLs (or cone rays) and the Ψ line.
@@ -174,6 +178,7 @@ mod tests {
             band: DangerousBand::new(0.0, 0.5, 0.6, -0.6),
             cone: None,
             safe: Some(SafePart { direction: Vec2::X, bound: -0.01, brake_point: None }),
+            mutual: None,
         };
         let p = Vec2::new(-0.02, 0.0);
         assert!(!c.allows_avoid(p) && c.allows_safe(p), "braking point is in Ψ");

@@ -72,6 +72,11 @@ pub struct ObstacleRecord {
     pub psi_bound: Option<f64>,
     /// `band` or `cone` (ALGORITHM.md section 6b).
     pub model: &'static str,
+    /// Another robot avoided reciprocally: the least clearance (m) between the two enlarged
+    /// discs if this robot coasts this period (decision 0) and then both brake to rest
+    /// (negative: coasting is not passively safe, so Ψ of this robot demands braking now);
+    /// `null` for anything else.
+    pub mutual_coast_clearance_m: Option<f64>,
 }
 
 /// One enumerated candidate inside Ωfea.
