@@ -5,6 +5,8 @@ use super::collision_condition::on_collision_course;
 use super::constraint::{constraint_circle_radius, speed_cap_x, FeasibleSet};
 use super::dead_band::dead_band;
 use super::decision_line::DangerousBand;
+use super::fallback::{fallback_point, Hazard, Manoeuvre};
+use super::mutual_stop::MutualStop;
 use super::objective::{goal_guidance, GoalTerms, Objective};
 use super::obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
 use super::perception::Perception;
@@ -16,7 +18,8 @@ use super::solver::{solve, DecisionSet};
 use super::stopping_distance::stopping_distance;
 use super::tangent_angles::tangent_angles;
 use crate::geometry::{angle_of, perp, unit};
-use crate::scenario::{LowSpeedModel, OtherRobots, PlannerParams};
+use crate::scenario::{Fallback, LowSpeedModel, OtherRobots, PlannerParams};
+use crate::sensing::SensedElement;
 use crate::Vec2;
 
 /// Below this speed the robot counts as at rest and plans with the virtual velocity
@@ -56,7 +59,9 @@ pub struct DecisionSpace {
     pub omega: FeasibleSet,
     /// One constraint per considered obstacle.
     pub constraints: Vec<ObstacleConstraint>,
-    /// The braking emergency point.
+    /// For each constraint, the index of its obstacle piece in the perception.
+    pub considered: Vec<usize>,
+    /// Full braking along v: where the fallback starts.
     pub emergency: Vec2,
     /// The planning velocity (the virtual one at rest).
     pub planning_velocity: Vec2,
@@ -86,12 +91,14 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
     let omega = FeasibleSet { radius, speed_cap_x: speed_cap_x(perception.max_speed_mps, speed) };
 
     let mut constraints = Vec::with_capacity(perception.obstacles.len());
-    // Threats for the emergency: the sum of the actual relative velocities of the considered
-    // obstacles on a collision course, and the single most urgent one (least slack li - li0).
+    // Threats for the braking fallback: the sum of the actual relative velocities of the
+    // considered obstacles on a collision course, and the single most urgent one (least slack
+    // li - li0).
     let mut threats = Vec2::ZERO;
     let mut urgent: Option<(f64, Vec2)> = None;
     let mut records = Vec::with_capacity(perception.obstacles.len());
-    for o in &perception.obstacles {
+    let mut considered_indices = Vec::with_capacity(perception.obstacles.len());
+    for (index, o) in perception.obstacles.iter().enumerate() {
         let vi_vec = relative_velocity(v, o.velocity);
         let vi = vi_vec.length();
         let gamma_i = if vi > ZERO_RELATIVE_SPEED_MPS { angle_of(vi_vec) } else { heading };
@@ -144,11 +151,31 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
                 urgent = Some((li - li0, actual));
             }
         }
+        // Another robot avoided reciprocally: its Ψ must also be passively safe (MutualStop).
+        let to_frame = |w: Vec2| Vec2::new(w.dot(e_v), w.dot(perp(e_v)));
+        let mutual = if o.is_robot && params.other_robots == OtherRobots::Reciprocal {
+            o.elements.iter().find_map(|e| match *e {
+                SensedElement::Arc { center, radius_m, .. } => Some(MutualStop {
+                    center: to_frame(center),
+                    keep_m: o.enlarge_m + radius_m,
+                    velocity_now: to_frame(perception.velocity),
+                    planning_velocity: to_frame(v),
+                    other_velocity: to_frame(o.velocity),
+                    max_accel_mps2: amax,
+                    period_s: t1,
+                }),
+                SensedElement::Segment { .. } => None,
+            })
+        } else {
+            None
+        };
         if considered {
+            considered_indices.push(index);
             constraints.push(ObstacleConstraint {
                 band,
                 cone: use_cone.then(|| ExactCone::new(alpha, dl_speed, dl_plus, dl_minus)),
                 safe: bound.map(|b| SafePart { direction: psi_direction, bound: b, brake_point }),
+                mutual,
             });
         }
         let finite = |x: f64| x.is_finite().then_some(x);
@@ -174,15 +201,24 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
             psi_direction: bound.map(|_| psi_direction.to_array()),
             psi_bound: bound.map(|b| b.clamp(-f64::MAX, f64::MAX)),
             model: if use_cone { "cone" } else { "band" },
+            mutual_coast_clearance_m: mutual.map(|m| m.least_distance(Vec2::ZERO) - m.keep_m),
         });
     }
 
-    let threat = if threats.length() > ZERO_RELATIVE_SPEED_MPS { Some(threats) } else { urgent.map(|u| u.1) };
-    let emergency = emergency_point(threat, perception.velocity, e_v, radius, omega.speed_cap_x);
+    // Full braking along v (at rest: cancelling the virtual velocity, i.e. staying), within
+    // the speed cap; where the solver finds no point the fallback starts from it.
+    let emergency = match params.fallback {
+        Fallback::Braking => {
+            let threat = if threats.length() > ZERO_RELATIVE_SPEED_MPS { Some(threats) } else { urgent.map(|u| u.1) };
+            emergency_point(threat, perception.velocity, e_v, radius, omega.speed_cap_x)
+        }
+        Fallback::Clearance => Vec2::new((-radius.min(actual_speed)).min(omega.speed_cap_x.max(-radius)), 0.0),
+    };
     DecisionSpace {
         objective,
         omega,
         constraints,
+        considered: considered_indices,
         emergency,
         planning_velocity: v,
         virtual_velocity,
@@ -199,6 +235,7 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         objective,
         omega,
         constraints,
+        considered,
         emergency,
         planning_velocity: v,
         virtual_velocity,
@@ -212,7 +249,26 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let e_v = unit(heading);
     let n_v = perp(e_v);
     let solution = solve(&objective, &omega, &constraints, emergency);
-    let p = solution.point;
+    let mut p = solution.point;
+    let mut cost = solution.cost;
+    if solution.set == DecisionSet::Emergency && params.fallback == Fallback::Clearance {
+        let hazards: Vec<Hazard<'_>> = considered
+            .iter()
+            .zip(&constraints)
+            .map(|(&i, c)| Hazard { obstacle: &perception.obstacles[i], mutual: c.mutual })
+            .collect();
+        let to_frame = |w: Vec2| Vec2::new(w.dot(e_v), w.dot(n_v));
+        let manoeuvre = Manoeuvre {
+            velocity_now: to_frame(perception.velocity),
+            planning_velocity: to_frame(v),
+            max_accel_mps2: perception.max_accel_mps2,
+            period_s: t1,
+            axes: (e_v, n_v),
+        };
+        let extra: Vec<Vec2> = solution.candidates.iter().map(|c| c.0).collect();
+        p = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
+        cost = objective.eval(p);
+    }
     let acceleration = (e_v * p.x + n_v * p.y) / t1;
     let record = DecisionRecord {
         robot: perception.robot.clone(),
@@ -235,7 +291,7 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         candidates: solution.candidates.iter().map(|(q, s)| CandidateRecord { point: q.to_array(), set: *s }).collect(),
         set: solution.set,
         decision: p.to_array(),
-        cost: solution.cost,
+        cost,
         acceleration_mps2: acceleration.to_array(),
     };
     Decision { acceleration, set: solution.set, record }
@@ -270,14 +326,15 @@ pub fn cut_to_facing_half_plane(
     }
 }
 
-/// The braking emergency: full deceleration of the actual relative velocity,
-/// `-min(T1 amax, |V|) e(V)`, where `V` is the sum of the relative velocities of the considered
-/// obstacles on a collision course (where they cancel, that of the most urgent one; else v). For static
-/// obstacles `V` is along v, so this is ALGORITHM.md's `(-min(T1 amax, Vr), 0)`. For a moving
+/// The braking fallback (`planner.fallback = "braking"`): full deceleration of the actual
+/// relative velocity, `-min(T1 amax, |V|) e(V)`, where `V` is the sum of the relative velocities
+/// of the considered obstacles on a collision course (where they cancel, that of the most urgent
+/// one; else v). For static obstacles `V` is along v: full braking along v. For a moving
 /// obstacle, braking along v alone left the robot standing in its way to be run over; braking
 /// relative to it moves the robot out of the way. Summing the threats keeps symmetric ones
-/// (two robots from either side) from taking turns as "the most urgent" and making the robot
-/// zig-zag. In the decision frame, kept within the speed cap.
+/// (two robots from either side) from taking turns as "the most urgent". In the decision frame,
+/// kept within the speed cap. It does not look at static obstacles beside the threats: a robot
+/// squeezed against a wall can be sent into it (the `"clearance"` fallback does not).
 pub fn emergency_point(
     urgent_relative_velocity: Option<Vec2>,
     velocity: Vec2,
@@ -294,7 +351,7 @@ pub fn emergency_point(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::PerceivedObstacle;
+    use crate::planner::{predicted_clearances, PerceivedObstacle};
     use crate::sensing::{clip_to_range, tangent_cones};
     use crate::world::Shape;
 
@@ -343,5 +400,102 @@ mod tests {
         // A moving obstacle that is not a robot keeps the full speed under either setting.
         let mover = &decision_space(&head_on(false), &PlannerParams::default()).obstacle_records[0];
         assert_eq!(mover.dl_speed_mps, mover.relative_speed_mps);
+    }
+
+    /// A perception of robot R at the origin moving at `velocity`, with a static wall piece and
+    /// robots (name, centre, velocity), all sensed as the simulator's sensing would.
+    fn scene(velocity: Vec2, walls: &[(Vec2, Vec2)], robots: &[(&str, Vec2, Vec2)]) -> Perception {
+        let rho = 0.35;
+        let mut obstacles = Vec::new();
+        for (k, &(a, b)) in walls.iter().enumerate() {
+            let shape = Shape::Polyline(vec![a, b]);
+            let elements = clip_to_range(&shape, Vec2::ZERO, Vec2::ZERO, 1.5);
+            for (part, g) in tangent_cones(&elements, rho).into_iter().enumerate() {
+                obstacles.push(PerceivedObstacle::from_cone(&format!("W{k}"), part, true, Vec2::ZERO, rho, g));
+            }
+        }
+        for &(name, at, v) in robots {
+            let elements = clip_to_range(&Shape::Circle { radius_m: 0.3 }, at, Vec2::ZERO, 1.5);
+            for (part, g) in tangent_cones(&elements, rho).into_iter().enumerate() {
+                let mut o = PerceivedObstacle::from_cone(name, part, false, v, rho, g);
+                o.is_robot = true;
+                obstacles.push(o);
+            }
+        }
+        Perception {
+            robot: "R".into(),
+            time_s: 0.0,
+            position: Vec2::ZERO,
+            velocity,
+            goal: Vec2::new(5.0, 0.0),
+            max_speed_mps: 0.5,
+            max_accel_mps2: 0.5,
+            obstacles,
+        }
+    }
+
+    /// The world-frame velocity change of a decision.
+    fn change(d: &Decision) -> Vec2 {
+        d.acceleration * 0.1
+    }
+
+    #[test]
+    fn the_fallback_never_pushes_into_a_wall_it_is_inside_the_margin_of() {
+        // Pressed against a wall on its right (true gap 0.03 m, inside the 0.05 m margin), moving
+        // along it at 0.3 m/s, two robots closing from the left at 0.5 m/s.
+        let wall = [(Vec2::new(-3.0, -0.33), Vec2::new(3.0, -0.33))];
+        let robots =
+            [("A", Vec2::new(0.2, 0.75), Vec2::new(0.0, -0.5)), ("B", Vec2::new(-0.5, 0.72), Vec2::new(0.1, -0.5))];
+        let p = scene(Vec2::new(0.3, 0.0), &wall, &robots);
+        let d = decide(&p, &PlannerParams { fallback: Fallback::Clearance, ..PlannerParams::default() });
+        assert_eq!(d.set, DecisionSet::Emergency, "squeezed: no avoid or safe point");
+        // Not one micrometre per second towards the wall (-y), now or after the period.
+        assert!(change(&d).y >= -1e-12, "towards the wall: {:?}", change(&d));
+        // The braking fallback brakes against the sum of the robots' relative velocities: into
+        // the wall.
+        let old = decide(&p, &PlannerParams::default());
+        assert_eq!(old.set, DecisionSet::Emergency);
+        assert!(change(&old).y < -0.01, "braking sends it at the wall: {:?}", change(&old));
+    }
+
+    #[test]
+    fn between_two_robots_closing_head_on_the_fallback_keeps_the_most_room() {
+        // In a corridor (walls 0.4 m either side: inside the margin of neither), one robot ahead
+        // coming at 0.4 m/s and one behind catching up at 0.5 m/s while R moves at 0.2 m/s.
+        let walls = [(Vec2::new(-3.0, 0.72), Vec2::new(3.0, 0.72)), (Vec2::new(-3.0, -0.72), Vec2::new(3.0, -0.72))];
+        let robots =
+            [("F", Vec2::new(0.75, 0.0), Vec2::new(-0.4, 0.0)), ("B", Vec2::new(-0.75, 0.0), Vec2::new(0.5, 0.0))];
+        let p = scene(Vec2::new(0.2, 0.0), &walls, &robots);
+        let params = PlannerParams { fallback: Fallback::Clearance, ..PlannerParams::default() };
+        let space = decision_space(&p, &params);
+        let d = decide(&p, &params);
+        assert_eq!(d.set, DecisionSet::Emergency);
+        let hazards: Vec<Hazard<'_>> = space
+            .considered
+            .iter()
+            .zip(&space.constraints)
+            .map(|(&i, c)| Hazard { obstacle: &p.obstacles[i], mutual: c.mutual })
+            .collect();
+        let m = Manoeuvre {
+            velocity_now: Vec2::new(0.2, 0.0),
+            planning_velocity: Vec2::new(0.2, 0.0),
+            max_accel_mps2: 0.5,
+            period_s: 0.1,
+            axes: (Vec2::X, Vec2::Y),
+        };
+        let chosen = Vec2::from_array(d.record.decision);
+        let (fixed, moving) = predicted_clearances(chosen, &hazards, &m, params.margin_m);
+        assert_eq!(fixed, 0.0, "clear of both walls all along the manoeuvre");
+        // No point of a fine grid of Ωfea with the walls clear keeps more room to the robots.
+        for i in -20..=20 {
+            for j in -20..=20 {
+                let q = Vec2::new(i as f64, j as f64) * (0.05 / 20.0);
+                if !space.omega.contains(q) {
+                    continue;
+                }
+                let (f, mv) = predicted_clearances(q, &hazards, &m, params.margin_m);
+                assert!(f < 0.0 || mv <= moving + 2e-3, "{q} keeps {mv} m, the choice {moving} m");
+            }
+        }
     }
 }

@@ -8,6 +8,8 @@ mod constraint;
 mod dead_band;
 mod decide;
 mod decision_line;
+mod fallback;
+mod mutual_stop;
 mod objective;
 mod obstacle_constraint;
 mod perception;
@@ -29,6 +31,8 @@ pub use decide::{
     VIRTUAL_SPEED_THRESHOLD_MPS,
 };
 pub use decision_line::{decision_line, normal_point, DangerousBand, DecisionLine};
+pub use fallback::{fallback_point, predicted_clearances, Hazard, Manoeuvre};
+pub use mutual_stop::MutualStop;
 pub use objective::{goal_guidance, objective_eq47, GoalTerms, Objective};
 pub use obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
 pub use perception::{PerceivedObstacle, Perception};

@@ -171,7 +171,7 @@ mod tests {
     fn symmetric_tie_turns_right() {
         // A band straddling the x axis symmetric about it; target at the origin: ties go right.
         let band = DangerousBand::new(0.0, 0.1, 0.2, -0.2);
-        let c = ObstacleConstraint { band, cone: None, safe: None };
+        let c = ObstacleConstraint { band, cone: None, safe: None, mutual: None };
         let s = solve(&obj(Vec2::ZERO), &FeasibleSet { radius: 0.05, speed_cap_x: 0.0 }, &[c], Vec2::new(-0.05, 0.0));
         assert_eq!(s.set, DecisionSet::Avoid, "a point clear of the band exists");
         assert!(s.point.y < 0.0, "right turn: {}", s.point);
@@ -185,6 +185,7 @@ mod tests {
             band,
             cone: None,
             safe: Some(SafePart { direction: Vec2::X, bound: -0.03, brake_point: None }),
+            mutual: None,
         };
         let s = solve(
             &obj(Vec2::new(0.05, 0.0)),
@@ -194,7 +195,7 @@ mod tests {
         );
         assert_eq!(s.set, DecisionSet::Safe, "band covers Ωfea, Ψ does not");
         assert!((s.point - Vec2::new(-0.03, 0.0)).length() < 1e-12, "nearest Ψ point: {}", s.point);
-        let none = ObstacleConstraint { band, cone: None, safe: None };
+        let none = ObstacleConstraint { band, cone: None, safe: None, mutual: None };
         let e = solve(
             &obj(Vec2::new(0.05, 0.0)),
             &FeasibleSet { radius: 0.05, speed_cap_x: 0.0 },

@@ -83,6 +83,21 @@ impl SensedElement {
         self.nearest_point().length()
     }
 
+    /// The element moved by `offset` (robot-local coordinates stay robot-local).
+    pub fn shifted(&self, offset: Vec2) -> SensedElement {
+        match *self {
+            SensedElement::Segment { a, b } => SensedElement::Segment { a: a + offset, b: b + offset },
+            SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+                SensedElement::Arc { center: center + offset, radius_m, start_rad, span_rad }
+            }
+        }
+    }
+
+    /// Distance from the point `q` (robot-local) to the (true) element.
+    pub fn distance_from(&self, q: Vec2) -> f64 {
+        self.shifted(-q).distance()
+    }
+
     /// The angular extent of the element enlarged by `rho`: the angular hull of the discs of
     /// radius `rho` about its points (ALGORITHM.md section 2).
     pub fn extent(&self, rho: f64) -> Extent {

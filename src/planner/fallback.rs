@@ -1,0 +1,167 @@
+//! The fallback: the decision when neither `Ū_avoid ∩ Ωfea` nor `Ū_safe ∩ Ωfea` has a point.
+//!
+//! The paper falls back to all of Ωfea, ignoring the obstacles. Braking along the sum of the
+//! relative velocities (this project's earlier rule) could push a robot squeezed by others into
+//! a static block it was already inside the margin of. The fallback is now a defined
+//! optimisation over Ωfea, of the *braking manoeuvre*: the decision point `p` for one period,
+//! then the robot brakes along its own velocity at amax to rest. For each considered obstacle
+//! the predicted clearance is the least distance between the robot's true disc plus margin and
+//! the obstacle along that manoeuvre: a static obstacle stays, another robot brakes as well
+//! (the reciprocal assumption, [`super::MutualStop`]), and against a moving obstacle, which
+//! keeps its velocity, the robot brakes their relative velocity to zero (the assumption of
+//! (35): it ends moving with the obstacle, out of its way). The point chosen maximises, in order:
+//! 1. the least predicted clearance to static obstacles, capped at 0: no point that brings the
+//!    robot closer to a wall it is inside the margin of beats one that does not;
+//! 2. the least predicted clearance to moving obstacles and robots, capped at the margin;
+//! 3. then the least J.
+//!
+//! Points compared: every candidate the exact solver enumerated inside Ωfea, full braking, and
+//! a fixed polar lattice of Ωfea (radius 0, 1/4 ... 4/4 of `T1 amax` at 32 directions), so the
+//! choice is deterministic and the same on every machine. It is a fallback: exactness of the
+//! maximin is not claimed, only that the chosen point is the best of those compared.
+
+use super::constraint::FeasibleSet;
+use super::mutual_stop::MutualStop;
+use super::objective::Objective;
+use super::perception::PerceivedObstacle;
+use crate::Vec2;
+
+/// Samples of the braking phase.
+const SAMPLES: usize = 12;
+/// Directions of the polar lattice.
+const LATTICE_DIRECTIONS: usize = 32;
+/// Rings of the polar lattice (plus the centre).
+const LATTICE_RINGS: usize = 4;
+/// Clearances this close count as equal (m).
+const CLEARANCE_TIE_M: f64 = 1e-9;
+
+/// One considered obstacle as the fallback sees it.
+#[derive(Debug, Clone, Copy)]
+pub struct Hazard<'a> {
+    /// The perceived piece (robot-local elements, world frame).
+    pub obstacle: &'a PerceivedObstacle,
+    /// For another robot avoided reciprocally: its mutual-braking test.
+    pub mutual: Option<MutualStop>,
+}
+
+/// The robot's motion model for the fallback, in the decision frame.
+#[derive(Debug, Clone, Copy)]
+pub struct Manoeuvre {
+    /// The actual velocity now.
+    pub velocity_now: Vec2,
+    /// The velocity the decision point is added to.
+    pub planning_velocity: Vec2,
+    /// amax.
+    pub max_accel_mps2: f64,
+    /// T1.
+    pub period_s: f64,
+    /// The decision frame's axes in the world: `e(v)` and `n(v)`.
+    pub axes: (Vec2, Vec2),
+}
+
+impl Manoeuvre {
+    fn world(&self, p: Vec2) -> Vec2 {
+        self.axes.0 * p.x + self.axes.1 * p.y
+    }
+
+    /// The robot's displacement relative to a body moving at `other` (world frame), at the
+    /// sample times of the manoeuvre with decision `p`: the period, then braking of the
+    /// relative velocity at amax to zero (for a static body: braking to rest along v).
+    fn path(&self, p: Vec2, other: Vec2) -> Vec<Vec2> {
+        let t1 = self.period_s;
+        let a = self.max_accel_mps2;
+        let now = self.world(self.velocity_now) - other;
+        let after = self.world(self.planning_velocity + p) - other;
+        let mut out = Vec::with_capacity(SAMPLES + 3);
+        out.push(Vec2::ZERO);
+        out.push((now * 0.75 + after * 0.25) * (0.5 * t1));
+        let end = (now + after) * (0.5 * t1);
+        out.push(end);
+        let speed = after.length();
+        if speed > 0.0 {
+            let stop_s = speed / a;
+            for k in 1..=SAMPLES {
+                let t = stop_s * k as f64 / SAMPLES as f64;
+                out.push(end + after * t - after / speed * (0.5 * a * t * t));
+            }
+        }
+        out
+    }
+}
+
+fn distance_to(obstacle: &PerceivedObstacle, q: Vec2) -> f64 {
+    obstacle.elements.iter().map(|e| e.distance_from(q)).fold(f64::INFINITY, f64::min)
+}
+
+/// `(static clearance capped at 0, moving clearance capped at the margin)` of decision `p`.
+pub fn predicted_clearances(p: Vec2, hazards: &[Hazard<'_>], m: &Manoeuvre, margin_m: f64) -> (f64, f64) {
+    let mut fixed = 0.0_f64;
+    let mut moving = margin_m;
+    for h in hazards {
+        let o = h.obstacle;
+        if let Some(mutual) = h.mutual {
+            moving = moving.min(mutual.least_distance(p) - mutual.keep_m);
+        } else {
+            let least = m.path(p, o.velocity).iter().map(|&q| distance_to(o, q)).fold(f64::INFINITY, f64::min);
+            if o.is_static {
+                fixed = fixed.min(least - o.enlarge_m);
+            } else {
+                moving = moving.min(least - o.enlarge_m);
+            }
+        }
+    }
+    (fixed, moving)
+}
+
+/// The candidate points: `extra` (the solver's candidates inside Ωfea), full braking, and the
+/// polar lattice, kept where feasible.
+fn candidates(omega: &FeasibleSet, braking: Vec2, extra: &[Vec2]) -> Vec<Vec2> {
+    let mut out: Vec<Vec2> = extra.to_vec();
+    out.push(braking);
+    out.push(Vec2::ZERO);
+    for ring in 1..=LATTICE_RINGS {
+        let r = omega.radius * ring as f64 / LATTICE_RINGS as f64;
+        for k in 0..LATTICE_DIRECTIONS {
+            let a = std::f64::consts::TAU * k as f64 / LATTICE_DIRECTIONS as f64;
+            out.push(Vec2::new(a.cos(), a.sin()) * r);
+        }
+    }
+    out.retain(|p| p.is_finite() && omega.contains(*p));
+    out
+}
+
+/// The fallback decision (see the module doc): the best point of Ωfea for the braking
+/// manoeuvre. `braking` is full braking along v, `extra` the solver's candidates.
+pub fn fallback_point(
+    objective: &Objective,
+    omega: &FeasibleSet,
+    hazards: &[Hazard<'_>],
+    manoeuvre: &Manoeuvre,
+    margin_m: f64,
+    braking: Vec2,
+    extra: &[Vec2],
+) -> Vec2 {
+    let mut best: Option<(f64, f64, f64, Vec2)> = None;
+    for p in candidates(omega, braking, extra) {
+        let (fixed, moving) = predicted_clearances(p, hazards, manoeuvre, margin_m);
+        let j = objective.eval(p);
+        let better = match best {
+            None => true,
+            Some((bf, bm, bj, bp)) => {
+                if (fixed - bf).abs() > CLEARANCE_TIE_M {
+                    fixed > bf
+                } else if (moving - bm).abs() > CLEARANCE_TIE_M {
+                    moving > bm
+                } else if (j - bj).abs() > 1e-9 * j.abs().max(bj.abs()) + 1e-18 {
+                    j < bj
+                } else {
+                    p.y < bp.y
+                }
+            }
+        };
+        if better {
+            best = Some((fixed, moving, j, p));
+        }
+    }
+    best.map_or(braking, |b| b.3)
+}
