@@ -143,6 +143,28 @@ struct PictureArgs {
     backend: Option<String>,
 }
 
+/// `--quiet`: nothing on stdout or stderr but errors (and `decide`'s JSON record, the
+/// command's product).
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// `println!` unless `--quiet`.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        if !QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+            println!($($arg)*);
+        }
+    };
+}
+
+/// `eprintln!` unless `--quiet` (for notes that are not errors).
+macro_rules! note {
+    ($($arg:tt)*) => {
+        if !QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+            eprintln!($($arg)*);
+        }
+    };
+}
+
 /// Mesa's Vulkan loader complains on stderr when `XDG_RUNTIME_DIR` is unset (harmless on a
 /// headless machine): point it at a private folder before any adapter is opened.
 fn quiet_headless_driver() {
@@ -168,7 +190,7 @@ fn open_renderer(backend: Option<&str>) -> Result<Renderer> {
     };
     quiet_headless_driver();
     let renderer = Renderer::new(choice)?;
-    eprintln!("renderer: {}", renderer.adapter_info());
+    note!("renderer: {}", renderer.adapter_info());
     Ok(renderer)
 }
 
@@ -191,6 +213,7 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: Cli) -> Result<()> {
+    QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     let progress_style = ProgressStyle::detect(cli.quiet);
     match cli.command {
         Command::Run { scenario, out, decisions, frames, every, no_render, picture, video, fps } => {
@@ -248,7 +271,7 @@ fn run(cli: Cli) -> Result<()> {
                 if drawn.frames > 0 {
                     let n = drawn.frames as f64;
                     let ms = |s: f64| 1e3 * s / n;
-                    println!(
+                    say!(
                         "frames: {} in {:.2} s ({:.1} frames/s) at {}x{}; per frame: compose {:.2} ms, prepare {:.2} ms, \
                          render {:.2} ms, readback {:.2} ms (this thread); encode {:.2} ms, write {:.2} ms \
                          (encoder threads); waited for encoders {:.2} ms; cached layer reused in {} frames, \
@@ -269,24 +292,38 @@ fn run(cli: Cli) -> Result<()> {
                         drawn.gpu.layer_drawn,
                     );
                 }
-                println!("wrote {} (adapter {})", drawn.figure.display(), drawn.adapter);
+                say!("wrote {} (adapter {})", drawn.figure.display(), drawn.adapter);
                 if let Some(path) = &video {
-                    println!("wrote {} ({} frames)", path.display(), drawn.frames);
+                    say!("wrote {} ({} frames)", path.display(), drawn.frames);
                 }
             }
             let m = &summary.metrics;
             for r in &m.robots {
+                if let Some(c) = &r.contact {
+                    say!(
+                        "{}: COLLIDED with {} at {:.1} s at ({:.3}, {:.3}){}",
+                        r.name,
+                        c.with,
+                        c.time_s,
+                        c.position[0],
+                        c.position[1],
+                        match s.sim.on_contact {
+                            bdmp::scenario::OnContact::Stop => ", halted there",
+                            bdmp::scenario::OnContact::Slide => ", slid on",
+                        }
+                    );
+                }
                 let goal = match r.time_to_goal_s {
                     Some(t) => format!("goal at {t:.1} s"),
-                    None => "goal NOT reached".to_string(),
+                    None => format!("goal NOT reached ({:.2} m from it at the end)", r.final_distance_to_goal_m),
                 };
                 let clearance = r.min_clearance_m.map_or("-".to_string(), |c| format!("{c:.3} m"));
-                println!(
+                say!(
                     "{}: {goal}, path {:.2} m, min clearance {clearance}, {} collisions, max |v| {:.3} m/s, max |a| {:.3} m/s², {} emergency steps",
                     r.name, r.path_length_m, r.collisions, r.max_speed_mps, r.max_accel_mps2, r.emergency_steps
                 );
             }
-            println!(
+            say!(
                 "wrote {} (sim time {:.1} s, decide median {:.1} us)",
                 dir.display(),
                 m.sim_time_s,
@@ -327,7 +364,7 @@ fn run(cli: Cli) -> Result<()> {
                 );
                 let image = renderer.render(&decision_scene(record, &palette, w, h)?)?;
                 write_png_atomic(&path, &image, png::Compression::Fast)?;
-                eprintln!("wrote {}", path.display());
+                note!("wrote {}", path.display());
             }
             Ok(())
         }
@@ -347,12 +384,12 @@ fn run(cli: Cli) -> Result<()> {
                 };
                 Some(bdmp::paper::FigureDrawer::new(open_renderer(backend.as_deref())?, video)?)
             };
-            let report = bdmp::paper::run_figures(&scenarios, &out, drawer.as_mut(), |line| println!("{line}"))?;
+            let report = bdmp::paper::run_figures(&scenarios, &out, drawer.as_mut(), |line| say!("{line}"))?;
             if !report.pictures.is_empty() {
-                println!("wrote {} pictures and videos into {}", report.pictures.len(), out.display());
+                say!("wrote {} pictures and videos into {}", report.pictures.len(), out.display());
             }
-            println!("\n{}", bdmp::paper::scene_table(&report.outcomes));
-            println!("wrote {} ({:.2} s wall time)", report.summary_path.display(), report.wall_time_s);
+            say!("\n{}", bdmp::paper::scene_table(&report.outcomes));
+            say!("wrote {} ({:.2} s wall time)", report.summary_path.display(), report.wall_time_s);
             let failures = report.unexpected_failures();
             for c in &failures {
                 eprintln!("FAIL {} {}: {}", c.scene, c.claim, c.measured);
@@ -367,7 +404,7 @@ fn run(cli: Cli) -> Result<()> {
             for path in &scenarios {
                 match load_file(path) {
                     Ok(s) => {
-                        println!("{}: ok ({} robots, {} obstacles)", path.display(), s.robots.len(), s.obstacles.len())
+                        say!("{}: ok ({} robots, {} obstacles)", path.display(), s.robots.len(), s.obstacles.len())
                     }
                     Err(e) => {
                         eprintln!("{e}");
@@ -409,7 +446,7 @@ fn video_command(
     let result = bdmp::video::encode_frames(&frames, video, progress.as_mut());
     progress.finish(if result.is_ok() { "done" } else { "stopped" });
     let summary = result?;
-    println!(
+    say!(
         "wrote {} ({}, {} frames, {}x{}, {} frames/s, {source})",
         output.display(),
         format.name(),

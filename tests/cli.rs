@@ -151,3 +151,33 @@ fn check_accepts_every_shipped_scene() {
     ]);
     assert!(out.status.success(), "all valid: {}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn quiet_prints_nothing_and_a_contact_is_said_plainly() {
+    let dir = temp_dir("quiet");
+    let out = bdmp(&["--quiet", "run", &scene("head_on"), "--no-render", "--out", dir.to_str().expect("utf-8")]);
+    assert!(out.status.success());
+    assert!(out.stdout.is_empty(), "--quiet: no stdout: {}", String::from_utf8_lossy(&out.stdout));
+    assert!(out.stderr.is_empty(), "--quiet: no stderr: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.join("metrics.json").exists(), "the files are still written");
+
+    // Two robots launched at each other 0.1 m apart cannot stop: the run line says so.
+    let launched = dir.join("launched.toml");
+    std::fs::write(
+        &launched,
+        "name = \"launched\"\nduration_s = 5.0\n[[robots]]\nname = \"R1\"\nstart = [0.0, 0.0]\ngoal = [5.0, 0.0]\n\
+         velocity = [0.5, 0.0]\n[[robots]]\nname = \"R2\"\nstart = [0.7, 0.0]\ngoal = [-5.0, 0.0]\nvelocity = [-0.5, 0.0]\n",
+    )
+    .expect("write scene");
+    let run_dir = dir.join("out");
+    let out =
+        bdmp(&["run", launched.to_str().expect("utf-8"), "--no-render", "--out", run_dir.to_str().expect("utf-8")]);
+    assert!(out.status.success());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("R1: COLLIDED with R2 at ") && stdout.contains("R2: COLLIDED with R1 at "), "{stdout}");
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run_dir.join("metrics.json")).expect("metrics")).expect("json");
+    assert_eq!(metrics["robots"][0]["contact"]["with"], "R2");
+    assert!(metrics["robots"][0]["final_distance_to_goal_m"].as_f64().expect("number") > 4.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
