@@ -1,0 +1,185 @@
+//! Crowd scenes (`scenarios/crowd/`) and contacts: the simulator never lets a body into another
+//! (`[sim] on_contact`), and BDMP gets every robot of these scenes to its goal without one.
+
+use bdmp::scenario::{load_file, parse_str, Scenario};
+use bdmp::sim::{Metrics, Simulation};
+use std::path::Path;
+
+fn crowd(name: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/crowd").join(format!("{name}.toml"));
+    load_file(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn run(s: &Scenario) -> (Metrics, Simulation) {
+    let mut sim = Simulation::new(s);
+    while !sim.is_done() {
+        sim.step_period();
+    }
+    (sim.metrics(), sim)
+}
+
+/// No contact, no robot halted, every robot at its goal at the end, within the duration.
+fn assert_safe_and_arrived(name: &str) {
+    let s = crowd(name);
+    let (m, sim) = run(&s);
+    for (i, r) in m.robots.iter().enumerate() {
+        assert!(r.contact.is_none(), "{name}: {} touched {:?}", r.name, r.contact);
+        assert!(!sim.is_halted(i), "{name}: {} halted", r.name);
+        assert_eq!(r.collisions, 0, "{name}: {}", r.name);
+        assert!(r.min_clearance_m.is_none_or(|c| c > 0.0), "{name}: {} clearance {:?}", r.name, r.min_clearance_m);
+        assert!(
+            r.reached_goal && r.final_distance_to_goal_m <= s.goal_tolerance_m,
+            "{name}: {} ends {:.2} m from its goal after {} s",
+            r.name,
+            r.final_distance_to_goal_m,
+            m.sim_time_s
+        );
+    }
+    assert!(m.sim_time_s < s.duration_s, "{name}: every robot at its goal before the end");
+}
+
+#[test]
+fn ring_of_8_at_1_5_diameters() {
+    assert_safe_and_arrived("ring_8_s1p5");
+}
+
+#[test]
+fn ring_of_8_at_2_diameters() {
+    assert_safe_and_arrived("ring_8_s2");
+}
+
+#[test]
+fn ring_of_8_at_3_diameters() {
+    assert_safe_and_arrived("ring_8_s3");
+}
+
+#[test]
+fn ring_of_16_at_3_diameters() {
+    assert_safe_and_arrived("ring_16_s3");
+}
+
+#[test]
+fn a_robot_crosses_a_stream_of_five_movers() {
+    assert_safe_and_arrived("stream_crossing");
+}
+
+#[test]
+fn head_on_pairs_pass() {
+    for name in ["head_on_0", "head_on_0p1", "head_on_0p3"] {
+        assert_safe_and_arrived(name);
+    }
+}
+
+/// Head-on, with and without a lateral offset: the pair passes within 1.3 times the
+/// straight-line time at Vmax (7.5 m at 0.5 m/s: 15 s).
+#[test]
+fn head_on_pairs_resolve_quickly() {
+    for name in ["head_on_0", "head_on_0p1", "head_on_0p3"] {
+        let (m, _) = run(&crowd(name));
+        for r in &m.robots {
+            let t = r.time_to_goal_s.unwrap_or(f64::INFINITY);
+            assert!(t <= 1.3 * 15.0, "{name}: {} took {t} s", r.name);
+        }
+    }
+}
+
+fn scene(src: &str) -> Scenario {
+    parse_str(src, Path::new("test.toml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A robot launched at 0.5 m/s at a wall 0.1 m away cannot stop (it needs 0.25 m).
+fn launched_at_a_wall(on_contact: &str) -> Scenario {
+    scene(&format!(
+        r#"name = "launched"
+duration_s = 30.0
+[sim]
+on_contact = "{on_contact}"
+[[robots]]
+name = "R1"
+start = [0.0, 0.0]
+goal = [6.0, 3.0]
+velocity = [0.0, 0.5]
+[[obstacles]]
+name = "W"
+shape = {{ polyline = [[-5.0, 0.4], [10.0, 0.4]] }}
+"#
+    ))
+}
+
+#[test]
+fn stop_halts_a_robot_at_the_contact_point_for_good() {
+    let s = launched_at_a_wall("stop");
+    let (m, sim) = run(&s);
+    let r = &m.robots[0];
+    let c = r.contact.as_ref().expect("a contact");
+    assert_eq!(c.with, "W");
+    assert!(c.time_s > 0.0 && c.time_s < 1.0, "{c:?}");
+    assert!(sim.is_halted(0));
+    let clearance = r.min_clearance_m.expect("wall in range");
+    assert!(clearance >= -1e-3, "never more than 1 mm inside: {clearance}");
+    // It stays where it touched.
+    let end = sim.robots[0].state.position;
+    assert!((end - bdmp::Vec2::from_array(c.position)).length() < 1e-9, "{end} vs {c:?}");
+    assert!((0.4 - end.y - 0.3).abs() < 1e-6, "at the surface: {end}");
+    assert!(!r.reached_goal);
+}
+
+#[test]
+fn slide_pushes_a_robot_back_to_the_surface_and_lets_it_go_on() {
+    let (m, sim) = run(&launched_at_a_wall("slide"));
+    let r = &m.robots[0];
+    assert!(r.contact.is_some() && !sim.is_halted(0));
+    assert!(r.min_clearance_m.expect("wall in range") >= -1e-3);
+    assert!(r.path_length_m > 3.0, "went on along the wall: {}", r.path_length_m);
+}
+
+#[test]
+fn two_robots_launched_at_each_other_stop_touching_not_overlapping() {
+    let s = scene(
+        r#"name = "launched_pair"
+duration_s = 10.0
+[[robots]]
+name = "R1"
+start = [0.0, 0.0]
+goal = [5.0, 0.0]
+velocity = [0.5, 0.0]
+[[robots]]
+name = "R2"
+start = [0.7, 0.0]
+goal = [-5.0, 0.0]
+velocity = [-0.5, 0.0]
+"#,
+    );
+    let (m, sim) = run(&s);
+    assert_eq!(m.robots[0].contact.as_ref().map(|c| c.with.as_str()), Some("R2"));
+    assert_eq!(m.robots[1].contact.as_ref().map(|c| c.with.as_str()), Some("R1"));
+    let gap = (sim.robots[0].state.position - sim.robots[1].state.position).length() - 0.6;
+    assert!((0.0..1e-3).contains(&gap), "touching: {gap}");
+    // Both halted, the run ends without waiting for them.
+    assert!(sim.is_halted(0) && sim.is_halted(1) && m.sim_time_s < 10.0, "{}", m.sim_time_s);
+}
+
+/// R1 reaches its goal early; R2's path runs through it. R1 yields and comes back: both end at
+/// their goals, and R1's arrival is the one that lasted.
+#[test]
+fn a_robot_pushed_off_its_goal_comes_back() {
+    let s = scene(
+        r#"name = "goal_in_the_way"
+duration_s = 80.0
+[[robots]]
+name = "R1"
+start = [2.0, 1.5]
+goal = [2.0, 0.0]
+[[robots]]
+name = "R2"
+start = [-3.0, 0.05]
+goal = [7.0, 0.05]
+"#,
+    );
+    let (m, _) = run(&s);
+    for r in &m.robots {
+        assert!(r.reached_goal, "{} ends {:.3} m away", r.name, r.final_distance_to_goal_m);
+        assert!(r.final_distance_to_goal_m <= s.goal_tolerance_m);
+        assert!(r.contact.is_none());
+    }
+}
