@@ -10,9 +10,11 @@ use super::scene_run::SensedObstacle;
 use super::scene_run::{PeriodSample, SceneRun};
 use crate::planner::DecisionSet;
 
-/// Relative tolerance on |v| <= Vmax and |a| <= amax: the speed cap (29b) is linear in x, so a
-/// lateral decision at full speed can exceed Vmax by `sqrt(Vmax² + (T1 amax)²) - Vmax`, 0.5 %
-/// with the paper's values; 1 % covers that and rounding (as `tests/scenes.rs`).
+/// Relative tolerance on |v| <= Vmax and |a| <= amax. The default exact speed disc holds
+/// |v| <= Vmax up to rounding; with `planner.speed_limit = "paper"` the speed cap (29b) is
+/// linear in x, so a lateral decision at full speed can exceed Vmax by
+/// `sqrt(Vmax² + (T1 amax)²) - Vmax`, 0.5 % with the paper's values; 1 % covers that and
+/// rounding (as `tests/scenes.rs`).
 pub const LIMIT_TOLERANCE: f64 = 0.01;
 
 /// Below this speed a robot that has not reached its goal counts as stalled, m/s.

@@ -2,7 +2,7 @@
 
 use super::c_distance::c_distance;
 use super::collision_condition::on_collision_course;
-use super::constraint::{constraint_circle_radius, speed_cap_x, FeasibleSet};
+use super::constraint::{constraint_circle_radius, FeasibleSet};
 use super::dead_band::dead_band;
 use super::decision_line::DangerousBand;
 use super::objective::{goal_guidance, GoalTerms, Objective};
@@ -83,7 +83,9 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
 
     let goal = goal_guidance(to_goal, v, perception.max_speed_mps, radius);
     let objective = Objective::new(params.k1, params.k2, &goal);
-    let omega = FeasibleSet { radius, speed_cap_x: speed_cap_x(perception.max_speed_mps, speed) };
+    // The speed limit in the decision frame of the planning velocity (the virtual one at rest,
+    // as for the paper's cap): centre `(-Vr, 0)` of the exact disc, or `Vmax - Vr` of (29b).
+    let omega = FeasibleSet::new(params.speed_limit, radius, perception.max_speed_mps, speed);
 
     let mut constraints = Vec::with_capacity(perception.obstacles.len());
     // Threats for the emergency: the sum of the actual relative velocities of the considered
@@ -178,7 +180,7 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
     }
 
     let threat = if threats.length() > ZERO_RELATIVE_SPEED_MPS { Some(threats) } else { urgent.map(|u| u.1) };
-    let emergency = emergency_point(threat, perception.velocity, e_v, radius, omega.speed_cap_x);
+    let emergency = emergency_point(threat, perception.velocity, e_v, &omega);
     DecisionSpace {
         objective,
         omega,
@@ -223,7 +225,9 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         heading_rad: heading,
         virtual_velocity,
         constraint_radius: radius,
-        speed_cap_x: omega.speed_cap_x,
+        speed_limit: params.speed_limit,
+        speed_limit_mps: perception.max_speed_mps,
+        speed_cap_x: omega.speed_cap_x(),
         goal: GoalRecord {
             gamma_d_rad: goal.gamma_d_rad,
             gamma0: goal.gamma0,
@@ -277,24 +281,21 @@ pub fn cut_to_facing_half_plane(
 /// obstacle, braking along v alone left the robot standing in its way to be run over; braking
 /// relative to it moves the robot out of the way. Summing the threats keeps symmetric ones
 /// (two robots from either side) from taking turns as "the most urgent" and making the robot
-/// zig-zag. In the decision frame, kept within the speed cap.
-pub fn emergency_point(
-    urgent_relative_velocity: Option<Vec2>,
-    velocity: Vec2,
-    e_v: Vec2,
-    radius: f64,
-    speed_cap_x: f64,
-) -> Vec2 {
+/// zig-zag. In the decision frame, kept within the speed limit ([`FeasibleSet::nearest_point`]:
+/// x clamped to the paper's cap; with the exact speed disc, the nearest point of Ωfea, so that
+/// the emergency point never exceeds Vmax).
+pub fn emergency_point(urgent_relative_velocity: Option<Vec2>, velocity: Vec2, e_v: Vec2, omega: &FeasibleSet) -> Vec2 {
     let rel = urgent_relative_velocity.unwrap_or(velocity);
-    let world = -rel.normalize_or_zero() * radius.min(rel.length());
+    let world = -rel.normalize_or_zero() * omega.radius.min(rel.length());
     let p = Vec2::new(world.dot(e_v), perp(e_v).dot(world));
-    Vec2::new(p.x.min(speed_cap_x.max(-radius)), p.y)
+    omega.nearest_point(p)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::planner::PerceivedObstacle;
+    use crate::scenario::SpeedLimit;
     use crate::sensing::{clip_to_range, tangent_cones};
     use crate::world::Shape;
 
@@ -343,5 +344,59 @@ mod tests {
         // A moving obstacle that is not a robot keeps the full speed under either setting.
         let mover = &decision_space(&head_on(false), &PlannerParams::default()).obstacle_records[0];
         assert_eq!(mover.dl_speed_mps, mover.relative_speed_mps);
+    }
+
+    fn free(velocity: Vec2, goal: Vec2) -> Perception {
+        Perception {
+            robot: "R1".into(),
+            time_s: 0.0,
+            position: Vec2::ZERO,
+            velocity,
+            goal,
+            max_speed_mps: 0.5,
+            max_accel_mps2: 0.5,
+            obstacles: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_turn_at_vmax_stays_within_vmax_unless_the_paper_is_asked_for() {
+        // At Vmax along x, the goal to the left: the turn adds speed under the paper's cap only.
+        let p = free(Vec2::new(0.5, 0.0), Vec2::new(0.0, 5.0));
+        let exact = decide(&p, &PlannerParams::default());
+        let paper = decide(&p, &PlannerParams { speed_limit: SpeedLimit::Paper, ..PlannerParams::default() });
+        let after = |d: &Decision| (p.velocity + d.acceleration * 0.1).length();
+        assert!(after(&exact) <= 0.5 * (1.0 + 1e-13), "exact: |v| {}", after(&exact));
+        assert!(after(&paper) > 0.502, "paper: |v| {}", after(&paper));
+        assert_eq!((exact.record.speed_limit, exact.record.speed_cap_x), (SpeedLimit::Exact, None));
+        assert_eq!((paper.record.speed_limit, paper.record.speed_cap_x), (SpeedLimit::Paper, Some(0.0)));
+        assert_eq!(exact.record.speed_limit_mps, 0.5);
+    }
+
+    #[test]
+    fn at_rest_the_disc_is_centred_on_the_virtual_velocity() {
+        // Sec. 3.3: at rest the frame is that of 0.05 e(G - R); the disc's centre is (-0.05, 0).
+        let p = free(Vec2::ZERO, Vec2::new(0.0, 5.0));
+        let space = decision_space(&p, &PlannerParams::default());
+        assert!(space.virtual_velocity);
+        assert_eq!(space.omega.speed_disc(), Some((Vec2::new(-0.05, 0.0), 0.5)));
+        let d = decide(&p, &PlannerParams::default());
+        assert!((d.acceleration - Vec2::new(0.0, 0.5)).length() < 1e-12, "full acceleration to the goal");
+    }
+
+    #[test]
+    fn above_vmax_the_robot_slows_down_and_the_emergency_stays_in_the_disc() {
+        // 0.52 m/s (tracking error or an initial velocity): the disc misses the origin.
+        let p = free(Vec2::new(0.52, 0.0), Vec2::new(5.0, 5.0));
+        let d = decide(&p, &PlannerParams::default());
+        assert!((p.velocity + d.acceleration * 0.1).length() <= 0.5 * (1.0 + 1e-13), "back within Vmax");
+        let omega = FeasibleSet::with_disc(0.05, 0.5, 0.5);
+        // Braking relative to an obstacle coming from the right, at Vmax: the braking point
+        // (0, 0.05) speeds the robot up; it is moved to the nearest point of Ωfea.
+        let e = emergency_point(Some(Vec2::new(0.0, -1.0)), Vec2::new(0.5, 0.0), Vec2::X, &omega);
+        assert!(omega.contains(e) && e.y > 0.049, "inside Ωfea, still sideways: {e}");
+        let cap = FeasibleSet::with_cap(0.05, 0.0);
+        let old = emergency_point(Some(Vec2::new(0.0, -1.0)), Vec2::new(0.5, 0.0), Vec2::X, &cap);
+        assert_eq!(old, Vec2::new(0.0, 0.05), "the paper's cap keeps it");
     }
 }

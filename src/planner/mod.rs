@@ -22,7 +22,7 @@ mod tangent_angles;
 pub use c_distance::c_distance;
 pub use circle_stationary::circle_stationary_points;
 pub use collision_condition::on_collision_course;
-pub use constraint::{constraint_circle_radius, speed_cap_x, FeasibleSet};
+pub use constraint::{circle_crossings, constraint_circle_radius, speed_cap_x, FeasibleSet, SpeedConstraint};
 pub use dead_band::dead_band;
 pub use decide::{
     cut_to_facing_half_plane, decide, decision_space, emergency_point, Decision, DecisionSpace,

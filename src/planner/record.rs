@@ -2,6 +2,7 @@
 //! the renderer's decision panel draws it.
 
 use super::solver::DecisionSet;
+use crate::scenario::SpeedLimit;
 use serde::Serialize;
 
 /// The goal terms of the record.
@@ -102,8 +103,13 @@ pub struct DecisionRecord {
     pub virtual_velocity: bool,
     /// T1 amax, the constraint circle's radius (29a).
     pub constraint_radius: f64,
-    /// Vmax - Vr, the speed cap (29b).
-    pub speed_cap_x: f64,
+    /// How the speed limit entered Ωfea: `exact` (the disc `(Vr + x)² + y² <= Vmax²`) or
+    /// `paper` (the cap (29b)).
+    pub speed_limit: SpeedLimit,
+    /// Vmax, the radius of the speed disc (centre `(-speed_mps, 0)`) in `exact` mode.
+    pub speed_limit_mps: f64,
+    /// Vmax - Vr, the speed cap (29b), in `paper` mode (`null` in `exact` mode).
+    pub speed_cap_x: Option<f64>,
     /// The goal terms.
     pub goal: GoalRecord,
     /// The weights.

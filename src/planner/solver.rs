@@ -3,7 +3,7 @@
 //! ones, take the least J, with the set order avoid, then safe, then the braking emergency.
 
 use super::circle_stationary::circle_stationary_points;
-use super::constraint::FeasibleSet;
+use super::constraint::{circle_crossings, FeasibleSet};
 use super::decision_line::DecisionLine;
 use super::objective::Objective;
 use super::obstacle_constraint::ObstacleConstraint;
@@ -52,6 +52,23 @@ fn line_crossing(l1: &DecisionLine, l2: &DecisionLine) -> Option<Vec2> {
     Some(Vec2::new(x, y))
 }
 
+/// The stationary points of J on the speed circle `|p - centre| = radius`: shift the frame to
+/// the circle's centre, where [`circle_stationary_points`] applies to the shifted target.
+fn speed_circle_stationary_points(objective: &Objective, centre: Vec2, radius: f64, out: &mut Vec<Vec2>) {
+    let shifted = Objective { target: objective.target - centre, ..*objective };
+    out.extend(circle_stationary_points(&shifted, radius).into_iter().map(|q| q + centre));
+}
+
+/// The crossings of a line with the circle `|p - centre| = radius`.
+fn line_shifted_circle_crossings(line: &DecisionLine, centre: Vec2, radius: f64, out: &mut Vec<Vec2>) {
+    let shifted = DecisionLine { normal: line.normal, offset: line.offset - line.normal.dot(centre) };
+    let start = out.len();
+    line_circle_crossings(&shifted, radius, out);
+    for q in &mut out[start..] {
+        *q += centre;
+    }
+}
+
 fn line_circle_crossings(line: &DecisionLine, radius: f64, out: &mut Vec<Vec2>) {
     let foot = line.normal * line.offset;
     let mut h2 = radius * radius - line.offset * line.offset;
@@ -79,6 +96,12 @@ fn better(a: (f64, Vec2), b: (f64, Vec2)) -> bool {
 
 /// Solves BDMP exactly: the least-J point of `Ū_avoid ∩ Ωfea`, else of `Ū_safe ∩ Ωfea`, else
 /// the `emergency` point.
+///
+/// Ωfea is the constraint circle cut by the paper's cap (29b), a line, or by the exact speed
+/// disc. With the disc, its circle is one more boundary curve of every piece, so the
+/// candidates also include J's stationary points on it, its crossings with every boundary
+/// line, its (up to two) crossings with the constraint circle, and full braking `(-T1 amax, 0)`
+/// (the one point left when Ωfea shrinks to it).
 pub fn solve(
     objective: &Objective,
     omega: &FeasibleSet,
@@ -87,7 +110,9 @@ pub fn solve(
 ) -> Solution {
     let r = omega.radius;
     let mut lines = Vec::with_capacity(3 * constraints.len() + 1);
-    lines.push(DecisionLine { normal: Vec2::X, offset: omega.speed_cap_x });
+    if let Some(cap_x) = omega.speed_cap_x() {
+        lines.push(DecisionLine { normal: Vec2::X, offset: cap_x });
+    }
     for c in constraints {
         c.boundary_lines(&mut lines);
     }
@@ -108,6 +133,14 @@ pub fn solve(
     }
     for c in constraints {
         c.boundary_points(&mut points);
+    }
+    if let Some((centre, speed_radius)) = omega.speed_disc() {
+        speed_circle_stationary_points(objective, centre, speed_radius, &mut points);
+        for l in &lines {
+            line_shifted_circle_crossings(l, centre, speed_radius, &mut points);
+        }
+        points.extend(circle_crossings(r, -centre.x, speed_radius));
+        points.push(Vec2::new(-r, 0.0));
     }
 
     let mut best_avoid: Option<(f64, Vec2)> = None;
@@ -156,14 +189,14 @@ mod tests {
 
     #[test]
     fn free_space_takes_the_target() {
-        let s = solve(&obj(Vec2::new(0.01, 0.02)), &FeasibleSet { radius: 0.05, speed_cap_x: 0.1 }, &[], Vec2::ZERO);
+        let s = solve(&obj(Vec2::new(0.01, 0.02)), &FeasibleSet::with_cap(0.05, 0.1), &[], Vec2::ZERO);
         assert_eq!(s.set, DecisionSet::Avoid, "no obstacles");
         assert!((s.point - Vec2::new(0.01, 0.02)).length() < 1e-15, "target is feasible");
     }
 
     #[test]
     fn far_target_lands_on_the_circle() {
-        let s = solve(&obj(Vec2::new(0.0, 0.3)), &FeasibleSet { radius: 0.05, speed_cap_x: 0.0 }, &[], Vec2::ZERO);
+        let s = solve(&obj(Vec2::new(0.0, 0.3)), &FeasibleSet::with_cap(0.05, 0.0), &[], Vec2::ZERO);
         assert!((s.point - Vec2::new(0.0, 0.05)).length() < 1e-12, "straight up to the circle: {}", s.point);
     }
 
@@ -172,7 +205,7 @@ mod tests {
         // A band straddling the x axis symmetric about it; target at the origin: ties go right.
         let band = DangerousBand::new(0.0, 0.1, 0.2, -0.2);
         let c = ObstacleConstraint { band, cone: None, safe: None };
-        let s = solve(&obj(Vec2::ZERO), &FeasibleSet { radius: 0.05, speed_cap_x: 0.0 }, &[c], Vec2::new(-0.05, 0.0));
+        let s = solve(&obj(Vec2::ZERO), &FeasibleSet::with_cap(0.05, 0.0), &[c], Vec2::new(-0.05, 0.0));
         assert_eq!(s.set, DecisionSet::Avoid, "a point clear of the band exists");
         assert!(s.point.y < 0.0, "right turn: {}", s.point);
         assert!((s.point.y + 0.02).abs() < 1e-12, "on DL-: {}", s.point);
@@ -186,22 +219,102 @@ mod tests {
             cone: None,
             safe: Some(SafePart { direction: Vec2::X, bound: -0.03, brake_point: None }),
         };
-        let s = solve(
-            &obj(Vec2::new(0.05, 0.0)),
-            &FeasibleSet { radius: 0.05, speed_cap_x: 0.0 },
-            &[safe],
-            Vec2::new(-0.05, 0.0),
-        );
+        let s = solve(&obj(Vec2::new(0.05, 0.0)), &FeasibleSet::with_cap(0.05, 0.0), &[safe], Vec2::new(-0.05, 0.0));
         assert_eq!(s.set, DecisionSet::Safe, "band covers Ωfea, Ψ does not");
         assert!((s.point - Vec2::new(-0.03, 0.0)).length() < 1e-12, "nearest Ψ point: {}", s.point);
         let none = ObstacleConstraint { band, cone: None, safe: None };
-        let e = solve(
-            &obj(Vec2::new(0.05, 0.0)),
-            &FeasibleSet { radius: 0.05, speed_cap_x: 0.0 },
-            &[none],
-            Vec2::new(-0.05, 0.0),
-        );
+        let e = solve(&obj(Vec2::new(0.05, 0.0)), &FeasibleSet::with_cap(0.05, 0.0), &[none], Vec2::new(-0.05, 0.0));
         assert_eq!(e.set, DecisionSet::Emergency, "nothing feasible");
         assert_eq!(e.point, Vec2::new(-0.05, 0.0), "brakes");
+    }
+
+    /// Speed after the decision `p` in the frame of planning speed `vr`.
+    fn new_speed(vr: f64, p: Vec2) -> f64 {
+        Vec2::new(vr + p.x, p.y).length()
+    }
+
+    #[test]
+    fn turning_at_vmax_keeps_the_speed_within_vmax() {
+        // At Vmax, asked to turn left (target (0, 0.03)): the paper's cap allows the turn and
+        // the speed grows; the exact disc slows down just enough.
+        let j = obj(Vec2::new(0.0, 0.03));
+        let paper = solve(&j, &FeasibleSet::with_cap(0.05, 0.0), &[], Vec2::new(-0.05, 0.0));
+        assert_eq!(paper.point, Vec2::new(0.0, 0.03), "cap: the target itself");
+        assert!(new_speed(0.5, paper.point) > 0.5008, "cap exceeds Vmax: {}", new_speed(0.5, paper.point));
+        let exact = solve(&j, &FeasibleSet::with_disc(0.05, 0.5, 0.5), &[], Vec2::new(-0.05, 0.0));
+        assert_eq!(exact.set, DecisionSet::Avoid);
+        assert!(new_speed(0.5, exact.point) <= 0.5 * (1.0 + 1e-13), "disc: {}", new_speed(0.5, exact.point));
+        assert!(exact.point.x < 0.0 && exact.point.y > 0.029, "turns, slowing a little: {}", exact.point);
+        for (vr, target) in [(0.5, Vec2::new(0.05, -0.3)), (0.49, Vec2::new(0.01, 0.2)), (0.52, Vec2::new(0.0, 0.1))] {
+            let s = solve(&obj(target), &FeasibleSet::with_disc(0.05, 0.5, vr), &[], Vec2::new(-0.05, 0.0));
+            assert!(new_speed(vr, s.point) <= 0.5 * (1.0 + 1e-13), "Vr {vr}: |v| {}", new_speed(vr, s.point));
+            assert!(s.point.length() <= 0.05 * (1.0 + 1e-13), "within the constraint circle");
+        }
+    }
+
+    #[test]
+    fn optimum_on_the_speed_circle_hand_worked() {
+        // Isotropic J = |p - t|², t = (0, 0.03), Vr = Vmax = 0.5: the nearest point of the disc
+        // centred (-0.5, 0), radius 0.5, is the radial projection c + (t - c) 0.5 / |t - c|,
+        // with |t - c| = sqrt(0.2509): (-0.000897, 0.029946), inside the constraint circle.
+        let iso = Objective { weight_x: 1.0, weight_y: 1.0, target: Vec2::new(0.0, 0.03) };
+        let s = solve(&iso, &FeasibleSet::with_disc(0.05, 0.5, 0.5), &[], Vec2::new(-0.05, 0.0));
+        let d = 0.2509f64.sqrt();
+        let expected = Vec2::new(-0.5 + 0.25 / d, 0.015 / d);
+        assert!((s.point - expected).length() < 1e-15, "{} vs {}", s.point, expected);
+        // The paper's weights: J = 0.8 x² + (y - 0.03)² on the same disc. The optimum is on the
+        // speed circle where ∇J is parallel to the circle's normal (Lagrange), and no point of a
+        // fine sampling of the arc is better.
+        let j = obj(Vec2::new(0.0, 0.03));
+        let s = solve(&j, &FeasibleSet::with_disc(0.05, 0.5, 0.5), &[], Vec2::new(-0.05, 0.0));
+        let p = s.point;
+        let normal = Vec2::new(0.5 + p.x, p.y);
+        assert!((normal.length() - 0.5).abs() < 1e-15, "on the speed circle: {p}");
+        let grad = Vec2::new(2.0 * 0.8 * p.x, 2.0 * (p.y - 0.03));
+        assert!(grad.perp_dot(normal).abs() < 1e-15 && grad.dot(normal) < 0.0, "Lagrange: {grad} ∥ -{normal}");
+        for k in 0..100_000 {
+            let t = -0.2 + 0.4 * k as f64 / 100_000.0;
+            let q = Vec2::new(-0.5 + 0.5 * t.cos(), 0.5 * t.sin());
+            if q.length() <= 0.05 {
+                assert!(j.eval(q) >= s.cost - 1e-18, "arc point {q} beats {p}");
+            }
+        }
+    }
+
+    #[test]
+    fn optimum_on_the_crossing_of_the_two_circles() {
+        // At Vmax, asked to speed up and turn hard (target (0.05, 0.3)): the best point is the
+        // upper corner of the lens, where the speed circle meets the constraint circle. With
+        // Vr = Vmax the common chord is x = -r² / (2 Vr) = -0.0025, y = sqrt(r² - x²). KKT there:
+        // -∇J = λ1 ∇|p|² + λ2 ∇|p - c|² with λ1 ≈ 4.90, λ2 ≈ 0.11, both positive.
+        let j = obj(Vec2::new(0.05, 0.3));
+        let s = solve(&j, &FeasibleSet::with_disc(0.05, 0.5, 0.5), &[], Vec2::new(-0.05, 0.0));
+        let corner = Vec2::new(-0.0025, (0.0025f64 - 0.0025 * 0.0025).sqrt());
+        assert!((s.point - corner).length() < 1e-15, "{} vs {}", s.point, corner);
+        let (g1, g2) = (s.point * 2.0, Vec2::new(0.5 + s.point.x, s.point.y) * 2.0);
+        let minus_grad = -Vec2::new(1.6 * (s.point.x - 0.05), 2.0 * (s.point.y - 0.3));
+        let det = g1.perp_dot(g2);
+        let (l1, l2) = (minus_grad.perp_dot(g2) / det, g1.perp_dot(minus_grad) / det);
+        assert!(l1 > 4.8 && l1 < 5.0 && l2 > 0.05 && l2 < 0.2, "multipliers {l1}, {l2}");
+    }
+
+    #[test]
+    fn a_band_line_meets_the_speed_circle() {
+        // A static band y in (-0.02, 0.04) ahead at Vmax; the goal straight on and the robot
+        // asked to speed up: the best avoid point is where DL- (y = -0.02) meets the speed
+        // circle, x = sqrt(0.25 - 0.0004) - 0.5.
+        let band = DangerousBand::new(0.0, 0.5, 0.08, -0.04);
+        let c = ObstacleConstraint { band, cone: None, safe: None };
+        let s = solve(&obj(Vec2::new(0.05, 0.0)), &FeasibleSet::with_disc(0.05, 0.5, 0.5), &[c], Vec2::new(-0.05, 0.0));
+        assert_eq!(s.set, DecisionSet::Avoid);
+        let expected = Vec2::new((0.25f64 - 0.0004).sqrt() - 0.5, -0.02);
+        assert!((s.point - expected).length() < 1e-15, "{} vs {}", s.point, expected);
+    }
+
+    #[test]
+    fn more_than_a_period_above_vmax_brakes_fully() {
+        let s = solve(&obj(Vec2::new(0.0, 0.1)), &FeasibleSet::with_disc(0.05, 0.5, 0.6), &[], Vec2::new(-0.05, 0.0));
+        assert_eq!(s.set, DecisionSet::Avoid, "full braking is feasible");
+        assert!((s.point - Vec2::new(-0.05, 0.0)).length() < 1e-9, "full braking: {}", s.point);
     }
 }

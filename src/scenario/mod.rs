@@ -10,5 +10,5 @@ pub use error::{Problem, ScenarioError};
 pub use load::{load_file, parse_str};
 pub use model::{
     ControlParams, LowSpeedModel, ObstacleSpec, OtherRobots, PathMode, PathSpec, PlannerParams, RenderSpec, RobotSpec,
-    Scenario, SensorParams, ShapeSpec,
+    Scenario, SensorParams, ShapeSpec, SpeedLimit,
 };

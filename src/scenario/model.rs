@@ -75,6 +75,19 @@ pub enum OtherRobots {
     Obstacles,
 }
 
+/// How the speed limit `|v| <= Vmax` enters Ωfea (ALGORITHM.md section 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SpeedLimit {
+    /// The exact disc of admissible velocities (default): in the decision frame
+    /// `(Vr + x)² + y² <= Vmax²`, in place of the paper's linear cap.
+    #[default]
+    Exact,
+    /// The paper to the letter: the linear cap (29b) `x <= Vmax - Vr`, which a lateral change
+    /// exceeds (up to `sqrt(Vmax² + (T1 amax)²)`).
+    Paper,
+}
+
 /// The planner's settings. Defaults are the paper's (Sec. 4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -97,6 +110,8 @@ pub struct PlannerParams {
     pub low_speed_model: LowSpeedModel,
     /// How other robots are avoided.
     pub other_robots: OtherRobots,
+    /// How the speed limit enters Ωfea.
+    pub speed_limit: SpeedLimit,
 }
 
 impl Default for PlannerParams {
@@ -111,6 +126,7 @@ impl Default for PlannerParams {
             margin_m: 0.05,
             low_speed_model: LowSpeedModel::Cone,
             other_robots: OtherRobots::Reciprocal,
+            speed_limit: SpeedLimit::Exact,
         }
     }
 }

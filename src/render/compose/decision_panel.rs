@@ -125,6 +125,28 @@ fn decision_lines(o: &ObstacleRecord, window: (f64, f64, f64, f64)) -> Vec<Label
     out
 }
 
+/// Points of the speed circle `(Vr + x)² + y² = Vmax²` (exact speed limit) across the window's
+/// height, top to bottom, on its right-hand side (the side the window can reach), or `None`
+/// when the circle stays right of the window. Where a row misses the disc, its point is left
+/// of the window, so that the polygon of the disc's outside covers the row.
+fn speed_circle_arc(record: &DecisionRecord, visible: (f64, f64, f64, f64)) -> Option<Vec<[f64; 2]>> {
+    const ROWS: usize = 96;
+    let (vr, vmax) = (record.speed_mps, record.speed_limit_mps);
+    if record.speed_cap_x.is_some() || !(vr.is_finite() && vmax.is_finite() && vmax > 0.0) {
+        return None;
+    }
+    let left = visible.0 - (visible.1 - visible.0);
+    let arc: Vec<[f64; 2]> = (0..=ROWS)
+        .map(|k| {
+            let y = visible.3 + (visible.2 - visible.3) * k as f64 / ROWS as f64;
+            let h2 = vmax * vmax - y * y;
+            let x = if h2 >= 0.0 { -vr + h2.sqrt() } else { left };
+            [x.max(left), y]
+        })
+        .collect();
+    arc.iter().any(|p| p[0] < visible.1).then_some(arc)
+}
+
 /// The decision panel of `record` in the pixel rectangle `rect_px`.
 pub fn decision_panel(
     record: &DecisionRecord,
@@ -142,14 +164,21 @@ pub fn decision_panel(
     let font = layout.font_px;
     let r = record.constraint_radius;
     let mut items = Vec::new();
-    // Ωfea: the constraint circle (29a) and the speed cap x <= Vmax - Vr (29b).
+    // Ωfea: the constraint circle (29a) and the speed limit: the cap x <= Vmax - Vr (29b), or
+    // the exact disc (Vr + x)² + y² <= Vmax², whose outside is shaded the same way.
     items.push(Item::Disc { center: [0.0, 0.0], radius: r, fill: Some(Rgba::rgb(238, 242, 248)), stroke: None });
-    if record.speed_cap_x < visible.1 {
-        items.push(Item::HalfPlane {
-            normal: [-1.0, 0.0],
-            offset: -record.speed_cap_x,
-            color: Rgba::new(120, 120, 120, 60),
-        });
+    let speed_arc = speed_circle_arc(record, visible);
+    match (record.speed_cap_x, &speed_arc) {
+        (Some(cap), _) if cap < visible.1 => {
+            items.push(Item::HalfPlane { normal: [-1.0, 0.0], offset: -cap, color: Rgba::new(120, 120, 120, 60) });
+        }
+        (None, Some(arc)) => {
+            let beyond = visible.1 + (visible.1 - visible.0);
+            let mut outside: Vec<[f64; 2]> = arc.iter().map(|p| [p[0].min(beyond), p[1]]).collect();
+            outside.extend([[beyond, visible.2], [beyond, visible.3]]);
+            items.push(Item::Polygon { points: outside, fill: Some(Rgba::new(120, 120, 120, 60)), stroke: None });
+        }
+        _ => {}
     }
     // Dangerous regions D_i (28) and their safe parts Ψ_i (37), one colour per obstacle.
     let mut lines = Vec::new();
@@ -200,8 +229,40 @@ pub fn decision_panel(
         fill: None,
         stroke: Some(Stroke::solid(INK, layout.thick_px * 0.75)),
     });
-    if record.speed_cap_x < visible.1 {
-        let cap = record.speed_cap_x;
+    if let Some(arc) = speed_arc.filter(|_| record.speed_cap_x.is_none()) {
+        // The arc's runs inside the window (two where it bulges out of the window's right side).
+        let mut runs: Vec<Vec<[f64; 2]>> = Vec::new();
+        let mut open = false;
+        for p in arc {
+            let inside = p[0] >= visible.0 && p[0] <= visible.1;
+            match runs.last_mut() {
+                Some(run) if inside && open => run.push(p),
+                _ if inside => runs.push(vec![p]),
+                _ => {}
+            }
+            open = inside;
+        }
+        let top = runs.first().map(|run| run[0]);
+        for run in runs.into_iter().filter(|run| run.len() >= 2) {
+            items.push(Item::Line {
+                points: run,
+                width_px: layout.thin_px * 1.5,
+                color: INK,
+                dash: Some([3.0, 3.0]),
+                closed: false,
+            });
+        }
+        if let Some(top) = top {
+            items.push(Item::Text {
+                pos: TextPos::World([top[0] - 4.0 * px, visible.3 - 4.0 * px]),
+                text: "|v|=Vmax".to_string(),
+                size_px: font * 0.85,
+                color: INK,
+                anchor: Anchor { h: HAlign::Right, v: VAlign::Top },
+            });
+        }
+    }
+    if let Some(cap) = record.speed_cap_x.filter(|&c| c < visible.1) {
         items.push(Item::Line {
             points: vec![[cap, visible.2], [cap, visible.3]],
             width_px: layout.thin_px * 1.5,
