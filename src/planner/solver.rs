@@ -134,7 +134,11 @@ pub fn solve(
     for c in constraints {
         c.boundary_points(&mut points);
     }
-    if let Some((centre, speed_radius)) = omega.speed_disc() {
+    // The speed circle is |Vr - Vmax| from the origin: farther than T1 amax (the robot is more
+    // than a period of acceleration below Vmax), none of its points is in the constraint disc
+    // and the disc holds the whole circle, so there is nothing to add.
+    let speed_circle = omega.speed_disc().filter(|(c, radius)| (radius + c.x).abs() <= r * (1.0 + 1e-9));
+    if let Some((centre, speed_radius)) = speed_circle {
         speed_circle_stationary_points(objective, centre, speed_radius, &mut points);
         for l in &lines {
             line_shifted_circle_crossings(l, centre, speed_radius, &mut points);
