@@ -123,6 +123,15 @@ pub fn circle_stationary_points(objective: &Objective, radius: f64) -> Vec<Vec2>
     // f' is increasing there (f'' > 0); its root is f's minimum. Newton on f' from the side
     // where it is negative would need f' convex, which it is not, so start in the middle and
     // let the bracket guard.
+    // With s = |wx + μ| and t = |wy + μ| (s + t = |wx - wy| there), f's least value between the
+    // poles is `(|cx|^(2/3) + |cy|^(2/3))³ / (wx - wy)² - r²` (Hölder). Where that is clearly
+    // positive there is no root, and the search below would find none: skip it (the common
+    // case for the speed circle of radius Vmax, which it made cost 0.5 µs a call).
+    let d = wx - wy;
+    let least = (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3) / (d * d);
+    if least > r * r * (1.0 + 1e-6) {
+        return out;
+    }
     let m = newton_bracketed(df, ddf, -k_hi, -k_lo);
     if f(m) < 0.0 {
         out.push(point(convex_root(f, df, -k_hi, m, true)));
@@ -156,6 +165,22 @@ mod tests {
             let best = pts.iter().map(|p| obj.eval(*p)).fold(f64::INFINITY, f64::min);
             let (brute, at) = brute_min(&obj, 0.05);
             assert!(best <= brute + 1e-12, "target ({a}, {b}): exact {best} vs grid {brute} at {at}");
+        }
+    }
+
+    #[test]
+    fn closed_form_least_value_between_the_poles() {
+        // The skip test's closed form is the minimum the bracketed search finds.
+        for &(a, b, wx) in &[(0.05, 0.3, 0.8), (-0.02, 0.01, 0.8), (0.5, 0.01, 0.8), (0.03, -0.2, 1.3)] {
+            let (wy, cx, cy) = (1.0, wx * a, 1.0 * b);
+            let f = |mu: f64| (cx / (wx + mu)).powi(2) + (cy / (wy + mu)).powi(2);
+            let df = |mu: f64| -2.0 * cx * cx / (wx + mu).powi(3) - 2.0 * cy * cy / (wy + mu).powi(3);
+            let ddf = |mu: f64| 6.0 * cx * cx / (wx + mu).powi(4) + 6.0 * cy * cy / (wy + mu).powi(4);
+            let (lo, hi) = if wx < wy { (-wy, -wx) } else { (-wx, -wy) };
+            let m = newton_bracketed(df, ddf, lo, hi);
+            let d: f64 = wx - wy;
+            let least = (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3) / (d * d);
+            assert!((f(m) - least).abs() <= 1e-12 * least, "({a}, {b}): {} vs {least}", f(m));
         }
     }
 }
