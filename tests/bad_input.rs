@@ -43,6 +43,17 @@ fn negative_and_zero_sizes() {
 }
 
 #[test]
+fn unknown_speed_limit() {
+    one(&format!("{ROBOT}[planner]\nspeed_limit = \"fast\"\n"), "planner.speed_limit", 7, "unknown variant");
+    let p = problems(&format!("{ROBOT}[planner]\nspeed_limit = \"fast\"\n"));
+    assert!(p[0].message.contains("exact") && p[0].message.contains("paper"), "lists the values: {}", p[0]);
+    for ok in ["exact", "paper"] {
+        let src = format!("{ROBOT}[planner]\nspeed_limit = \"{ok}\"\n");
+        assert!(parse_str(&src, Path::new("t.toml")).is_ok(), "{ok} is accepted");
+    }
+}
+
+#[test]
 fn nan_and_infinity() {
     one(&format!("{ROBOT}mass_kg = nan\n"), "robots[0].mass_kg", 6, "finite");
     one(&format!("{ROBOT}max_accel_mps2 = inf\n"), "robots[0].max_accel_mps2", 6, "finite");

@@ -1,10 +1,12 @@
 //! Property test of the exact solver: for random perceptions the decision is finite, lies in
 //! Ωfea, and its J is no worse than a dense brute-force grid search over the same feasible set;
-//! and the chosen set is `avoid` whenever the grid finds an avoid-feasible point.
+//! and the chosen set is `avoid` whenever the grid finds an avoid-feasible point. Both speed
+//! limits are checked (`exact`: the speed disc, where the new velocity must also stay within
+//! Vmax; `paper`: the cap (29b)), at speeds up to a little more than one period above Vmax.
 
 use bdmp::geometry::unit;
 use bdmp::planner::{decide, decision_space, DecisionSet, PerceivedObstacle, Perception};
-use bdmp::scenario::{LowSpeedModel, PlannerParams};
+use bdmp::scenario::{LowSpeedModel, PlannerParams, SpeedLimit};
 use bdmp::sensing::{clip_to_range, tangent_cones};
 use bdmp::world::Shape;
 use bdmp::Vec2;
@@ -75,9 +77,26 @@ fn check(p: &Perception, params: &PlannerParams) -> Result<(), TestCaseError> {
     let space = decision_space(p, params);
     let x = Vec2::from_array(d.record.decision);
     prop_assert!(x.is_finite() && d.acceleration.is_finite(), "finite decision {x}");
-    prop_assert!(d.acceleration.length() <= 0.5 * (1.0 + 1e-9), "|a| <= amax: {}", d.acceleration.length());
-    if d.set != DecisionSet::Emergency {
-        prop_assert!(space.omega.contains(x), "decision {x} in Ωfea");
+    // A known defect of the paper's cap, kept bit-identical in "paper" mode: above Vmax the
+    // cap `x <= Vmax - Vr` is negative, and the emergency point is clamped to it with its y
+    // kept, which can leave the constraint circle (|a| > amax). The exact disc projects it.
+    let paper_emergency_above_vmax = params.speed_limit == SpeedLimit::Paper
+        && d.set == DecisionSet::Emergency
+        && p.velocity.length() > p.max_speed_mps;
+    if !paper_emergency_above_vmax {
+        prop_assert!(d.acceleration.length() <= 0.5 * (1.0 + 1e-9), "|a| <= amax: {}", d.acceleration.length());
+    }
+    if d.set != DecisionSet::Emergency || params.speed_limit == SpeedLimit::Exact {
+        prop_assert!(space.omega.contains(x), "decision {x} ({:?}) in Ωfea", d.set);
+    }
+    if params.speed_limit == SpeedLimit::Exact {
+        // The new velocity in the planning frame, `Vr + p`, is within Vmax (or, more than one
+        // period of braking above it, the decision brakes fully).
+        let vr = space.planning_velocity.length();
+        let after = Vec2::new(vr + x.x, x.y).length();
+        let r = space.omega.radius;
+        let bound = p.max_speed_mps.max(vr - r) * (1.0 + 1e-12) + 1e-12 * r;
+        prop_assert!(after <= bound, "|Vr + p| = {} > {}", after, bound);
     }
     let j = space.objective.eval(x);
     let r = space.omega.radius;
@@ -122,17 +141,21 @@ proptest! {
 
     #[test]
     fn exact_solver_beats_grid_search(
-        speed in prop_oneof![Just(0.0), 0.0f64..0.5, 0.0f64..0.08],
+        speed in prop_oneof![Just(0.0), 0.0f64..0.5, 0.0f64..0.08, 0.45f64..0.57, Just(0.5)],
         heading in -3.2f64..3.2,
         goal_bearing in -3.2f64..3.2,
         goal_dist in 0.1f64..10.0,
         obs in proptest::collection::vec(obstacle(), 0..7),
         band_model in any::<bool>(),
     ) {
-        let params = PlannerParams {
-            low_speed_model: if band_model { LowSpeedModel::Band } else { LowSpeedModel::Cone },
-            ..PlannerParams::default()
-        };
-        check(&perception(speed, heading, goal_bearing, goal_dist, &obs), &params)?;
+        let p = perception(speed, heading, goal_bearing, goal_dist, &obs);
+        for speed_limit in [SpeedLimit::Exact, SpeedLimit::Paper] {
+            let params = PlannerParams {
+                low_speed_model: if band_model { LowSpeedModel::Band } else { LowSpeedModel::Cone },
+                speed_limit,
+                ..PlannerParams::default()
+            };
+            check(&p, &params)?;
+        }
     }
 }

@@ -3,7 +3,7 @@
 //! numeric golden pins the trajectory of a fixed scene.
 
 use bdmp::output::{run_to_files, RunOptions};
-use bdmp::scenario::{load_file, Scenario};
+use bdmp::scenario::{load_file, Scenario, SpeedLimit};
 use bdmp::sim::{Metrics, Simulation};
 use std::path::{Path, PathBuf};
 
@@ -20,9 +20,10 @@ fn run(s: &Scenario) -> Metrics {
     sim.metrics()
 }
 
-/// Relative tolerance on |v| <= Vmax and |a| <= amax: the speed cap (29b) is linear in x, so a
-/// lateral decision at full speed can exceed Vmax by `sqrt(Vmax² + (T1 amax)²) - Vmax`, 0.5 %
-/// with the paper's values; 1 % covers that and rounding.
+/// Relative tolerance on |v| <= Vmax and |a| <= amax. With `planner.speed_limit = "paper"` the
+/// speed cap (29b) is linear in x, so a lateral decision at full speed can exceed Vmax by
+/// `sqrt(Vmax² + (T1 amax)²) - Vmax`, 0.5 % with the paper's values; 1 % covers that and
+/// rounding. The default exact speed disc is held far tighter (`speed_stays_within_vmax`).
 const LIMIT_TOLERANCE: f64 = 0.01;
 
 fn assert_clean_run(name: &str) {
@@ -107,12 +108,16 @@ fn every_scenario_file_loads() {
 }
 
 fn digest_of(name: &str) -> u64 {
+    digest_of_scenario(name, &scenario(name))
+}
+
+fn digest_of_scenario(name: &str, s: &Scenario) -> u64 {
     let dir = std::env::temp_dir().join(format!(
         "bdmp-digest-{name}-{}-{:?}",
         std::process::id(),
         std::thread::current().id()
     ));
-    let summary = run_to_files(Simulation::new(&scenario(name)), &dir, RunOptions::default(), |_, _| {}).expect("run");
+    let summary = run_to_files(Simulation::new(s), &dir, RunOptions::default(), |_, _| {}).expect("run");
     std::fs::remove_dir_all(&dir).expect("clean up");
     summary.digest
 }
@@ -125,14 +130,62 @@ fn runs_are_bit_identical() {
 /// The numeric golden. Pinned after checking by hand that this run is right: both robots reach
 /// their goals at 16.1 s, pass each other on their right (y < 0 for R1), with clearance 0.055 m
 /// and no emergency (see `two_robots_head_on`). A change here means the simulation drifted:
-/// find out why before re-pinning it.
+/// find out why before re-pinning it. Re-pinned for the exact speed limit (`speed_limit =
+/// "exact"`): the facts above still hold (16.14 s, R1 down to y = -0.454 m, 0.055 m, no
+/// emergency), max |v| 0.5 m/s instead of 0.50249; with `"paper"` the old digest
+/// 0x5546_798e_69a0_840e is reproduced.
 #[test]
 fn numeric_golden_head_on() {
     let d = digest_of("head_on");
     assert_eq!(d, HEAD_ON_DIGEST, "trajectory digest changed: {d:#018x}");
 }
 
-const HEAD_ON_DIGEST: u64 = 0x5546_798e_69a0_840e;
+const HEAD_ON_DIGEST: u64 = 0x654d_ea13_1eb0_132f;
+
+/// `planner.speed_limit = "paper"` is the planner as it was before the exact speed disc, bit for
+/// bit: it reproduces the digest pinned then.
+#[test]
+fn numeric_golden_head_on_paper_speed_cap() {
+    let mut s = scenario("head_on");
+    s.planner.speed_limit = SpeedLimit::Paper;
+    let d = digest_of_scenario("head_on_paper", &s);
+    assert_eq!(d, 0x5546_798e_69a0_840e, "trajectory digest changed: {d:#018x}");
+}
+
+/// What the tracking may add to Vmax with the exact speed disc. With an exact model the
+/// computed torque makes q̈ = q̈d, the velocity moves on the straight segment from v to v + p
+/// within each period and that segment lies in the (convex) speed disc, so only rounding is
+/// left: measured 0 m/s on both scenes (the decision itself is held to a relative 1e-12).
+const TRACKING_ERROR_MPS: f64 = 1e-9;
+
+fn scene_file(rel: &str) -> Scenario {
+    load_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(rel)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn speed_stays_within_vmax() {
+    for rel in ["single_disc.toml", "paper/fig12_narrow_passages.toml"] {
+        let s = scene_file(rel);
+        assert_eq!(s.planner.speed_limit, SpeedLimit::Exact, "{rel}: the default");
+        let m = run(&s);
+        for (r, spec) in m.robots.iter().zip(&s.robots) {
+            assert!(r.reached_goal, "{rel}: {} reaches its goal", r.name);
+            assert!(
+                r.max_speed_mps <= spec.max_speed_mps + TRACKING_ERROR_MPS,
+                "{rel}: {} |v| {} > Vmax {} + {TRACKING_ERROR_MPS}",
+                r.name,
+                r.max_speed_mps,
+                spec.max_speed_mps
+            );
+            assert!(r.max_speed_mps > 0.99 * spec.max_speed_mps, "{rel}: {} still cruises at Vmax", r.name);
+        }
+        // The paper's cap, for comparison: a turn at full speed exceeds Vmax.
+        let mut paper = s.clone();
+        paper.planner.speed_limit = SpeedLimit::Paper;
+        let worst = run(&paper).robots.iter().map(|r| r.max_speed_mps).fold(0.0, f64::max);
+        assert!(worst > 0.5 + 10.0 * TRACKING_ERROR_MPS, "{rel}: the cap exceeds Vmax ({worst})");
+    }
+}
 
 #[test]
 fn model_error_is_absorbed_by_the_tracking_law() {
