@@ -106,7 +106,8 @@ pub struct DecisionRecord {
     /// How the speed limit entered Ωfea: `exact` (the disc `(Vr + x)² + y² <= Vmax²`) or
     /// `paper` (the cap (29b)).
     pub speed_limit: SpeedLimit,
-    /// Vmax, the radius of the speed disc (centre `(-speed_mps, 0)`) in `exact` mode.
+    /// Vmax, the radius of the speed disc (centre `(-speed_mps, 0)`) in `exact` mode. (More than
+    /// `T1 amax` above Vmax the solver widens the disc to `Vr - T1 amax`: full braking only.)
     pub speed_limit_mps: f64,
     /// Vmax - Vr, the speed cap (29b), in `paper` mode (`null` in `exact` mode).
     pub speed_cap_x: Option<f64>,
