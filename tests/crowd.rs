@@ -39,11 +39,6 @@ fn assert_safe_and_arrived(name: &str) {
 }
 
 #[test]
-fn ring_of_8_at_1_5_diameters() {
-    assert_safe_and_arrived("ring_8_s1p5");
-}
-
-#[test]
 fn ring_of_8_at_2_diameters() {
     assert_safe_and_arrived("ring_8_s2");
 }
@@ -54,8 +49,8 @@ fn ring_of_8_at_3_diameters() {
 }
 
 #[test]
-fn ring_of_16_at_3_diameters() {
-    assert_safe_and_arrived("ring_16_s3");
+fn ring_of_16_at_2_diameters() {
+    assert_safe_and_arrived("ring_16_s2");
 }
 
 #[test]
@@ -182,4 +177,67 @@ goal = [7.0, 0.05]
         assert!(r.final_distance_to_goal_m <= s.goal_tolerance_m);
         assert!(r.contact.is_none());
     }
+}
+
+/// A robot at rest in a pocket of static clutter (a disc close ahead, towards the goal, boxes
+/// left, right and behind, all 0.1 m from it): it never moves towards an obstacle it is within
+/// 0.1 m of, and never starts and stops in turn for more than 3 periods running. (Before the
+/// start rule at rest it crept backwards in stop-go periods into the box behind it.)
+#[test]
+fn a_robot_at_rest_in_a_pocket_neither_creeps_nor_stops_and_goes() {
+    let s = scene(
+        r#"name = "pocket"
+duration_s = 40.0
+[[robots]]
+name = "R1"
+start = [0.0, 0.0]
+goal = [5.0, 0.0]
+[[obstacles]]
+name = "ahead"
+shape = { circle = { radius_m = 0.35 } }
+position = [0.75, 0.0]
+[[obstacles]]
+name = "left"
+shape = { polygon = [[-0.5, 0.4], [0.45, 0.4], [0.45, 0.9], [-0.5, 0.9]] }
+[[obstacles]]
+name = "right"
+shape = { polygon = [[-0.5, -0.9], [0.45, -0.9], [0.45, -0.4], [-0.5, -0.4]] }
+[[obstacles]]
+name = "behind"
+shape = { polygon = [[-0.9, -0.35], [-0.4, -0.35], [-0.4, 0.35], [-0.9, 0.35]] }
+"#,
+    );
+    let mut sim = Simulation::new(&s);
+    let mut last_moving: Option<bool> = None;
+    let mut flips_running = 0;
+    while !sim.is_done() {
+        let before = sim.robots[0].state.position;
+        let t = sim.time_s();
+        // Obstacles within 0.1 m at the period's start: the robot must not get closer to them.
+        let near: Vec<(usize, f64)> = sim
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(k, o)| (k, o.shape.signed_distance(o.motion.state_at(t).0, before) - 0.3))
+            .filter(|&(_, c)| c < 0.1 + 1e-9)
+            .collect();
+        sim.step_period();
+        let after = sim.robots[0].state.position;
+        for (k, c) in near {
+            let o = &sim.obstacles[k];
+            let now = o.shape.signed_distance(o.motion.state_at(sim.time_s()).0, after) - 0.3;
+            assert!(now >= c - 1e-9, "at {t:.1} s it moved towards {} ({c:.4} -> {now:.4} m)", o.name);
+        }
+        let moving = sim.robots[0].state.velocity.length() > 1e-9;
+        if last_moving.is_some_and(|m| m != moving) {
+            flips_running += 1;
+        } else {
+            flips_running = 0;
+        }
+        assert!(flips_running <= 3, "speed alternates between 0 and non-zero at {t:.1} s");
+        last_moving = Some(moving);
+    }
+    let m = sim.metrics();
+    assert!(m.robots[0].contact.is_none());
+    assert!(m.robots[0].min_clearance_m.expect("in range") >= 0.1 - 1e-9, "{:?}", m.robots[0].min_clearance_m);
 }

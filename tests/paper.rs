@@ -130,15 +130,18 @@ claim_tests! {
     circle8_pairs_keep_clearance: "beyond_circle8", "pairs_keep_clearance";
 }
 
-/// The U entered from its open side is a documented finding: BDMP stops at the bottom and
-/// stays (a local minimum), without collision. If this starts to pass, the method (or the core)
-/// changed: update the finding in the catalogue, SUMMARY.md and docs/PAPER_README.md.
+/// The U entered from its open side is a documented finding: BDMP never leaves the U (a local
+/// minimum), without collision and, since the start rule at rest, without emergency. If this
+/// changes, the method (or the core) changed: update the finding in the catalogue, SUMMARY.md
+/// and docs/PAPER_README.md.
 #[test]
 fn u_trap_is_a_documented_local_minimum() {
-    for name in ["goal_reached", "no_local_minimum", "no_emergency"] {
+    for name in ["goal_reached", "no_local_minimum"] {
         let c = claim("beyond_u_trap", name);
         assert!(!c.pass && c.finding.is_some(), "the U-trap finding changed for {name}: {}", c.measured);
     }
+    let c = claim("beyond_u_trap", "no_emergency");
+    assert!(c.pass && c.finding.is_none(), "no emergency in the U any more: {}", c.measured);
 }
 
 /// Every paper claim evaluates to a result that names its scene, so SUMMARY.md rows are whole.

@@ -75,19 +75,20 @@ pub struct SceneEntry {
 pub const FIG12_GATES: &[Gate] =
     &[Gate { name: "G1", from: [2.0, 0.3], to: [2.0, 1.3] }, Gate { name: "G2", from: [6.0, 0.3], to: [6.0, 1.3] }];
 
-/// Why the U entered from its open side traps BDMP: the robot runs into the bottom, brakes
-/// within Ψ to rest on the enlarged boundary (li = 0), and at rest plans with the virtual
-/// velocity `0.05 e(G - R)` (Sec. 3.3), which points into the bottom: li <= li0, so (41) widens
-/// both tangent angles to ±π, every direction is blocked, and the braking emergency at zero
-/// speed keeps it there for good. No collision; a local minimum.
-const U_TRAP_WHY: &str = "local minimum: the robot brakes to rest on the U's bottom (li = 0), its virtual \
-     velocity 0.05 e(G - R) points into the bottom, (41) widens both tangent angles to ±π, every direction is \
-     blocked and the zero-speed braking emergency holds it there (no collision)";
+/// Why the U entered from its open side traps BDMP: the goal is straight behind the U's
+/// bottom, so the goal terms pull the robot into the bottom and no decision of one period ever
+/// leads round the U's arms. Since the start rule at rest (README choice 5) the robot no longer
+/// comes to rest in the bottom held by a zero-speed emergency: at rest, braking the virtual
+/// velocity no longer backs it off, it starts sideways along the bottom, and it slides to and
+/// fro along the bottom's face for the rest of the run (no stall of 10 s, no emergency, no
+/// collision). A local minimum all the same: the goal is never reached.
+const U_TRAP_WHY: &str = "local minimum: the goal is straight behind the U's bottom; the robot slides to and fro \
+     along the bottom's face (wall following) for the rest of the run and never leaves the U (no collision, \
+     no emergency)";
 
 const U_TRAP_FINDINGS: &[ExpectedFinding] = &[
     ExpectedFinding { claim: "goal_reached", why: U_TRAP_WHY },
     ExpectedFinding { claim: "no_local_minimum", why: U_TRAP_WHY },
-    ExpectedFinding { claim: "no_emergency", why: U_TRAP_WHY },
 ];
 
 /// Every scene, in the order `bdmp figures` runs and reports them.

@@ -2,14 +2,14 @@
 
 use super::c_distance::c_distance;
 use super::collision_condition::on_collision_course;
-use super::constraint::{constraint_circle_radius, speed_cap_x, FeasibleSet};
+use super::constraint::{constraint_circle_radius, FeasibleSet};
 use super::dead_band::dead_band;
 use super::decision_line::DangerousBand;
 use super::fallback::{fallback_point, Hazard, Manoeuvre};
 use super::mutual_stop::MutualStop;
 use super::objective::{goal_guidance, GoalTerms, Objective};
 use super::obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
-use super::perception::Perception;
+use super::perception::{PerceivedObstacle, Perception};
 use super::psi_bound::psi_bound;
 use super::record::{CandidateRecord, DecisionRecord, GoalRecord, ObstacleRecord, WeightsRecord};
 use super::redesigned_angle::redesigned_tangent_angle;
@@ -34,6 +34,12 @@ pub const VIRTUAL_SPEED_THRESHOLD_MPS: f64 = 1e-9;
 /// count as an emergency. The slack admits only that one braking point (the exact Ψ line stays
 /// where (35) puts it), so the robot never rides into the slack.
 pub const PSI_DISTANCE_SLACK_M: f64 = 1e-4;
+
+/// At rest, a start may not approach any obstacle whose true clearance is below this many
+/// margins. (The margin itself is protected by the cones and Ψ; between one and two margins a
+/// robot at rest that starts towards an obstacle, brakes and is at rest again creeps towards
+/// it, period after period: the stop-go creeping of a robot in a pocket of clutter.)
+pub const REST_KEEP_MARGINS: f64 = 2.0;
 
 /// Relative speeds below this are treated as zero when taking a direction.
 const ZERO_RELATIVE_SPEED_MPS: f64 = 1e-12;
@@ -88,7 +94,9 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
 
     let goal = goal_guidance(to_goal, v, perception.max_speed_mps, radius);
     let objective = Objective::new(params.k1, params.k2, &goal);
-    let omega = FeasibleSet { radius, speed_cap_x: speed_cap_x(perception.max_speed_mps, speed) };
+    // The speed limit in the decision frame of the planning velocity (the virtual one at rest,
+    // as for the paper's cap): centre `(-Vr, 0)` of the exact disc, or `Vmax - Vr` of (29b).
+    let omega = FeasibleSet::new(params.speed_limit, radius, perception.max_speed_mps, speed);
 
     let mut constraints = Vec::with_capacity(perception.obstacles.len());
     // Threats for the braking fallback: the sum of the actual relative velocities of the
@@ -205,14 +213,14 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         });
     }
 
-    // Full braking along v (at rest: cancelling the virtual velocity, i.e. staying), within
-    // the speed cap; where the solver finds no point the fallback starts from it.
+    // Braking: the chosen rule's point (the clearance fallback starts from full braking along v,
+    // at rest staying), kept inside Ωfea.
     let emergency = match params.fallback {
         Fallback::Braking => {
             let threat = if threats.length() > ZERO_RELATIVE_SPEED_MPS { Some(threats) } else { urgent.map(|u| u.1) };
-            emergency_point(threat, perception.velocity, e_v, radius, omega.speed_cap_x)
+            emergency_point(threat, perception.velocity, e_v, &omega)
         }
-        Fallback::Clearance => Vec2::new((-radius.min(actual_speed)).min(omega.speed_cap_x.max(-radius)), 0.0),
+        Fallback::Clearance => omega.nearest_point(Vec2::new(-radius.min(actual_speed), 0.0)),
     };
     DecisionSpace {
         objective,
@@ -251,6 +259,7 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let solution = solve(&objective, &omega, &constraints, emergency);
     let mut p = solution.point;
     let mut cost = solution.cost;
+    let mut set = solution.set;
     if solution.set == DecisionSet::Emergency && params.fallback == Fallback::Clearance {
         let hazards: Vec<Hazard<'_>> = considered
             .iter()
@@ -269,7 +278,94 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         p = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
         cost = objective.eval(p);
     }
-    let acceleration = (e_v * p.x + n_v * p.y) / t1;
+    // At rest (Sec. 3.3) the robot plans as if it moved at the virtual velocity v: the
+    // decision p is the change of that velocity, so the velocity to start with is `w = v + p`
+    // (p = -v: stay), reached from rest within the constraint circle. The virtual velocity is
+    // a direction to plan with, not a velocity to brake. A start may not approach anything
+    // close (REST_KEEP_MARGINS): the best candidate of the solver's sets that does not is taken,
+    // else the robot stays; and a robot that stays with another robot in its way backs away
+    // from it, if that approaches nothing close (two robots stopped face to face would
+    // otherwise wait for each other for ever).
+    let mut rest_start = None;
+    let acceleration = if virtual_velocity {
+        let keep = REST_KEEP_MARGINS * params.margin_m;
+        let nearest = |o: &PerceivedObstacle| {
+            o.elements
+                .iter()
+                .map(|e| e.nearest_point())
+                .min_by(|a, b| a.length_squared().total_cmp(&b.length_squared()))
+                .map(|q| q.normalize_or_zero())
+        };
+        let close: Vec<Vec2> = perception
+            .obstacles
+            .iter()
+            .filter(|o| o.distance_m - o.enlarge_m + params.margin_m < keep)
+            .filter_map(nearest)
+            .collect();
+        let start = |q: Vec2| {
+            let w = v + e_v * q.x + n_v * q.y;
+            if w.length() > radius {
+                w * (radius / w.length())
+            } else {
+                w
+            }
+        };
+        let approaches = |w: Vec2| close.iter().any(|u| w.dot(*u) > 1e-12 * radius);
+        let stay = Vec2::new(-speed, 0.0);
+        if approaches(start(p)) {
+            let rank = |s: DecisionSet| if s == DecisionSet::Avoid { 0 } else { 1 };
+            let mut best: Option<(i32, f64, Vec2, DecisionSet)> = None;
+            for &(q, set) in &solution.candidates {
+                let Some(set) = set else { continue };
+                if approaches(start(q)) {
+                    continue;
+                }
+                let key = (rank(set), objective.eval(q));
+                if best.is_none_or(|b| (key.0, key.1, q.y) < (b.0, b.1, b.2.y)) {
+                    best = Some((key.0, key.1, q, set));
+                }
+            }
+            match best {
+                Some((_, j, q, s)) => {
+                    p = q;
+                    cost = j;
+                    set = s;
+                    rest_start = Some("redirected");
+                }
+                None => {
+                    p = stay;
+                    cost = objective.eval(p);
+                    rest_start = Some("held");
+                }
+            }
+        }
+        let mut w = start(p);
+        if w.length() < 1e-9 * radius {
+            // Staying: back away from another robot in the way (on a collision course with the
+            // virtual velocity), the most urgent first.
+            let blocking = perception
+                .obstacles
+                .iter()
+                .zip(&records)
+                .filter(|(o, r)| o.is_robot && r.on_collision_course)
+                .min_by(|a, b| a.0.distance_m.total_cmp(&b.0.distance_m))
+                .and_then(|(o, _)| nearest(o));
+            w = Vec2::ZERO;
+            if let Some(u) = blocking {
+                let back = -u * radius;
+                if !approaches(back) {
+                    w = back;
+                    let d = back - v;
+                    p = Vec2::new(d.dot(e_v), d.dot(n_v));
+                    cost = objective.eval(p);
+                    rest_start = Some("backs off");
+                }
+            }
+        }
+        w / t1
+    } else {
+        (e_v * p.x + n_v * p.y) / t1
+    };
     let record = DecisionRecord {
         robot: perception.robot.clone(),
         time_s: perception.time_s,
@@ -278,8 +374,11 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         speed_mps: speed,
         heading_rad: heading,
         virtual_velocity,
+        rest_start,
         constraint_radius: radius,
-        speed_cap_x: omega.speed_cap_x,
+        speed_limit: params.speed_limit,
+        speed_limit_mps: perception.max_speed_mps,
+        speed_cap_x: omega.speed_cap_x(),
         goal: GoalRecord {
             gamma_d_rad: goal.gamma_d_rad,
             gamma0: goal.gamma0,
@@ -289,12 +388,12 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         weights: WeightsRecord { k1: params.k1, k2: params.k2 },
         obstacles: records,
         candidates: solution.candidates.iter().map(|(q, s)| CandidateRecord { point: q.to_array(), set: *s }).collect(),
-        set: solution.set,
+        set,
         decision: p.to_array(),
         cost,
         acceleration_mps2: acceleration.to_array(),
     };
-    Decision { acceleration, set: solution.set, record }
+    Decision { acceleration, set, record }
 }
 
 /// The redesigned angles `γ̄±` (41) cut to the half-plane facing the obstacle, relative to the
@@ -332,26 +431,24 @@ pub fn cut_to_facing_half_plane(
 /// one; else v). For static obstacles `V` is along v: full braking along v. For a moving
 /// obstacle, braking along v alone left the robot standing in its way to be run over; braking
 /// relative to it moves the robot out of the way. Summing the threats keeps symmetric ones
-/// (two robots from either side) from taking turns as "the most urgent". In the decision frame,
-/// kept within the speed cap. It does not look at static obstacles beside the threats: a robot
-/// squeezed against a wall can be sent into it (the `"clearance"` fallback does not).
-pub fn emergency_point(
-    urgent_relative_velocity: Option<Vec2>,
-    velocity: Vec2,
-    e_v: Vec2,
-    radius: f64,
-    speed_cap_x: f64,
-) -> Vec2 {
+/// (two robots from either side) from taking turns as "the most urgent" and making the robot
+/// zig-zag. In the decision frame, kept within the speed limit ([`FeasibleSet::nearest_point`]:
+/// x clamped to the paper's cap; with the exact speed disc, the nearest point of Ωfea, so that
+/// the emergency point never exceeds Vmax). It does not look at static obstacles beside the
+/// threats: a robot squeezed against a wall can be sent into it (the `"clearance"` fallback
+/// does not).
+pub fn emergency_point(urgent_relative_velocity: Option<Vec2>, velocity: Vec2, e_v: Vec2, omega: &FeasibleSet) -> Vec2 {
     let rel = urgent_relative_velocity.unwrap_or(velocity);
-    let world = -rel.normalize_or_zero() * radius.min(rel.length());
+    let world = -rel.normalize_or_zero() * omega.radius.min(rel.length());
     let p = Vec2::new(world.dot(e_v), perp(e_v).dot(world));
-    Vec2::new(p.x.min(speed_cap_x.max(-radius)), p.y)
+    omega.nearest_point(p)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::planner::{predicted_clearances, PerceivedObstacle};
+    use crate::scenario::SpeedLimit;
     use crate::sensing::{clip_to_range, tangent_cones};
     use crate::world::Shape;
 
@@ -497,5 +594,59 @@ mod tests {
                 assert!(f < 0.0 || mv <= moving + 2e-3, "{q} keeps {mv} m, the choice {moving} m");
             }
         }
+    }
+
+    fn free(velocity: Vec2, goal: Vec2) -> Perception {
+        Perception {
+            robot: "R1".into(),
+            time_s: 0.0,
+            position: Vec2::ZERO,
+            velocity,
+            goal,
+            max_speed_mps: 0.5,
+            max_accel_mps2: 0.5,
+            obstacles: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_turn_at_vmax_stays_within_vmax_unless_the_paper_is_asked_for() {
+        // At Vmax along x, the goal to the left: the turn adds speed under the paper's cap only.
+        let p = free(Vec2::new(0.5, 0.0), Vec2::new(0.0, 5.0));
+        let exact = decide(&p, &PlannerParams::default());
+        let paper = decide(&p, &PlannerParams { speed_limit: SpeedLimit::Paper, ..PlannerParams::default() });
+        let after = |d: &Decision| (p.velocity + d.acceleration * 0.1).length();
+        assert!(after(&exact) <= 0.5 * (1.0 + 1e-13), "exact: |v| {}", after(&exact));
+        assert!(after(&paper) > 0.502, "paper: |v| {}", after(&paper));
+        assert_eq!((exact.record.speed_limit, exact.record.speed_cap_x), (SpeedLimit::Exact, None));
+        assert_eq!((paper.record.speed_limit, paper.record.speed_cap_x), (SpeedLimit::Paper, Some(0.0)));
+        assert_eq!(exact.record.speed_limit_mps, 0.5);
+    }
+
+    #[test]
+    fn at_rest_the_disc_is_centred_on_the_virtual_velocity() {
+        // Sec. 3.3: at rest the frame is that of 0.05 e(G - R); the disc's centre is (-0.05, 0).
+        let p = free(Vec2::ZERO, Vec2::new(0.0, 5.0));
+        let space = decision_space(&p, &PlannerParams::default());
+        assert!(space.virtual_velocity);
+        assert_eq!(space.omega.speed_disc(), Some((Vec2::new(-0.05, 0.0), 0.5)));
+        let d = decide(&p, &PlannerParams::default());
+        assert!((d.acceleration - Vec2::new(0.0, 0.5)).length() < 1e-12, "full acceleration to the goal");
+    }
+
+    #[test]
+    fn above_vmax_the_robot_slows_down_and_the_emergency_stays_in_the_disc() {
+        // 0.52 m/s (tracking error or an initial velocity): the disc misses the origin.
+        let p = free(Vec2::new(0.52, 0.0), Vec2::new(5.0, 5.0));
+        let d = decide(&p, &PlannerParams::default());
+        assert!((p.velocity + d.acceleration * 0.1).length() <= 0.5 * (1.0 + 1e-13), "back within Vmax");
+        let omega = FeasibleSet::with_disc(0.05, 0.5, 0.5);
+        // Braking relative to an obstacle coming from the right, at Vmax: the braking point
+        // (0, 0.05) speeds the robot up; it is moved to the nearest point of Ωfea.
+        let e = emergency_point(Some(Vec2::new(0.0, -1.0)), Vec2::new(0.5, 0.0), Vec2::X, &omega);
+        assert!(omega.contains(e) && e.y > 0.049, "inside Ωfea, still sideways: {e}");
+        let cap = FeasibleSet::with_cap(0.05, 0.0);
+        let old = emergency_point(Some(Vec2::new(0.0, -1.0)), Vec2::new(0.5, 0.0), Vec2::X, &cap);
+        assert_eq!(old, Vec2::new(0.0, 0.05), "the paper's cap keeps it");
     }
 }

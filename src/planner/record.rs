@@ -2,6 +2,7 @@
 //! the renderer's decision panel draws it.
 
 use super::solver::DecisionSet;
+use crate::scenario::SpeedLimit;
 use serde::Serialize;
 
 /// The goal terms of the record.
@@ -105,10 +106,20 @@ pub struct DecisionRecord {
     pub heading_rad: f64,
     /// Whether the robot was at rest and planned with `0.05 e(G - R)` (Sec. 3.3).
     pub virtual_velocity: bool,
+    /// At rest, what the start rule did (see `planner::decide::REST_KEEP_MARGINS`): `null` (the
+    /// solver's point was a start that approaches nothing close), `"redirected"` (the best
+    /// candidate that approaches nothing close was taken instead) or `"held"` (none: it stays).
+    pub rest_start: Option<&'static str>,
     /// T1 amax, the constraint circle's radius (29a).
     pub constraint_radius: f64,
-    /// Vmax - Vr, the speed cap (29b).
-    pub speed_cap_x: f64,
+    /// How the speed limit entered Ωfea: `exact` (the disc `(Vr + x)² + y² <= Vmax²`) or
+    /// `paper` (the cap (29b)).
+    pub speed_limit: SpeedLimit,
+    /// Vmax, the radius of the speed disc (centre `(-speed_mps, 0)`) in `exact` mode. (More than
+    /// `T1 amax` above Vmax the solver widens the disc to `Vr - T1 amax`: full braking only.)
+    pub speed_limit_mps: f64,
+    /// Vmax - Vr, the speed cap (29b), in `paper` mode (`null` in `exact` mode).
+    pub speed_cap_x: Option<f64>,
     /// The goal terms.
     pub goal: GoalRecord,
     /// The weights.

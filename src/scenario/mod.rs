@@ -10,5 +10,5 @@ pub use error::{Problem, ScenarioError};
 pub use load::{load_file, parse_str};
 pub use model::{
     ControlParams, Fallback, LowSpeedModel, ObstacleSpec, OnContact, OtherRobots, PathMode, PathSpec, PlannerParams,
-    RenderSpec, RobotSpec, Scenario, SensorParams, ShapeSpec, SimParams,
+    RenderSpec, RobotSpec, Scenario, SensorParams, ShapeSpec, SimParams, SpeedLimit,
 };

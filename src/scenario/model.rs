@@ -93,6 +93,19 @@ pub enum Fallback {
     Clearance,
 }
 
+/// How the speed limit `|v| <= Vmax` enters Ωfea (ALGORITHM.md section 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SpeedLimit {
+    /// The exact disc of admissible velocities (default): in the decision frame
+    /// `(Vr + x)² + y² <= Vmax²`, in place of the paper's linear cap.
+    #[default]
+    Exact,
+    /// The paper to the letter: the linear cap (29b) `x <= Vmax - Vr`, which a lateral change
+    /// exceeds (up to `sqrt(Vmax² + (T1 amax)²)`).
+    Paper,
+}
+
 /// The planner's settings. Defaults are the paper's (Sec. 4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -117,6 +130,8 @@ pub struct PlannerParams {
     pub other_robots: OtherRobots,
     /// The fallback when no avoid or safe point exists.
     pub fallback: Fallback,
+    /// How the speed limit enters Ωfea.
+    pub speed_limit: SpeedLimit,
 }
 
 impl Default for PlannerParams {
@@ -132,6 +147,7 @@ impl Default for PlannerParams {
             low_speed_model: LowSpeedModel::Cone,
             other_robots: OtherRobots::Reciprocal,
             fallback: Fallback::Braking,
+            speed_limit: SpeedLimit::Exact,
         }
     }
 }
