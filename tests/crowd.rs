@@ -117,6 +117,12 @@ fn stop_halts_a_robot_at_the_contact_point_for_good() {
     assert!((end - bdmp::Vec2::from_array(c.position)).length() < 1e-9, "{end} vs {c:?}");
     assert!((0.4 - end.y - 0.3).abs() < 1e-6, "at the surface: {end}");
     assert!(!r.reached_goal);
+    // Halting is an impact, not the robot's control: the acceleration stays within amax.
+    assert!(r.max_accel_mps2 <= 0.5 * 1.001, "{}", r.max_accel_mps2);
+    // The picture marks where it touched.
+    let figure = bdmp::frame::figure_of_run(&s);
+    assert_eq!(figure.robots[0].contact_point, Some(c.point));
+    assert!((c.point[1] - 0.4).abs() < 1e-9, "on the wall: {:?}", c.point);
 }
 
 #[test]

@@ -33,6 +33,8 @@ pub struct FigureRobot {
     pub trajectory: Vec<[f64; 2]>,
     /// The robot at each snapshot time.
     pub snapshots: Vec<Snapshot>,
+    /// Where it touched an obstacle or another robot, if it did (`[sim] on_contact`).
+    pub contact_point: Option<[f64; 2]>,
 }
 
 /// One obstacle of the figure: its shape at each snapshot (once for a static one).
@@ -108,6 +110,7 @@ impl FigureData {
                     goal: r.goal.to_array(),
                     trajectory: positions.to_vec(),
                     snapshots,
+                    contact_point: sim.contact(i).map(|c| c.point),
                 }
             })
             .collect();

@@ -75,6 +75,8 @@ pub struct RobotFrame {
     pub goal: [f64; 2],
     /// Positions so far, oldest first, ending at `position`.
     pub trail: Vec<[f64; 2]>,
+    /// Where it touched an obstacle or another robot, once it has (`[sim] on_contact`).
+    pub contact_point: Option<[f64; 2]>,
 }
 
 /// Everything one two-panel frame shows.
@@ -132,6 +134,7 @@ impl FrameData {
                 radius_m: r.radius_m,
                 goal: r.goal.to_array(),
                 trail: history.trail(i),
+                contact_point: sim.contact(i).filter(|c| c.time_s <= t + 1e-9).map(|c| c.point),
             })
             .collect();
         let focus = focus.min(out.decisions.len().saturating_sub(1));

@@ -82,8 +82,17 @@ pub fn goal_reached(id: &str, run: &SceneRun) -> ClaimResult {
 pub fn no_collision(id: &str, run: &SceneRun) -> ClaimResult {
     let collisions: u32 = run.metrics.robots.iter().map(|r| r.collisions).sum();
     let least = run.metrics.robots.iter().filter_map(|r| r.min_clearance_m).fold(f64::INFINITY, f64::min);
-    let measured = format!("{collisions} collisions, least clearance {least:.3} m");
-    ClaimResult::new(id, "no_collision", measured, collisions == 0 && least > 0.0)
+    let contacts: Vec<String> = run
+        .metrics
+        .robots
+        .iter()
+        .filter_map(|r| r.contact.as_ref().map(|c| format!("{} with {} at {:.1} s", r.name, c.with, c.time_s)))
+        .collect();
+    let mut measured = format!("{collisions} collisions, least clearance {least:.3} m, {} contacts", contacts.len());
+    if !contacts.is_empty() {
+        measured += &format!(" ({})", contacts.join(", "));
+    }
+    ClaimResult::new(id, "no_collision", measured, collisions == 0 && contacts.is_empty() && least > 0.0)
 }
 
 /// |v| <= Vmax throughout, within [`LIMIT_TOLERANCE`].

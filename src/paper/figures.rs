@@ -72,7 +72,9 @@ pub fn run_figures(
             let inputs = FigureInputs { entry, run: &run, decision_snapshots: snapshots, figure, dir: out_dir };
             pictures.extend(d.draw(&inputs)?);
         }
-        let outcome = SceneOutcome { entry, claims, sim_time_s: run.metrics.sim_time_s, wall_time_s: run.wall_time_s };
+        let contacts = run.metrics.robots.iter().filter(|r| r.contact.is_some()).count();
+        let outcome =
+            SceneOutcome { entry, claims, sim_time_s: run.metrics.sim_time_s, wall_time_s: run.wall_time_s, contacts };
         let passed = outcome.claims.iter().filter(|c| c.pass).count();
         progress(&format!(
             "[{}/{}] {}: {passed}/{} claims, {} ({:.1} s simulated in {:.2} s)",

@@ -15,6 +15,8 @@ pub struct SceneOutcome {
     pub sim_time_s: f64,
     /// Wall-clock time of the run, s.
     pub wall_time_s: f64,
+    /// Robots that touched an obstacle or another robot (`[sim] on_contact`).
+    pub contacts: usize,
 }
 
 impl SceneOutcome {
@@ -37,8 +39,8 @@ fn cell(text: &str) -> String {
 /// The one-row-per-scene table (also printed by `bdmp figures`).
 pub fn scene_table(outcomes: &[SceneOutcome]) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "| scene | group | claims passed | failed claims | sim time | verdict |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let _ = writeln!(s, "| scene | group | claims passed | failed claims | contacts | sim time | verdict |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for o in outcomes {
         let passed = o.claims.iter().filter(|c| c.pass).count();
         let failed: Vec<&str> = o.claims.iter().filter(|c| !c.pass).map(|c| c.claim.as_str()).collect();
@@ -49,9 +51,10 @@ pub fn scene_table(outcomes: &[SceneOutcome]) -> String {
         let failed = if failed.is_empty() { "-".to_string() } else { failed.join(", ") };
         let _ = writeln!(
             s,
-            "| {} | {group} | {passed}/{} | {failed} | {:.1} s | {} |",
+            "| {} | {group} | {passed}/{} | {failed} | {} | {:.1} s | {} |",
             o.entry.id,
             o.claims.len(),
+            o.contacts,
             o.sim_time_s,
             o.verdict()
         );

@@ -5,7 +5,7 @@ use super::collision_condition::on_collision_course;
 use super::constraint::{constraint_circle_radius, FeasibleSet};
 use super::dead_band::dead_band;
 use super::decision_line::DangerousBand;
-use super::fallback::{fallback_point, Hazard, Manoeuvre};
+use super::fallback::{fallback_point, predicted_clearances, Hazard, Manoeuvre};
 use super::mutual_stop::MutualStop;
 use super::objective::{goal_guidance, GoalTerms, Objective};
 use super::obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
@@ -260,7 +260,10 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let mut p = solution.point;
     let mut cost = solution.cost;
     let mut set = solution.set;
-    if solution.set == DecisionSet::Emergency && params.fallback == Fallback::Clearance {
+    // The fallback, and what it predicts: the clearances of its braking manoeuvre (recorded
+    // for either rule, so that a run shows how close an emergency expected to come).
+    let mut fallback_clearance = None;
+    if solution.set == DecisionSet::Emergency {
         let hazards: Vec<Hazard<'_>> = considered
             .iter()
             .zip(&constraints)
@@ -274,9 +277,13 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
             period_s: t1,
             axes: (e_v, n_v),
         };
-        let extra: Vec<Vec2> = solution.candidates.iter().map(|c| c.0).collect();
-        p = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
-        cost = objective.eval(p);
+        if params.fallback == Fallback::Clearance {
+            let extra: Vec<Vec2> = solution.candidates.iter().map(|c| c.0).collect();
+            p = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
+            cost = objective.eval(p);
+        }
+        let (fixed, moving) = predicted_clearances(p, &hazards, &manoeuvre, params.margin_m);
+        fallback_clearance = Some([fixed, moving]);
     }
     // At rest (Sec. 3.3) the robot plans as if it moved at the virtual velocity v: the
     // decision p is the change of that velocity, so the velocity to start with is `w = v + p`
@@ -375,6 +382,7 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         heading_rad: heading,
         virtual_velocity,
         rest_start,
+        fallback_clearance_m: fallback_clearance,
         constraint_radius: radius,
         speed_limit: params.speed_limit,
         speed_limit_mps: perception.max_speed_mps,
@@ -447,7 +455,7 @@ pub fn emergency_point(urgent_relative_velocity: Option<Vec2>, velocity: Vec2, e
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::{predicted_clearances, PerceivedObstacle};
+    use crate::planner::PerceivedObstacle;
     use crate::scenario::SpeedLimit;
     use crate::sensing::{clip_to_range, tangent_cones};
     use crate::world::Shape;

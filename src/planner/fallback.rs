@@ -32,8 +32,15 @@ const SAMPLES: usize = 12;
 const LATTICE_DIRECTIONS: usize = 32;
 /// Rings of the polar lattice (plus the centre).
 const LATTICE_RINGS: usize = 4;
-/// Clearances this close count as equal (m).
-const CLEARANCE_TIE_M: f64 = 1e-9;
+/// Static clearances are compared in steps of this (m): rounding never decides.
+const STATIC_STEP_M: f64 = 1e-9;
+/// Clearances to moving obstacles and robots are compared in steps of this (m): within one
+/// step the least J decides. With steps of 1e-9 m, sub-millimetre differences of the predicted
+/// clearance flipped the decision from one side to the other in successive periods (fig11, R4:
+/// 1.14 heading reversals per metre, over the bound of 1); with 1 mm fig11 and every other
+/// claim of the paper's scenes pass (with 1 cm the robots of fig11 and circle_8 collide: the
+/// step must stay well below the margin).
+const MOVING_STEP_M: f64 = 1e-3;
 
 /// One considered obstacle as the fallback sees it.
 #[derive(Debug, Clone, Copy)]
@@ -142,15 +149,17 @@ pub fn fallback_point(
     extra: &[Vec2],
 ) -> Vec2 {
     let mut best: Option<(f64, f64, f64, Vec2)> = None;
+    let step = MOVING_STEP_M;
     for p in candidates(omega, braking, extra) {
         let (fixed, moving) = predicted_clearances(p, hazards, manoeuvre, margin_m);
+        let (fixed, moving) = ((fixed / STATIC_STEP_M).floor(), (moving / step).floor());
         let j = objective.eval(p);
         let better = match best {
             None => true,
             Some((bf, bm, bj, bp)) => {
-                if (fixed - bf).abs() > CLEARANCE_TIE_M {
+                if fixed != bf {
                     fixed > bf
-                } else if (moving - bm).abs() > CLEARANCE_TIE_M {
+                } else if moving != bm {
                     moving > bm
                 } else if (j - bj).abs() > 1e-9 * j.abs().max(bj.abs()) + 1e-18 {
                     j < bj

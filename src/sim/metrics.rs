@@ -34,7 +34,8 @@ pub struct RobotMetrics {
     pub collisions: u32,
     /// Largest speed.
     pub max_speed_mps: f64,
-    /// Largest acceleration (mean over each control step).
+    /// Largest acceleration (mean over each control step; a step in which a contact stopped or
+    /// pushed the robot is an impact, not its control, and is left out).
     pub max_accel_mps2: f64,
     /// Planning periods that ended in the braking emergency.
     pub emergency_steps: u32,

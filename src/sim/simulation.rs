@@ -57,6 +57,9 @@ pub struct Simulation {
     grid_cell_m: f64,
     /// Robots halted for good by a contact (`[sim] on_contact = "stop"`).
     halted: Vec<bool>,
+    /// Robots whose motion a contact changed in the current control step (an impact, not their
+    /// control: left out of `max_accel_mps2`).
+    struck: Vec<bool>,
 }
 
 const ROBOT_ID_BASE: u64 = 1 << 40;
@@ -74,6 +77,7 @@ impl Simulation {
             obstacles: scenario.obstacles.iter().map(ObstacleInstance::from_spec).collect(),
             acc: vec![Accumulator::default(); robots.len()],
             halted: vec![false; robots.len()],
+            struck: vec![false; robots.len()],
             robots,
             periods: 0,
             decide_us: Vec::new(),
@@ -298,6 +302,7 @@ impl Simulation {
                 halted,
             })
             .collect();
+        self.struck.iter_mut().for_each(|s| *s = false);
         let Some(mut event) = earliest_contact(&bodies, &obstacles, near) else {
             return;
         };
@@ -320,6 +325,7 @@ impl Simulation {
             }
         }
         for (i, c) in recorded {
+            self.struck[i] = true;
             if self.acc[i].contact.is_none() {
                 self.acc[i].contact = Some(c);
             }
@@ -416,7 +422,9 @@ impl Simulation {
             a.max_speed_mps = a.max_speed_mps.max(speed);
             if let Some((before, dt)) = step {
                 let b = before[i];
-                a.max_accel_mps2 = a.max_accel_mps2.max((r.state.velocity - b.velocity).length() / dt);
+                if !self.struck[i] {
+                    a.max_accel_mps2 = a.max_accel_mps2.max((r.state.velocity - b.velocity).length() / dt);
+                }
                 a.path_length_m += (r.state.position - b.position).length();
             }
             // At the goal means within the tolerance now; the arrival that counts is the last.

@@ -2,7 +2,7 @@
 //! obstacles, full trajectories, robots and moving obstacles at numbered snapshots with
 //! velocity arrows, start and goal marks.
 use crate::frame::FigureData;
-use crate::render::compose::world_panel::{geometry_items, ARROW_TIME_S};
+use crate::render::compose::world_panel::{geometry_items, ARROW_TIME_S, CONTACT};
 use crate::render::compose::Layout;
 use crate::render::draw::{
     axes, Anchor, AxesSpec, HAlign, Item, MarkerKind, Panel, Rgba, Scene, Stroke, TextPos, VAlign,
@@ -75,6 +75,12 @@ pub fn figure_scene(figure: &FigureData, width_px: u32, height_px: u32) -> Resul
             format!("G{}", i + 1),
             Anchor { h: HAlign::Center, v: VAlign::Top },
         ));
+    }
+    // Contact points, over everything: a red cross where a robot touched something.
+    for r in &figure.robots {
+        if let Some(c) = r.contact_point {
+            items.push(Item::Marker { pos: c, kind: MarkerKind::Cross, size_px: 14.0, color: CONTACT });
+        }
     }
     panel.items = items;
     let (x, y, w, _) = rect;

@@ -8,6 +8,8 @@ use crate::render::RenderError;
 /// Velocity arrows show the distance covered in this many seconds.
 pub(crate) const ARROW_TIME_S: f64 = 1.5;
 const INK: Rgba = Rgba::rgb(30, 30, 30);
+/// The colour of contact marks (a robot touched something), in frames and figures.
+pub(crate) const CONTACT: Rgba = Rgba::rgb(220, 0, 0);
 
 /// Items drawing one obstacle shape: filled (translucent) with an outline, or a thick wall line.
 pub(crate) fn geometry_items(geometry: &WorldGeometry, fill: Option<Rgba>, stroke: Stroke) -> Item {
@@ -129,6 +131,19 @@ pub fn world_panel(
             color: INK,
             anchor: Anchor { h: HAlign::Center, v: VAlign::Bottom },
         });
+    }
+    // Contact points, over everything.
+    for r in &frame.robots {
+        if let Some(c) = r.contact_point {
+            items.push(Item::Marker { pos: c, kind: MarkerKind::Cross, size_px: font * 1.4, color: CONTACT });
+            items.push(Item::Text {
+                pos: TextPos::World(c),
+                text: "contact".to_string(),
+                size_px: font * 0.85,
+                color: CONTACT,
+                anchor: Anchor { h: HAlign::Left, v: VAlign::Bottom },
+            });
+        }
     }
     panel.items = items;
     let (x, y, w, _) = rect_px;
