@@ -183,6 +183,10 @@ goal = [7.0, 0.05]
         assert!(r.final_distance_to_goal_m <= s.goal_tolerance_m);
         assert!(r.contact.is_none());
     }
+    // R1 first arrived at 4.6 s, made way for R2 (up to 0.88 m off its goal) and came back: the
+    // arrival that counts is the last one (17.2 s).
+    let r1 = &m.robots[0];
+    assert!(r1.time_to_goal_s.expect("at its goal") > 10.0, "R1 arrived for good at {:?}", r1.time_to_goal_s);
 }
 
 /// A robot at rest in a pocket of static clutter (a disc close ahead, towards the goal, boxes
