@@ -260,10 +260,11 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let mut p = solution.point;
     let mut cost = solution.cost;
     let mut set = solution.set;
-    // The fallback, and what it predicts: the clearances of its braking manoeuvre (recorded
-    // for either rule, so that a run shows how close an emergency expected to come).
+    // The clearance fallback, and what it predicts for its point: the clearances of the braking
+    // manoeuvre (the braking rule does not compute them: on 32 obstacles in range they cost
+    // about 30 µs, ten times the rest of `decide`).
     let mut fallback_clearance = None;
-    if solution.set == DecisionSet::Emergency {
+    if solution.set == DecisionSet::Emergency && params.fallback == Fallback::Clearance {
         let hazards: Vec<Hazard<'_>> = considered
             .iter()
             .zip(&constraints)
@@ -277,11 +278,9 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
             period_s: t1,
             axes: (e_v, n_v),
         };
-        if params.fallback == Fallback::Clearance {
-            let extra: Vec<Vec2> = solution.candidates.iter().map(|c| c.0).collect();
-            p = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
-            cost = objective.eval(p);
-        }
+        let extra: Vec<Vec2> = solution.candidates.iter().map(|c| c.0).collect();
+        p = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
+        cost = objective.eval(p);
         let (fixed, moving) = predicted_clearances(p, &hazards, &manoeuvre, params.margin_m);
         fallback_clearance = Some([fixed, moving]);
     }

@@ -110,9 +110,9 @@ pub struct DecisionRecord {
     /// solver's point was a start that approaches nothing close), `"redirected"` (the best
     /// candidate that approaches nothing close was taken instead) or `"held"` (none: it stays).
     pub rest_start: Option<&'static str>,
-    /// In an emergency, the clearances (m) the fallback's braking manoeuvre predicts for the
-    /// chosen point: `[to static obstacles, capped at 0; to moving obstacles and robots, capped
-    /// at the margin]` (`planner::fallback`); `null` otherwise.
+    /// In an emergency with `planner.fallback = "clearance"`, the clearances (m) the braking
+    /// manoeuvre predicts for the chosen point: `[to static obstacles, capped at 0; to moving
+    /// obstacles and robots, capped at the margin]` (`planner::fallback`); `null` otherwise.
     pub fallback_clearance_m: Option<[f64; 2]>,
     /// T1 amax, the constraint circle's radius (29a).
     pub constraint_radius: f64,
