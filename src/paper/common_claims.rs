@@ -234,3 +234,74 @@ pub fn common_claims(id: &str, run: &SceneRun) -> Vec<ClaimResult> {
         emergencies(id, run),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::paper::scene_run::run_scene;
+    use crate::scenario::parse_str;
+    use crate::Vec2;
+
+    /// A closing robot piece: on a collision course, able to stop (li0 < li), Ψ allowing coasting.
+    fn closing(name: &str, mutual_coast_clearance_m: Option<f64>) -> SensedObstacle {
+        SensedObstacle {
+            name: name.into(),
+            is_static: false,
+            considered: true,
+            on_collision_course: true,
+            distance_m: 0.6,
+            relative_speed_mps: 0.2,
+            c_distance_m: Some(0.25),
+            stop_distance_m: Some(0.04),
+            psi_bound: Some(0.01),
+            mutual_coast_clearance_m,
+        }
+    }
+
+    fn emergency_with(sensed: Vec<SensedObstacle>) -> PeriodSample {
+        PeriodSample {
+            time_s: 1.0,
+            position: Vec2::ZERO,
+            velocity: Vec2::new(0.3, 0.0),
+            set: DecisionSet::Emergency,
+            decision: Vec2::new(-0.05, 0.0),
+            constraint_radius: 0.05,
+            sensed,
+            static_clearance_m: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn an_emergency_is_explained_by_mutual_braking_only_where_coasting_is_not_passively_safe() {
+        // Negative control: two closing robots that can stop and whose Ψ and mutual test both
+        // allow coasting do not explain an emergency.
+        let clear = emergency_with(vec![closing("A", Some(0.02)), closing("B", Some(0.03))]);
+        assert_eq!(emergency_cause(&clear), None);
+        let not_robots = emergency_with(vec![closing("A", None), closing("B", None)]);
+        assert_eq!(emergency_cause(&not_robots), None);
+        // One of them demands braking by the mutual test, the other forbids it: explained.
+        let demanding = emergency_with(vec![closing("A", Some(-0.01)), closing("B", Some(0.03))]);
+        assert_eq!(emergency_cause(&demanding), Some(("A", 0.2)));
+        // A single closing robot is never enough (as for Ψ itself).
+        assert_eq!(emergency_cause(&emergency_with(vec![closing("A", Some(-0.01))])), None);
+    }
+
+    #[test]
+    fn no_collision_fails_on_a_contact_even_at_zero_overlap() {
+        // Two robots launched at each other 0.1 m apart touch: the simulator keeps the overlap
+        // within 1 mm, and the claim must still fail on the contact.
+        let src = "name = \"launched\"\nduration_s = 3.0\n[[robots]]\nname = \"R1\"\nstart = [0.0, 0.0]\n\
+                   goal = [5.0, 0.0]\nvelocity = [0.5, 0.0]\n[[robots]]\nname = \"R2\"\nstart = [0.7, 0.0]\n\
+                   goal = [-5.0, 0.0]\nvelocity = [-0.5, 0.0]\n";
+        let s = parse_str(src, std::path::Path::new("launched.toml")).expect("valid");
+        let c = no_collision("launched", &run_scene(&s));
+        assert!(!c.pass, "{}", c.measured);
+        assert!(c.measured.contains("2 contacts (R1 with R2"), "{}", c.measured);
+        // Negative control: a clean scene passes.
+        let clean = "name = \"alone\"\nduration_s = 30.0\n[[robots]]\nname = \"R1\"\nstart = [0.0, 0.0]\n\
+                     goal = [3.0, 0.0]\n";
+        let s = parse_str(clean, std::path::Path::new("alone.toml")).expect("valid");
+        let c = no_collision("alone", &run_scene(&s));
+        assert!(c.pass && c.measured.contains("0 contacts"), "{}", c.measured);
+    }
+}
