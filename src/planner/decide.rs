@@ -106,6 +106,8 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
     let mut urgent: Option<(f64, Vec2)> = None;
     let mut records = Vec::with_capacity(perception.obstacles.len());
     let mut considered_indices = Vec::with_capacity(perception.obstacles.len());
+    let n_v = perp(e_v);
+    let to_frame = |w: Vec2| Vec2::new(w.dot(e_v), w.dot(n_v));
     for (index, o) in perception.obstacles.iter().enumerate() {
         let vi_vec = relative_velocity(v, o.velocity);
         let vi = vi_vec.length();
@@ -160,7 +162,6 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
             }
         }
         // Another robot avoided reciprocally: its Ψ must also be passively safe (MutualStop).
-        let to_frame = |w: Vec2| Vec2::new(w.dot(e_v), w.dot(perp(e_v)));
         let mutual = if o.is_robot && params.other_robots == OtherRobots::Reciprocal {
             o.elements.iter().find_map(|e| match *e {
                 SensedElement::Arc { center, radius_m, .. } => Some(MutualStop {

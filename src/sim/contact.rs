@@ -172,17 +172,17 @@ pub(super) fn earliest_contact(
 /// What resolving one event did to each robot involved: `(robot, first contact if new)`.
 pub(super) type Touched = Vec<(usize, Contact)>;
 
-/// Resolves one contact event in place (see the module doc), at time `t_of(s)`. Returns the
-/// contacts to record (the caller keeps only each robot's first).
+/// Resolves one contact event in place (see the module doc), at time `t_of(s)`, naming what was
+/// touched with `name_of`. Returns the contacts to record (the caller keeps only each robot's
+/// first).
 pub(super) fn resolve(
     event: ContactEvent,
     robots: &mut [RobotBody],
     obstacles: &[ObstacleBody<'_>],
     mode: OnContact,
-    names: (&dyn Fn(Other) -> String, &dyn Fn(usize) -> String),
+    name_of: &dyn Fn(Other) -> String,
     t_of: impl Fn(f64) -> f64,
 ) -> Touched {
-    let (other_name, robot_name) = names;
     let i = event.robot;
     let s = event.s;
     let mut touched = Vec::new();
@@ -198,7 +198,7 @@ pub(super) fn resolve(
             let r = robots[i];
             let p = r.at(s);
             let (_, _, near) = obstacle_gap(&r, o, s);
-            touched.push((i, contact(other_name(event.other), p, near)));
+            touched.push((i, contact(name_of(event.other), p, near)));
             if mode == OnContact::Stop && !r.halted {
                 robots[i] = RobotBody { from: p, to: p, velocity: Vec2::ZERO, halted: true, ..r };
                 if !o.is_static {
@@ -213,8 +213,8 @@ pub(super) fn resolve(
             let (a, b) = (robots[i], robots[j]);
             let (pa, pb) = (a.at(s), b.at(s));
             let point = pa + (pb - pa).normalize_or(Vec2::X) * a.radius_m;
-            touched.push((i, contact(robot_name(j), pa, point)));
-            touched.push((j, contact(robot_name(i), pb, point)));
+            touched.push((i, contact(name_of(Other::Robot(j)), pa, point)));
+            touched.push((j, contact(name_of(Other::Robot(i)), pb, point)));
             if mode == OnContact::Stop {
                 for (idx, body, p) in [(i, a, pa), (j, b, pb)] {
                     if !body.halted {
@@ -306,11 +306,11 @@ mod tests {
             [ObstacleBody { shape: &wall, from: Vec2::ZERO, to: Vec2::ZERO, velocity: Vec2::ZERO, is_static: true }];
         let start = body(Vec2::new(-0.302, 0.0), Vec2::new(-0.298, 0.004));
         let near = vec![(vec![0], vec![])];
-        let names: (&dyn Fn(Other) -> String, &dyn Fn(usize) -> String) = (&|_| "W".into(), &|_| "R".into());
+        let names = |_: Other| "W".to_string();
         for mode in [OnContact::Stop, OnContact::Slide] {
             let mut robots = [start];
             let e = earliest_contact(&robots, &obstacles, &near).expect("contact");
-            let touched = resolve(e, &mut robots, &obstacles, mode, names, |s| s);
+            let touched = resolve(e, &mut robots, &obstacles, mode, &names, |s| s);
             assert_eq!(touched.len(), 1);
             let r = robots[0];
             let gap = -r.to.x - 0.3;
@@ -332,9 +332,12 @@ mod tests {
         let mut robots =
             [body(Vec2::new(0.0, 0.0), Vec2::new(0.005, 0.0)), body(Vec2::new(0.604, 0.0), Vec2::new(0.599, 0.0))];
         let near = vec![(vec![], vec![1]), (vec![], vec![0])];
-        let names: (&dyn Fn(Other) -> String, &dyn Fn(usize) -> String) = (&|_| "?".into(), &|j| format!("R{j}"));
+        let names = |o: Other| match o {
+            Other::Robot(j) => format!("R{j}"),
+            Other::Obstacle(_) => "?".to_string(),
+        };
         let e = earliest_contact(&robots, &[], &near).expect("contact");
-        let touched = resolve(e, &mut robots, &[], OnContact::Stop, names, |s| s);
+        let touched = resolve(e, &mut robots, &[], OnContact::Stop, &names, |s| s);
         assert_eq!(touched.iter().map(|t| t.1.with.as_str()).collect::<Vec<_>>(), ["R1", "R0"]);
         let gap = (robots[1].to - robots[0].to).length() - 0.6;
         assert!((0.0..1e-9).contains(&gap), "touching, not overlapping: {gap}");

@@ -83,7 +83,8 @@ impl Simulation {
             decide_us: Vec::new(),
             grid_cell_m: scenario.sensor.range_m.max(2.0 * max_radius),
         };
-        sim.measure(0.0, None, None);
+        let states = sim.obstacle_states(0.0);
+        sim.measure(0.0, &states, None, None);
         sim
     }
 
@@ -250,6 +251,8 @@ impl Simulation {
         let n = self.scenario.control.substeps;
         let dt = t1 / f64::from(n);
         let (k2, k3) = (self.scenario.control.velocity_gain_per_s, self.scenario.control.position_gain_per_s2);
+        // Obstacle states at the ends of each control step, each computed once.
+        let mut states_a = self.obstacle_states(t0);
         for k in 0..n {
             let tau_s = f64::from(k) * dt;
             let mut before = Vec::with_capacity(self.robots.len());
@@ -265,22 +268,29 @@ impl Simulation {
                 r.state = r.plant.step(r.state, torque, dt);
             }
             let t = t0 + f64::from(k + 1) * dt;
-            self.resolve_contacts(&before, t - dt, t, &neighbours);
-            self.measure(t, Some((&before, dt)), Some(&neighbours));
+            let states_b = self.obstacle_states(t);
+            self.resolve_contacts(&before, (t - dt, &states_a), (t, &states_b), &neighbours);
+            self.measure(t, &states_b, Some((&before, dt)), Some(&neighbours));
+            states_a = states_b;
         }
         self.periods += 1;
         out
     }
 
-    /// Finds and resolves every penetration of the control step from `before` (at `t_a`) to the
-    /// robots' states now (at `t_b`), earliest first (see [`super::contact`]).
-    fn resolve_contacts(&mut self, before: &[PlantState], t_a: f64, t_b: f64, near: &[(Vec<usize>, Vec<usize>)]) {
-        let start = self.obstacle_states(t_a);
-        let end = self.obstacle_states(t_b);
+    /// Finds and resolves every penetration of the control step from `before` (at `t_a`, the
+    /// obstacles then at `start`) to the robots' states now (at `t_b`, obstacles at `end`),
+    /// earliest first (see [`super::contact`]).
+    fn resolve_contacts(
+        &mut self,
+        before: &[PlantState],
+        (t_a, start): (f64, &[(Vec2, Vec2)]),
+        (t_b, end): (f64, &[(Vec2, Vec2)]),
+        near: &[(Vec<usize>, Vec<usize>)],
+    ) {
         let obstacles: Vec<ObstacleBody<'_>> = self
             .obstacles
             .iter()
-            .zip(start.iter().zip(&end))
+            .zip(start.iter().zip(end))
             .map(|(o, (a, b))| ObstacleBody {
                 shape: &o.shape,
                 from: a.0,
@@ -307,17 +317,15 @@ impl Simulation {
             return;
         };
         let mode = self.scenario.sim.on_contact;
-        let obstacle_name = |o: Other| match o {
+        let name_of = |o: Other| match o {
             Other::Obstacle(k) => self.obstacles[k].name.clone(),
             Other::Robot(j) => self.robots[j].name.clone(),
         };
-        let robot_name = |j: usize| self.robots[j].name.clone();
         let mut recorded: Vec<(usize, Contact)> = Vec::new();
         // Each resolution removes one overlap; a body squeezed between others may need several.
         // The bound only guards against a cycle of pushes (a robot wedged by a mover).
         for _ in 0..4 * (bodies.len() + obstacles.len()) {
-            let touched =
-                resolve(event, &mut bodies, &obstacles, mode, (&obstacle_name, &robot_name), |s| t_a + s * (t_b - t_a));
+            let touched = resolve(event, &mut bodies, &obstacles, mode, &name_of, |s| t_a + s * (t_b - t_a));
             recorded.extend(touched);
             match earliest_contact(&bodies, &obstacles, near) {
                 Some(e) => event = e,
@@ -364,15 +372,16 @@ impl Simulation {
             .collect()
     }
 
-    /// Updates the metrics at time `t_s` (after a control step from `before` of length `dt`),
-    /// against the candidates of [`Simulation::neighbours`] (`None`: query now).
+    /// Updates the metrics at time `t_s`, the obstacles at `states` (after a control step from
+    /// `before` of length `dt`), against the candidates of [`Simulation::neighbours`] (`None`:
+    /// query now).
     fn measure(
         &mut self,
         t_s: f64,
+        states: &[(Vec2, Vec2)],
         step: Option<(&[PlantState], f64)>,
         neighbours: Option<&[(Vec<usize>, Vec<usize>)]>,
     ) {
-        let states = self.obstacle_states(t_s);
         let queried;
         let neighbours = match neighbours {
             Some(n) => n,
