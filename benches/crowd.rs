@@ -51,7 +51,7 @@ fn bench_crowd(c: &mut Criterion) {
                         done = 0;
                     }
                     let t = Instant::now();
-                    std::hint::black_box(sim.step_period());
+                    std::hint::black_box(sim.step_period().expect("finite crowd"));
                     total += t.elapsed();
                     done += 1;
                 }

@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut data: Vec<FrameData> = Vec::new();
     let t0 = Instant::now();
     while data.len() < frames && !sim.is_done() {
-        let out = sim.step_period();
+        let out = sim.step_period()?;
         history.record_period(&out);
         data.push(FrameData::from_period(&sim, &out, &history, 0, view));
     }

@@ -265,7 +265,15 @@ fn run(cli: Cli) -> Result<()> {
                 }
             });
             progress.finish(if result.is_ok() { "done" } else { "stopped" });
-            let summary = result.with_context(|| format!("running {}", scenario.display()))?;
+            let summary = match result {
+                Ok(summary) => summary,
+                Err(e) => {
+                    // Let the frame encoders finish what they hold before counting what is kept.
+                    drop(pictures);
+                    let kept = if frames { kept_frames(&dir.join("frames")) } else { String::new() };
+                    return Err(anyhow::Error::new(e).context(format!("running {}{kept}", scenario.display())));
+                }
+            };
             if let Some(p) = pictures {
                 let drawn = p.finish(&dir).context("drawing the run")?;
                 if drawn.frames > 0 {
@@ -336,6 +344,14 @@ fn run(cli: Cli) -> Result<()> {
             if !at.is_finite() || at < 0.0 {
                 bail!("--at {at} is not a time in seconds; fix: give 0 or a positive number");
             }
+            if at > s.duration_s {
+                bail!(
+                    "--at {at} s is past the end of {} (duration_s = {} s); fix: give a time from 0 to {} s",
+                    scenario.display(),
+                    s.duration_s,
+                    s.duration_s
+                );
+            }
             let index = match &robot {
                 Some(name) => s.robots.iter().position(|r| &r.name == name).with_context(|| {
                     let names: Vec<&str> = s.robots.iter().map(|r| r.name.as_str()).collect();
@@ -346,7 +362,10 @@ fn run(cli: Cli) -> Result<()> {
             let mut sim = Simulation::new(&s);
             let periods = (at / s.planner.period_s + 1e-9).floor() as u64;
             for _ in 0..periods {
-                sim.step_period();
+                if bdmp::interrupt::requested() {
+                    bail!("interrupted at t = {:.1} s: no record was printed", sim.time_s());
+                }
+                sim.step_period().with_context(|| format!("running {} to {at} s", scenario.display()))?;
             }
             let out = sim.plan();
             let record = &out.decisions[index].record;
@@ -357,6 +376,7 @@ fn run(cli: Cli) -> Result<()> {
                     None => (s.render.size[1], s.render.size[1]),
                 };
                 let mut renderer = open_renderer(backend.as_deref())?;
+                renderer.check_image_size((w, h))?;
                 let palette = Palette::new(
                     s.obstacles.iter().map(|o| o.name.as_str()),
                     s.robots.iter().map(|r| r.name.as_str()),
@@ -421,6 +441,17 @@ fn run(cli: Cli) -> Result<()> {
             video_command(&frames_dir, &output, fps, period, progress_style)
         }
     }
+}
+
+/// What an interrupted or failed run leaves in its frames folder, for its error message.
+fn kept_frames(frames_dir: &Path) -> String {
+    let count = std::fs::read_dir(frames_dir).map_or(0, |entries| {
+        entries
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_str().is_some_and(|n| n.starts_with("frame_") && n.ends_with(".png")))
+            .count()
+    });
+    format!(" ({count} finished frames are kept in {})", frames_dir.display())
 }
 
 /// `bdmp video`: frames on disk into one video, streamed.

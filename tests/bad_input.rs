@@ -170,3 +170,157 @@ fn cli_check_reports_file_line_and_column_and_fails() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read scenario"), "says what");
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+#[test]
+fn names_must_be_plain_file_names() {
+    for bad in ["..", ".", "a/b", "a\\\\b", "\\u0000", "tab\\there", " "] {
+        let src = ROBOT.replace("name = \"t\"", &format!("name = \"{bad}\""));
+        one(&src, "name", 1, "name");
+    }
+    let long = "x".repeat(101);
+    one(&ROBOT.replace("name = \"t\"", &format!("name = \"{long}\"")), "name", 1, "101 bytes");
+    let ok = "y".repeat(100);
+    assert!(parse_str(&ROBOT.replace("name = \"t\"", &format!("name = \"{ok}\"")), Path::new("t.toml")).is_ok());
+}
+
+#[test]
+fn speeds_periods_and_sizes_beyond_the_limits() {
+    one(&format!("{ROBOT}max_speed_mps = 1e6\n"), "robots[0].max_speed_mps", 6, "limit of 100");
+    one(&format!("{ROBOT}max_accel_mps2 = 1e4\n"), "robots[0].max_accel_mps2", 6, "limit of 1000");
+    one(&ROBOT.replace("start = [0.0, 0.0]", "start = [1e7, 0.0]"), "robots[0].start", 4, "beyond");
+    let mover = "[[obstacles]]\nname = \"O\"\nshape = { circle = { radius_m = 0.3 } }\nposition = [3.0, 3.0]\n";
+    one(&format!("{ROBOT}{mover}velocity = [1e308, 0.0]\n"), "obstacles[0].velocity", 10, "speed");
+    one(&format!("{ROBOT}[planner]\nperiod_s = 1e6\n"), "planner.period_s", 7, "limit of 10");
+    one(&format!("{ROBOT}[planner]\nperiod_s = 1e-6\n"), "planner.period_s", 7, "shorter than");
+    one(&format!("duration_s = 1e7\n{ROBOT}"), "duration_s", 1, "limit");
+    // 600 000 periods of 1000 control steps: beyond 10^8 control steps.
+    one(
+        &format!("{ROBOT}[control]\nsubsteps = 1000\n[planner]\nperiod_s = 0.0001\n"),
+        "control.substeps",
+        7,
+        "control steps",
+    );
+    one(&format!("{ROBOT}[render]\nsize = [16384, 16384]\n"), "render.size", 7, "out of range");
+    one(&format!("{ROBOT}[render]\nview = [0, 1e-300, 0, 1e-300]\n"), "render.view", 7, "narrower");
+    one(&format!("{ROBOT}[render]\nview = [-1e308, 1e308, -1e308, 1e308]\n"), "render.view", 7, "beyond");
+}
+
+#[test]
+fn counts_beyond_the_limits_are_located_and_quick() {
+    let n = 5000;
+    let pts: Vec<String> = (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            format!("[{:.6}, {:.6}]", 10.0 + 3.0 * a.cos(), 3.0 * a.sin())
+        })
+        .collect();
+    let src = format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ polygon = [{}] }}\n", pts.join(", "));
+    one(&src, "obstacles[0].shape.polygon", 8, "5000 vertices; at most 4096");
+    // The same circle with 4000 vertices is accepted (self-intersection is checked by a sweep).
+    let pts: Vec<String> = (0..4000)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 4000.0;
+            format!("[{:.6}, {:.6}]", 10.0 + 3.0 * a.cos(), 3.0 * a.sin())
+        })
+        .collect();
+    let src = format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ polygon = [{}] }}\n", pts.join(", "));
+    assert!(parse_str(&src, Path::new("t.toml")).is_ok(), "4000 vertices of a circle are a valid polygon");
+    // Many robots: placement is checked through a grid; one overlap among 20 000 is found.
+    let mut src = String::from("name = \"many\"\n");
+    for i in 0..20_000 {
+        let (x, y) = ((i % 200) as f64, (i / 200) as f64);
+        src.push_str(&format!("[[robots]]\nname = \"R{i}\"\nstart = [{x}, {y}]\ngoal = [{x}.5, {y}]\n"));
+    }
+    src.push_str("[[robots]]\nname = \"late\"\nstart = [7.2, 9.0]\ngoal = [7.0, 9.5]\n");
+    one(&src, "robots[20000].start", 80_004, "overlapping robot \"R1807\"");
+}
+
+#[test]
+fn unstable_controller_settings_are_rejected_on_both_sides_of_the_bound() {
+    // Exact model, dt = 0.01 s: stable iff K2 dt < 2 and K3 dt < 2 K2.
+    let gains =
+        |k2: f64, k3: f64| format!("{ROBOT}[control]\nvelocity_gain_per_s = {k2:?}\nposition_gain_per_s2 = {k3:?}\n");
+    assert!(parse_str(&gains(199.0, 1.0), Path::new("t.toml")).is_ok(), "K2 dt = 1.99 is accepted");
+    one(&gains(201.0, 1.0), "control.velocity_gain_per_s", 7, "K2 dt = 2.010");
+    assert!(parse_str(&gains(40.0, 7900.0), Path::new("t.toml")).is_ok(), "K3 dt = 79 < 2 K2 = 80 is accepted");
+    one(&gains(40.0, 8100.0), "control.position_gain_per_s2", 8, "K3 dt = 81.000");
+    one(&gains(1e6, 400.0), "control.velocity_gain_per_s", 7, "unstable");
+    // The mass estimate: (m̂ / m) K2 dt < 2, so m̂ < 5 m at the default gains.
+    let est = |m: f64| format!("{ROBOT}mass_estimate_kg = {m:?}\n");
+    assert!(parse_str(&est(245.0), Path::new("t.toml")).is_ok(), "m̂ = 4.9 m is accepted");
+    one(&est(255.0), "robots[0].mass_estimate_kg", 6, "unstable");
+    one(&est(1e6), "robots[0].mass_estimate_kg", 6, "unstable");
+    one(&format!("{ROBOT}friction_estimate_nspm = 1e4\n"), "robots[0].friction_estimate_nspm", 6, "unstable");
+    one(&format!("{ROBOT}friction_nspm = 1e5\n"), "robots[0].friction_nspm", 6, "unstable");
+}
+
+#[test]
+fn accepted_settings_near_the_controller_bound_give_finite_runs() {
+    use bdmp::sim::Simulation;
+    for src in [
+        format!("{ROBOT}[control]\nvelocity_gain_per_s = 199.0\nposition_gain_per_s2 = 1.0\n"),
+        format!("{ROBOT}mass_estimate_kg = 245.0\n"),
+        format!("{ROBOT}friction_nspm = 5000.0\n"),
+    ] {
+        let s = parse_str(&src, Path::new("t.toml")).expect("accepted");
+        let mut sim = Simulation::new(&s);
+        for _ in 0..100 {
+            sim.step_period().expect("finite states");
+        }
+        let r = &sim.robots[0];
+        assert!(r.state.position.is_finite() && r.state.position.length() < 10.0, "bounded: {:?}", r.state);
+    }
+}
+
+#[test]
+fn a_file_that_is_not_utf8_is_located() {
+    let dir = std::env::temp_dir().join(format!("bdmp-utf8-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let f = dir.join("latin1.toml");
+    std::fs::write(&f, b"name = \"t\"\ndescription = \"caf\xe9\"\n").expect("write");
+    let out = bdmp(&["check", f.to_str().expect("utf-8 path")]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("latin1.toml:2:19") && err.contains("not UTF-8") && err.contains("save the file as UTF-8"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+#[test]
+fn decide_past_the_duration_names_it() {
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/single_disc.toml");
+    let out = bdmp(&["decide", scenario.to_str().expect("utf-8"), "--at", "1e12"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("duration_s = 40 s"), "names the duration: {err}");
+}
+
+#[test]
+fn too_high_a_frame_rate_says_so() {
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/single_disc.toml");
+    let out = bdmp(&["run", scenario.to_str().expect("utf-8"), "--video", "/tmp/never.png", "--fps", "1e9"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("above the limit of 1000 frames/s"), "{err}");
+}
+
+#[test]
+fn output_folder_stays_under_out() {
+    // `name = ".."` would have written into the folder above out/: it is refused before any run.
+    let dir = std::env::temp_dir().join(format!("bdmp-escape-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let f = dir.join("escape.toml");
+    std::fs::write(&f, ROBOT.replace("name = \"t\"", "name = \"..\"")).expect("write");
+    let out = Command::new(env!("CARGO_BIN_EXE_bdmp"))
+        .args(["run", f.to_str().expect("utf-8"), "--no-render"])
+        .current_dir(&dir)
+        .output()
+        .expect("bdmp runs");
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut left: Vec<_> = std::fs::read_dir(&dir).expect("list").map(|e| e.expect("entry").file_name()).collect();
+    left.sort();
+    assert_eq!(left, vec![std::ffi::OsString::from("escape.toml")], "nothing written beside the scenario");
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}

@@ -13,7 +13,7 @@ fn crowd(name: &str) -> Scenario {
 fn run(s: &Scenario) -> (Metrics, Simulation) {
     let mut sim = Simulation::new(s);
     while !sim.is_done() {
-        sim.step_period();
+        sim.step_period().expect("the scene runs with finite states");
     }
     (sim.metrics(), sim)
 }
@@ -120,7 +120,7 @@ fn stop_halts_a_robot_at_the_contact_point_for_good() {
     // Halting is an impact, not the robot's control: the acceleration stays within amax.
     assert!(r.max_accel_mps2 <= 0.5 * 1.001, "{}", r.max_accel_mps2);
     // The picture marks where it touched.
-    let figure = bdmp::frame::figure_of_run(&s);
+    let figure = bdmp::frame::figure_of_run(&s).expect("finite run");
     assert_eq!(figure.robots[0].contact_point, Some(c.point));
     assert!((c.point[1] - 0.4).abs() < 1e-9, "on the wall: {:?}", c.point);
 }
@@ -231,7 +231,7 @@ shape = { polygon = [[-0.9, -0.35], [-0.4, -0.35], [-0.4, 0.35], [-0.9, 0.35]] }
             .map(|(k, o)| (k, o.shape.signed_distance(o.motion.state_at(t).0, before) - 0.3))
             .filter(|&(_, c)| c < 0.1 + 1e-9)
             .collect();
-        sim.step_period();
+        sim.step_period().expect("the scene runs with finite states");
         let after = sim.robots[0].state.position;
         for (k, c) in near {
             let o = &sim.obstacles[k];

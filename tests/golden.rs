@@ -27,7 +27,7 @@ fn scenario(name: &str) -> Scenario {
 }
 
 fn frame(name: &str, at_s: f64, focus: usize) -> FrameData {
-    frame_at(&scenario(name), at_s, focus).unwrap_or_else(|| panic!("{name} ends before {at_s} s"))
+    frame_at(&scenario(name), at_s, focus).expect("finite run").unwrap_or_else(|| panic!("{name} ends before {at_s} s"))
 }
 
 /// Run `f` with the shared renderer; skips (returns) only for no adapter with `BDMP_SKIP_GPU=1`.
@@ -88,7 +88,7 @@ fn frame_three_robots() {
 /// The paper-style figure of the crossing scene.
 #[test]
 fn figure_crossing_mover() {
-    let figure = figure_of_run(&scenario("crossing_mover"));
+    let figure = figure_of_run(&scenario("crossing_mover")).expect("finite run");
     check("figure_crossing_mover", &figure_scene(&figure, W, H).expect("composes"));
 }
 
@@ -243,7 +243,7 @@ fn text_survives_a_full_glyph_atlas() {
 /// wide, the height from the scene's aspect.
 fn paper_figure(id: &str) {
     let entry = bdmp::paper::scene(id).unwrap_or_else(|| panic!("no scene {id}"));
-    let figure = figure_of_run(&scenario(entry.file.trim_end_matches(".toml")));
+    let figure = figure_of_run(&scenario(entry.file.trim_end_matches(".toml"))).expect("finite run");
     let (w, h) = bdmp::paper::paper_figure_size(figure.view, 400);
     check(&format!("paper_{id}"), &figure_scene(&figure, w, h).expect("composes"));
 }

@@ -15,7 +15,7 @@ fn scenario(name: &str) -> Scenario {
 fn run(s: &Scenario) -> Metrics {
     let mut sim = Simulation::new(s);
     while !sim.is_done() {
-        sim.step_period();
+        sim.step_period().expect("the scene runs to its end with finite states");
     }
     sim.metrics()
 }

@@ -1,39 +1,39 @@
 //! Replaying a scenario to get its pictures' data without writing files: the frame of one
 //! planning period (tests, `bdmp decide`) and the figure of the whole run.
 use crate::scenario::Scenario;
-use crate::sim::Simulation;
+use crate::sim::{SimError, Simulation};
 
 use super::{fit_view, FigureData, FrameData, RunHistory};
 
 /// The frame of the planning period that starts at `at_s` rounded down to a period (the first
 /// period for 0), with `focus` indexing the robots; `None` when the run ends before then.
-pub fn frame_at(scenario: &Scenario, at_s: f64, focus: usize) -> Option<FrameData> {
+pub fn frame_at(scenario: &Scenario, at_s: f64, focus: usize) -> Result<Option<FrameData>, SimError> {
     let view = fit_view(scenario);
     let mut sim = Simulation::new(scenario);
     let mut history = RunHistory::new(sim.robots.len());
     let periods = (at_s.max(0.0) / scenario.planner.period_s + 1e-9).floor() as u64;
     for k in 0..=periods {
         if sim.is_done() {
-            return None;
+            return Ok(None);
         }
-        let out = sim.step_period();
+        let out = sim.step_period()?;
         history.record_period(&out);
         if k == periods {
-            return Some(FrameData::from_period(&sim, &out, &history, focus, view));
+            return Ok(Some(FrameData::from_period(&sim, &out, &history, focus, view)));
         }
     }
-    None
+    Ok(None)
 }
 
 /// The figure of the whole run of `scenario`.
-pub fn figure_of_run(scenario: &Scenario) -> FigureData {
+pub fn figure_of_run(scenario: &Scenario) -> Result<FigureData, SimError> {
     let view = fit_view(scenario);
     let mut sim = Simulation::new(scenario);
     let mut history = RunHistory::new(sim.robots.len());
     while !sim.is_done() {
-        let out = sim.step_period();
+        let out = sim.step_period()?;
         history.record_period(&out);
     }
     history.record_end(&sim);
-    FigureData::from_history(&sim, &history, view)
+    Ok(FigureData::from_history(&sim, &history, view))
 }

@@ -25,8 +25,17 @@ pub enum OutputError {
         source: std::io::Error,
     },
     /// Ctrl-C (or SIGTERM) stopped the run; every file it was writing was removed.
-    #[error("interrupted at the user's request: the run stopped early and its output files were not written")]
-    Interrupted,
+    #[error(
+        "interrupted at the user's request at t = {time_s:.1} s: the run stopped early; its data files \
+         (trajectory.csv, metrics.json and the others) were not written and their temporary files were removed"
+    )]
+    Interrupted {
+        /// Simulated time when it stopped.
+        time_s: f64,
+    },
+    /// The simulation could not go on (see [`crate::sim::SimError`]).
+    #[error(transparent)]
+    Simulation(#[from] crate::sim::SimError),
     /// A value could not be serialised.
     #[error("cannot serialise {what}: {source}")]
     Serialize {
@@ -37,7 +46,7 @@ pub enum OutputError {
     },
 }
 
-/// A file being written under `NAME.tmp`; [`AtomicFile::commit`] renames it to `NAME`.
+/// A file being written under `NAME.tmpPID`; [`AtomicFile::commit`] renames it to `NAME`.
 /// Dropped without commit, the temporary file is removed.
 pub struct AtomicFile {
     path: PathBuf,
@@ -48,10 +57,14 @@ pub struct AtomicFile {
 impl AtomicFile {
     /// Starts writing `path` (its folder must exist).
     pub fn create(path: &Path) -> Result<Self, OutputError> {
-        let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
-        name.push(format!(".tmp{}", std::process::id()));
-        let tmp = path.with_file_name(name);
-        let file = File::create(&tmp).map_err(|source| OutputError::Write { path: tmp.clone(), source })?;
+        let tmp = crate::interrupt::temp_sibling(path);
+        let file = match File::create(&tmp) {
+            Ok(f) => f,
+            Err(source) => {
+                crate::interrupt::release_temp(&tmp);
+                return Err(OutputError::Write { path: tmp.clone(), source });
+            }
+        };
         Ok(AtomicFile { path: path.to_path_buf(), tmp, writer: Some(BufWriter::new(file)) })
     }
 
@@ -74,7 +87,12 @@ impl AtomicFile {
             w.into_inner().map_err(|e| OutputError::Write { path: self.path.clone(), source: e.into_error() })?;
         file.sync_all().map_err(|source| OutputError::Write { path: self.path.clone(), source })?;
         drop(file);
-        std::fs::rename(&self.tmp, &self.path).map_err(|source| OutputError::Write { path: self.path.clone(), source })
+        let renamed = std::fs::rename(&self.tmp, &self.path);
+        if renamed.is_err() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+        crate::interrupt::release_temp(&self.tmp);
+        renamed.map_err(|source| OutputError::Write { path: self.path.clone(), source })
     }
 }
 
@@ -82,6 +100,7 @@ impl Drop for AtomicFile {
     fn drop(&mut self) {
         if self.writer.take().is_some() {
             let _ = std::fs::remove_file(&self.tmp);
+            crate::interrupt::release_temp(&self.tmp);
         }
     }
 }

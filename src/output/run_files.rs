@@ -64,10 +64,10 @@ pub fn run_to_files(
     while !sim.is_done() {
         // Ctrl-C: stop; the AtomicFiles dropped on return remove their temporaries.
         if crate::interrupt::requested() {
-            return Err(OutputError::Interrupted);
+            return Err(OutputError::Interrupted { time_s: sim.time_s() });
         }
         let t = sim.time_s();
-        let out = sim.step_period();
+        let out = sim.step_period()?;
         buf.clear();
         // Rows at the period's start: the state then and the acceleration planned for it.
         for (r, d) in out.start_states.iter().zip(&out.decisions) {

@@ -294,14 +294,14 @@ mod tests {
                    goal = [5.0, 0.0]\nvelocity = [0.5, 0.0]\n[[robots]]\nname = \"R2\"\nstart = [0.7, 0.0]\n\
                    goal = [-5.0, 0.0]\nvelocity = [-0.5, 0.0]\n";
         let s = parse_str(src, std::path::Path::new("launched.toml")).expect("valid");
-        let c = no_collision("launched", &run_scene(&s));
+        let c = no_collision("launched", &run_scene(&s).expect("finite run"));
         assert!(!c.pass, "{}", c.measured);
         assert!(c.measured.contains("2 contacts (R1 with R2"), "{}", c.measured);
         // Negative control: a clean scene passes.
         let clean = "name = \"alone\"\nduration_s = 30.0\n[[robots]]\nname = \"R1\"\nstart = [0.0, 0.0]\n\
                      goal = [3.0, 0.0]\n";
         let s = parse_str(clean, std::path::Path::new("alone.toml")).expect("valid");
-        let c = no_collision("alone", &run_scene(&s));
+        let c = no_collision("alone", &run_scene(&s).expect("finite run"));
         assert!(c.pass && c.measured.contains("0 contacts"), "{}", c.measured);
     }
 }

@@ -13,6 +13,9 @@ pub enum PaperError {
     /// An output file could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// A scene's simulation could not go on.
+    #[error(transparent)]
+    Simulation(#[from] crate::sim::SimError),
     /// A picture could not be drawn or written (no graphics adapter, a full disk, ...).
     #[error(transparent)]
     Render(#[from] crate::render::RenderError),

@@ -36,7 +36,7 @@ impl FiguresReport {
 /// Loads and runs one catalogue scene in memory and evaluates its claims (what the tests use).
 pub fn check_scene(scenarios_dir: &Path, entry: &SceneEntry) -> Result<(SceneRun, Vec<ClaimResult>), PaperError> {
     let scenario = load_file(&scenarios_dir.join(entry.file))?;
-    let run = run_scene(&scenario);
+    let run = run_scene(&scenario)?;
     let claims = evaluate_scene(entry, &run);
     Ok((run, claims))
 }

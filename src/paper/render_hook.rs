@@ -123,6 +123,9 @@ impl FigureDrawer {
                 fix: "give --every 1 (every period) or more".to_string(),
             });
         }
+        if let Some(v) = &video {
+            renderer.check_image_size(v.size)?;
+        }
         Ok(FigureDrawer { renderer, video })
     }
 

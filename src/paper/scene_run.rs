@@ -5,7 +5,7 @@
 use crate::output::{run_to_files, OutputError, RunOptions};
 use crate::planner::{DecisionRecord, DecisionSet};
 use crate::scenario::Scenario;
-use crate::sim::{Metrics, PeriodOutput, Simulation};
+use crate::sim::{Metrics, PeriodOutput, SimError, Simulation};
 use crate::Vec2;
 use std::path::Path;
 use std::time::Instant;
@@ -268,16 +268,16 @@ impl Recorder {
 }
 
 /// Runs `scenario` to its end in memory, recording what the claims need.
-pub fn run_scene(scenario: &Scenario) -> SceneRun {
+pub fn run_scene(scenario: &Scenario) -> Result<SceneRun, SimError> {
     let started = Instant::now();
     let mut sim = Simulation::new(scenario);
     let mut recorder = Recorder::new(&sim);
     while !sim.is_done() {
-        let out = sim.step_period();
+        let out = sim.step_period()?;
         recorder.observe(&sim, &out);
     }
     let metrics = sim.metrics();
-    recorder.finish(scenario, metrics, started.elapsed().as_secs_f64())
+    Ok(recorder.finish(scenario, metrics, started.elapsed().as_secs_f64()))
 }
 
 /// As [`run_scene`], also writing the run's data files (`metrics.json`, `trajectory.csv`,

@@ -8,9 +8,29 @@ use std::path::{Path, PathBuf};
 
 /// Reads, parses and validates a scenario file.
 pub fn load_file(path: &Path) -> Result<Scenario, ScenarioError> {
-    let source =
-        std::fs::read_to_string(path).map_err(|source| ScenarioError::Read { file: path.to_path_buf(), source })?;
-    parse_str(&source, path)
+    let bytes = std::fs::read(path).map_err(|source| ScenarioError::Read { file: path.to_path_buf(), source })?;
+    parse_bytes(&bytes, path)
+}
+
+/// Parses and validates the bytes of a scenario file (which must be UTF-8); `file` is used in
+/// messages only.
+pub fn parse_bytes(bytes: &[u8], file: &Path) -> Result<Scenario, ScenarioError> {
+    match std::str::from_utf8(bytes) {
+        Ok(source) => parse_str(source, file),
+        Err(e) => {
+            // Locate the first byte that is not UTF-8 in the text before it.
+            let valid = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
+            let (line, column) = line_column(valid, valid.len());
+            let problem = Problem {
+                key: String::new(),
+                line,
+                column,
+                message: format!("byte 0x{:02x} is not UTF-8 text", bytes[e.valid_up_to()]),
+                hint: "save the file as UTF-8 (TOML files must be UTF-8); remove or retype the character here".into(),
+            };
+            Err(invalid(file, vec![problem]))
+        }
+    }
 }
 
 /// Parses and validates scenario text; `file` is used in messages only.

@@ -1,13 +1,14 @@
 //! Scenario files: the TOML model, loading with located errors, and validation.
 
 mod error;
+pub mod limits;
 mod load;
 mod locate;
 mod model;
 mod validate;
 
 pub use error::{Problem, ScenarioError};
-pub use load::{load_file, parse_str};
+pub use load::{load_file, parse_bytes, parse_str};
 pub use model::{
     ControlParams, Fallback, LowSpeedModel, ObstacleSpec, OnContact, OtherRobots, PathMode, PathSpec, PlannerParams,
     RenderSpec, RobotSpec, Scenario, SensorParams, ShapeSpec, SimParams, SpeedLimit,

@@ -1,9 +1,12 @@
 //! Validation of a parsed scenario: sizes, limits, finiteness, shapes, names, placements.
 
 use super::error::Problem;
+use super::limits::*;
 use super::locate::{path_string, Seg, SourceIndex};
 use super::model::{Scenario, ShapeSpec};
+use crate::dynamics::{tracking_spectral_radius, PlantModel};
 use crate::geometry::segments_intersect;
+use crate::sensing::SpatialGrid;
 use crate::world::{Motion, Shape};
 use crate::Vec2;
 
@@ -44,12 +47,6 @@ impl Checker<'_, '_> {
         false
     }
 
-    fn positive(&mut self, path: Vec<Seg>, v: f64) {
-        if self.finite(path.clone(), v) && v <= 0.0 {
-            self.report(path, format!("must be greater than 0, got {v}"), "give a positive value");
-        }
-    }
-
     fn non_negative(&mut self, path: Vec<Seg>, v: f64) {
         if self.finite(path.clone(), v) && v < 0.0 {
             self.report(path, format!("must not be negative, got {v}"), "give a value of 0 or more");
@@ -57,32 +54,105 @@ impl Checker<'_, '_> {
     }
 
     fn point(&mut self, path: Vec<Seg>, p: [f64; 2]) -> bool {
-        if p.iter().all(|c| c.is_finite()) {
-            return true;
+        if !p.iter().all(|c| c.is_finite()) {
+            self.report(path, format!("point {p:?} has a non-finite coordinate"), "give finite coordinates [x, y]");
+            return false;
         }
-        self.report(path, format!("point {p:?} has a non-finite coordinate"), "give finite coordinates [x, y]");
-        false
+        if p.iter().any(|c| c.abs() > MAX_COORD_M) {
+            self.report(
+                path,
+                format!("point {p:?} lies beyond {MAX_COORD_M:e} m from the origin"),
+                format!("give coordinates within ±{MAX_COORD_M:e} m (move the scene nearer the origin)"),
+            );
+            return false;
+        }
+        true
+    }
+
+    /// A finite positive value of at most `max` (`unit` for the message).
+    fn positive_at_most(&mut self, path: Vec<Seg>, v: f64, max: f64, unit: &str) -> bool {
+        if !self.finite(path.clone(), v) {
+            return false;
+        }
+        if v <= 0.0 {
+            self.report(path, format!("must be greater than 0, got {v}"), "give a positive value");
+            return false;
+        }
+        self.at_most(path, v, max, unit)
+    }
+
+    /// A finite value of 0 or more, at most `max`.
+    fn non_negative_at_most(&mut self, path: Vec<Seg>, v: f64, max: f64, unit: &str) -> bool {
+        if !self.finite(path.clone(), v) {
+            return false;
+        }
+        if v < 0.0 {
+            self.report(path, format!("must not be negative, got {v}"), "give a value of 0 or more");
+            return false;
+        }
+        self.at_most(path, v, max, unit)
+    }
+
+    fn at_most(&mut self, path: Vec<Seg>, v: f64, max: f64, unit: &str) -> bool {
+        if v > max {
+            self.report(
+                path,
+                format!("{v} {unit} is above the limit of {max} {unit}"),
+                format!("give at most {max} {unit}"),
+            );
+            return false;
+        }
+        true
+    }
+
+    /// A count of items, at most `max`.
+    fn count(&mut self, path: Vec<Seg>, n: usize, max: usize, what: &str) -> bool {
+        if n > max {
+            self.report(
+                path,
+                format!("{n} {what}; at most {max} are allowed"),
+                format!("split the scene or simplify it to at most {max} {what}"),
+            );
+            return false;
+        }
+        true
+    }
+}
+
+/// Whether `name` can be a folder name on every common system: a plain file name.
+fn name_problem(name: &str) -> Option<String> {
+    if name.trim().is_empty() {
+        Some("the name is empty".into())
+    } else if name == "." || name == ".." {
+        Some(format!("{name:?} names a folder relation, not a folder"))
+    } else if name.contains(['/', '\\']) {
+        Some(format!("{name:?} contains a path separator"))
+    } else if let Some(c) = name.chars().find(|c| c.is_control()) {
+        Some(format!("{name:?} contains the control character {c:?}"))
+    } else if name.len() > MAX_NAME_BYTES {
+        Some(format!("the name is {} bytes long; at most {MAX_NAME_BYTES}", name.len()))
+    } else {
+        None
     }
 }
 
 /// Every problem of a parsed scenario, in the order of the file's sections.
 pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
     let mut c = Checker { index, problems: Vec::new() };
-    if s.name.trim().is_empty() || s.name.contains(['/', '\\']) {
+    if let Some(problem) = name_problem(&s.name) {
         c.report(
             key(&["name"]),
-            format!("name {:?} cannot be a folder name", s.name),
-            "give a plain non-empty name without slashes",
+            format!("name: {problem}; it becomes the output folder out/<name>/"),
+            format!("give a plain file name: no / or \\, not . or .., no control characters, at most {MAX_NAME_BYTES} bytes"),
         );
     }
-    c.positive(key(&["duration_s"]), s.duration_s);
-    c.positive(key(&["goal_tolerance_m"]), s.goal_tolerance_m);
+    check_times(&mut c, s);
+    c.positive_at_most(key(&["goal_tolerance_m"]), s.goal_tolerance_m, MAX_SIZE_M, "m");
 
     let p = &s.planner;
-    c.positive(key(&["planner", "period_s"]), p.period_s);
-    c.positive(key(&["planner", "k1"]), p.k1);
-    c.non_negative(key(&["planner", "k2"]), p.k2);
-    c.non_negative(key(&["planner", "ks"]), p.ks);
+    c.positive_at_most(key(&["planner", "k1"]), p.k1, MAX_GAIN, "");
+    c.non_negative_at_most(key(&["planner", "k2"]), p.k2, MAX_GAIN, "");
+    c.non_negative_at_most(key(&["planner", "ks"]), p.ks, MAX_GAIN, "");
     c.non_negative(key(&["planner", "dead_band_rad"]), p.dead_band_rad);
     if p.dead_band_rad.is_finite() && p.dead_band_rad >= 0.5 {
         c.report(
@@ -91,41 +161,102 @@ pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
             "use a value below 0.5 rad (the paper's δ is small, default 0.02)",
         );
     }
-    c.positive(key(&["planner", "static_range_m"]), p.static_range_m);
-    c.non_negative(key(&["planner", "margin_m"]), p.margin_m);
-    c.positive(key(&["sensor", "range_m"]), s.sensor.range_m);
-    if s.control.substeps == 0 || s.control.substeps > 1000 {
+    c.positive_at_most(key(&["planner", "static_range_m"]), p.static_range_m, MAX_RANGE_M, "m");
+    c.non_negative_at_most(key(&["planner", "margin_m"]), p.margin_m, MAX_SIZE_M, "m");
+    c.positive_at_most(key(&["sensor", "range_m"]), s.sensor.range_m, MAX_RANGE_M, "m");
+    check_render(&mut c, s);
+
+    if s.robots.is_empty() {
+        c.report(Vec::new(), "the scene has no robots", "add at least one [[robots]] table with name, start and goal");
+    }
+    if !c.count(key(&["robots"]), s.robots.len(), MAX_ROBOTS, "robots")
+        | !c.count(key(&["obstacles"]), s.obstacles.len(), MAX_OBSTACLES, "obstacles")
+    {
+        c.problems.sort_by_key(|p| (p.line, p.column));
+        return c.problems;
+    }
+    check_names(&mut c, s);
+    check_robots(&mut c, s);
+    let shapes = check_obstacles(&mut c, s);
+    check_placement(&mut c, s, &shapes);
+    c.problems.sort_by_key(|p| (p.line, p.column));
+    c.problems
+}
+
+/// Duration, period, control steps and their products (the run's length).
+fn check_times(c: &mut Checker<'_, '_>, s: &Scenario) {
+    let p = &s.planner;
+    let duration_ok = c.positive_at_most(key(&["duration_s"]), s.duration_s, MAX_DURATION_S, "s");
+    let period_ok = c.positive_at_most(key(&["planner", "period_s"]), p.period_s, MAX_PERIOD_S, "s");
+    if period_ok && p.period_s < MIN_PERIOD_S {
+        c.report(
+            key(&["planner", "period_s"]),
+            format!("a period of {} s is shorter than the limit of {MIN_PERIOD_S} s", p.period_s),
+            format!("give at least {MIN_PERIOD_S} s (the paper's T1 is 0.1 s)"),
+        );
+    }
+    let substeps = s.control.substeps;
+    let substeps_ok = (1..=MAX_SUBSTEPS).contains(&substeps);
+    if !substeps_ok {
         c.report(
             key(&["control", "substeps"]),
-            format!("{} control steps per period is out of range", s.control.substeps),
-            "use 1 to 1000 (default 10)",
+            format!("{substeps} control steps per period is out of range"),
+            format!("use 1 to {MAX_SUBSTEPS} (default 10)"),
         );
     }
-    c.positive(key(&["control", "velocity_gain_per_s"]), s.control.velocity_gain_per_s);
-    c.positive(key(&["control", "position_gain_per_s2"]), s.control.position_gain_per_s2);
-    if s.duration_s.is_finite() && p.period_s.is_finite() && p.period_s > 0.0 && s.duration_s / p.period_s > 1e7 {
-        c.report(
-            key(&["duration_s"]),
-            "more than 10 million planning periods",
-            "shorten duration_s or lengthen planner.period_s",
-        );
-    }
-    if let Some(sz) = Some(s.render.size) {
-        if sz[0] == 0 || sz[1] == 0 || sz[0] > 16384 || sz[1] > 16384 {
+    if duration_ok && period_ok && p.period_s >= MIN_PERIOD_S {
+        let periods = s.duration_s / p.period_s;
+        if periods > MAX_PERIODS {
             c.report(
-                key(&["render", "size"]),
-                format!("frame size {}x{} is out of range", sz[0], sz[1]),
-                "use 1 to 16384 pixels on each side",
+                key(&["duration_s"]),
+                format!("{periods:.3e} planning periods; at most {MAX_PERIODS:e}"),
+                "shorten duration_s or lengthen planner.period_s",
+            );
+        } else if substeps_ok && periods * f64::from(substeps) > MAX_CONTROL_STEPS {
+            c.report(
+                key(&["control", "substeps"]),
+                format!(
+                    "{:.3e} control steps in the run; at most {MAX_CONTROL_STEPS:e}",
+                    periods * f64::from(substeps)
+                ),
+                "use fewer control.substeps, a shorter duration_s or a longer planner.period_s",
             );
         }
     }
-    c.positive(key(&["render", "snapshot_every_s"]), s.render.snapshot_every_s);
+    c.positive_at_most(key(&["control", "velocity_gain_per_s"]), s.control.velocity_gain_per_s, MAX_GAIN, "1/s");
+    c.positive_at_most(key(&["control", "position_gain_per_s2"]), s.control.position_gain_per_s2, MAX_GAIN, "1/s²");
+}
+
+/// `[render]`: sizes within the ceiling, a view that maps to finite pixels.
+fn check_render(c: &mut Checker<'_, '_>, s: &Scenario) {
+    let sz = s.render.size;
+    if sz[0] == 0 || sz[1] == 0 || sz[0] > MAX_IMAGE_SIDE_PX || sz[1] > MAX_IMAGE_SIDE_PX {
+        c.report(
+            key(&["render", "size"]),
+            format!("frame size {}x{} is out of range", sz[0], sz[1]),
+            format!("use 1 to {MAX_IMAGE_SIDE_PX} pixels on each side (as --size)"),
+        );
+    }
+    // The figure draws at most 1000 numbered snapshots, whatever the spacing.
+    c.positive_at_most(key(&["render", "snapshot_every_s"]), s.render.snapshot_every_s, MAX_DURATION_S, "s");
     if let Some(v) = s.render.view {
         if v.iter().any(|x| !x.is_finite()) || v[0] >= v[1] || v[2] >= v[3] {
             c.report(
                 key(&["render", "view"]),
                 format!("view {v:?} is not [xmin, xmax, ymin, ymax] with min < max"),
                 "give finite bounds with xmin < xmax and ymin < ymax",
+            );
+        } else if v.iter().any(|x| x.abs() > MAX_COORD_M) {
+            c.report(
+                key(&["render", "view"]),
+                format!("view {v:?} reaches beyond {MAX_COORD_M:e} m"),
+                format!("give bounds within ±{MAX_COORD_M:e} m"),
+            );
+        } else if v[1] - v[0] < MIN_VIEW_EXTENT_M || v[3] - v[2] < MIN_VIEW_EXTENT_M {
+            c.report(
+                key(&["render", "view"]),
+                format!("view {v:?} is narrower than {MIN_VIEW_EXTENT_M} m"),
+                format!("give a view at least {MIN_VIEW_EXTENT_M} m wide and high"),
             );
         }
     }
@@ -134,49 +265,115 @@ pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
             c.report(key(&["render", "focus"]), format!("no robot is named {f:?}"), "name one of the [[robots]]");
         }
     }
+}
 
-    if s.robots.is_empty() {
-        c.report(Vec::new(), "the scene has no robots", "add at least one [[robots]] table with name, start and goal");
-    }
-    let mut names: Vec<(String, Vec<Seg>)> = Vec::new();
-    let mut check_name = |c: &mut Checker<'_, '_>, name: &str, path: Vec<Seg>| {
+/// Robot and obstacle names: non-empty and unique (sorted, so O(n log n)).
+fn check_names(c: &mut Checker<'_, '_>, s: &Scenario) {
+    let robots = s.robots.iter().enumerate().map(|(i, r)| (r.name.as_str(), item("robots", i, "name")));
+    let obstacles = s.obstacles.iter().enumerate().map(|(i, o)| (o.name.as_str(), item("obstacles", i, "name")));
+    let mut all: Vec<(&str, usize, Vec<Seg>)> =
+        robots.chain(obstacles).enumerate().map(|(order, (n, path))| (n, order, path)).collect();
+    for (name, _, path) in &all {
         if name.trim().is_empty() {
             c.report(path.clone(), "the name is empty", "give every robot and obstacle a name");
         }
-        if let Some((_, first)) = names.iter().find(|(n, _)| n == name) {
-            let first = path_string(first);
+    }
+    all.sort_by(|a, b| a.0.cmp(b.0).then(a.1.cmp(&b.1)));
+    for pair in all.windows(2) {
+        let (first, second) = (&pair[0], &pair[1]);
+        if first.0 == second.0 && !first.0.trim().is_empty() {
+            // The first of a run of equal names is the one the others repeat.
+            let original = all.iter().find(|e| e.0 == first.0).map_or(&first.2, |e| &e.2);
             c.report(
-                path.clone(),
-                format!("the name {name:?} is used twice (first at `{first}`)"),
+                second.2.clone(),
+                format!("the name {:?} is used twice (first at `{}`)", second.0, path_string(original)),
                 "give every robot and obstacle its own name",
             );
         }
-        names.push((name.to_string(), path));
-    };
+    }
+}
 
+fn check_robots(c: &mut Checker<'_, '_>, s: &Scenario) {
+    let p = &s.planner;
+    let dt = s.planner.period_s / f64::from(s.control.substeps.max(1));
+    let (k2, k3) = (s.control.velocity_gain_per_s, s.control.position_gain_per_s2);
+    let period_ok =
+        (MIN_PERIOD_S..=MAX_PERIOD_S).contains(&s.planner.period_s) && (1..=MAX_SUBSTEPS).contains(&s.control.substeps);
+    let loop_inputs_ok = period_ok && [k2, k3].iter().all(|v| v.is_finite() && *v > 0.0 && *v <= MAX_GAIN);
+    let nominal = PlantModel { mass_kg: 1.0, friction_nspm: 0.0 };
+    let gains_stable = loop_inputs_ok && tracking_spectral_radius(k2, k3, dt, &nominal, &nominal) < 1.0;
+    if loop_inputs_ok && !gains_stable {
+        let at = if k3 * dt >= 2.0 * k2 { "position_gain_per_s2" } else { "velocity_gain_per_s" };
+        c.report(
+            key(&["control", at]),
+            format!(
+                "the tracking loop is unstable at a control step of dt = {dt} s (period_s / substeps): with an exact \
+                 model it is stable only when K2 dt < 2 and K3 dt < 2 K2, here K2 dt = {:.3} and K3 dt = {:.3} \
+                 against 2 K2 = {:.3}",
+                k2 * dt,
+                k3 * dt,
+                2.0 * k2
+            ),
+            "lower velocity_gain_per_s or position_gain_per_s2, or raise control.substeps",
+        );
+    }
     for (i, r) in s.robots.iter().enumerate() {
-        check_name(&mut c, &r.name, item("robots", i, "name"));
         c.point(item("robots", i, "start"), r.start);
         c.point(item("robots", i, "goal"), r.goal);
-        c.point(item("robots", i, "velocity"), r.velocity);
-        c.positive(item("robots", i, "radius_m"), r.radius_m);
-        c.positive(item("robots", i, "max_speed_mps"), r.max_speed_mps);
-        c.positive(item("robots", i, "max_accel_mps2"), r.max_accel_mps2);
-        c.positive(item("robots", i, "mass_kg"), r.mass_kg);
+        let v_ok = velocity(c, item("robots", i, "velocity"), r.velocity);
+        c.positive_at_most(item("robots", i, "radius_m"), r.radius_m, MAX_SIZE_M, "m");
+        let vmax_ok = c.positive_at_most(item("robots", i, "max_speed_mps"), r.max_speed_mps, MAX_SPEED_MPS, "m/s");
+        c.positive_at_most(item("robots", i, "max_accel_mps2"), r.max_accel_mps2, MAX_ACCEL_MPS2, "m/s²");
+        let mut masses_ok = mass(c, item("robots", i, "mass_kg"), r.mass_kg);
         if let Some(m) = r.mass_estimate_kg {
-            c.positive(item("robots", i, "mass_estimate_kg"), m);
+            masses_ok &= mass(c, item("robots", i, "mass_estimate_kg"), m);
         }
-        c.non_negative(item("robots", i, "friction_nspm"), r.friction_nspm);
+        masses_ok &=
+            c.non_negative_at_most(item("robots", i, "friction_nspm"), r.friction_nspm, MAX_FRICTION_NSPM, "N·s/m");
         if let Some(f) = r.friction_estimate_nspm {
-            c.non_negative(item("robots", i, "friction_estimate_nspm"), f);
+            masses_ok &=
+                c.non_negative_at_most(item("robots", i, "friction_estimate_nspm"), f, MAX_FRICTION_NSPM, "N·s/m");
         }
         let speed = Vec2::from_array(r.velocity).length();
-        if speed.is_finite() && r.max_speed_mps.is_finite() && speed > r.max_speed_mps {
+        if v_ok && vmax_ok && speed > r.max_speed_mps {
             c.report(
                 item("robots", i, "velocity"),
                 format!("initial speed {speed} m/s exceeds max_speed_mps {}", r.max_speed_mps),
                 "start slower than the robot's Vmax",
             );
+        }
+        if gains_stable && masses_ok {
+            let plant = PlantModel { mass_kg: r.mass_kg, friction_nspm: r.friction_nspm };
+            let estimate = PlantModel {
+                mass_kg: r.mass_estimate_kg.unwrap_or(r.mass_kg),
+                friction_nspm: r.friction_estimate_nspm.unwrap_or(r.friction_nspm),
+            };
+            let rho = tracking_spectral_radius(k2, k3, dt, &plant, &estimate);
+            if rho.is_nan() || rho >= 1.0 {
+                let ratio = estimate.mass_kg / plant.mass_kg;
+                let at = if r.mass_estimate_kg.is_some() && ratio * k2 * dt >= 2.0 {
+                    "mass_estimate_kg"
+                } else if r.friction_estimate_nspm.is_some() {
+                    "friction_estimate_nspm"
+                } else {
+                    "friction_nspm"
+                };
+                c.report(
+                    item("robots", i, at),
+                    format!(
+                        "the tracking loop of robot {:?} is unstable at dt = {dt} s (period_s / substeps): its \
+                         tracking error grows by a factor {rho:.3} per control step, where a stable loop has less \
+                         than 1. Here (mass_estimate / mass) K2 dt = {:.3} (it must stay below 2), friction / mass \
+                         x dt = {:.3} and friction_estimate / mass x dt = {:.3} (each must stay well below 1)",
+                        r.name,
+                        ratio * k2 * dt,
+                        plant.friction_nspm / plant.mass_kg * dt,
+                        estimate.friction_nspm / plant.mass_kg * dt,
+                    ),
+                    "bring mass_estimate_kg and friction_estimate_nspm nearer the true values, lower the friction, \
+                     lower control.velocity_gain_per_s or raise control.substeps",
+                );
+            }
         }
         let rho = r.radius_m + p.margin_m;
         if rho.is_finite() && s.sensor.range_m.is_finite() && s.sensor.range_m <= rho {
@@ -190,13 +387,59 @@ pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
             );
         }
     }
+}
 
+/// A finite velocity of at most [`MAX_SPEED_MPS`].
+fn velocity(c: &mut Checker<'_, '_>, path: Vec<Seg>, v: [f64; 2]) -> bool {
+    if !v.iter().all(|x| x.is_finite()) {
+        c.report(path, format!("velocity {v:?} has a non-finite component"), "give finite components [vx, vy] in m/s");
+        return false;
+    }
+    let speed = v[0].hypot(v[1]);
+    if speed > MAX_SPEED_MPS {
+        c.report(
+            path,
+            format!("velocity {v:?} has a speed of {speed:e} m/s, above the limit of {MAX_SPEED_MPS} m/s"),
+            format!("give a speed of at most {MAX_SPEED_MPS} m/s"),
+        );
+        return false;
+    }
+    true
+}
+
+fn mass(c: &mut Checker<'_, '_>, path: Vec<Seg>, m: f64) -> bool {
+    if !c.positive_at_most(path.clone(), m, MAX_MASS_KG, "kg") {
+        return false;
+    }
+    if m < MIN_MASS_KG {
+        c.report(
+            path,
+            format!("{m} kg is below the limit of {MIN_MASS_KG} kg"),
+            format!("give at least {MIN_MASS_KG} kg"),
+        );
+        return false;
+    }
+    true
+}
+
+/// Obstacles: positions, velocities, shapes and paths. Returns the valid ones with their shapes.
+fn check_obstacles(c: &mut Checker<'_, '_>, s: &Scenario) -> Vec<(usize, Shape, Motion)> {
+    let total: usize = s
+        .obstacles
+        .iter()
+        .map(|o| match &o.shape {
+            ShapeSpec::Circle { .. } => 1,
+            ShapeSpec::Polygon(p) | ShapeSpec::Polyline(p) => p.len(),
+        })
+        .sum();
+    if !c.count(key(&["obstacles"]), total, MAX_TOTAL_VERTICES, "vertices in all shapes") {
+        return Vec::new();
+    }
     let mut shapes: Vec<(usize, Shape, Motion)> = Vec::new();
     for (i, o) in s.obstacles.iter().enumerate() {
-        check_name(&mut c, &o.name, item("obstacles", i, "name"));
         let pos_ok = c.point(item("obstacles", i, "position"), o.position)
-            & c.point(item("obstacles", i, "velocity"), o.velocity);
-        let shape_ok = check_shape(&mut c, i, &o.shape);
+            & velocity(c, item("obstacles", i, "velocity"), o.velocity);
+        let shape_ok = check_shape(c, i, &o.shape);
         let mut path_ok = true;
         if let Some(path) = &o.path {
             let mut at = item("obstacles", i, "path");
@@ -209,6 +452,7 @@ pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
                 );
                 path_ok = false;
             }
+            path_ok &= c.count(at.clone(), path.waypoints.len(), MAX_WAYPOINTS, "waypoints");
             for (k, w) in path.waypoints.iter().enumerate() {
                 let mut wp = at.clone();
                 wp.push(Seg::Index(k));
@@ -216,52 +460,79 @@ pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
             }
             let mut sp = item("obstacles", i, "path");
             sp.push(Seg::Key("speed_mps".into()));
-            c.positive(sp, path.speed_mps);
-            path_ok &= path.speed_mps.is_finite() && path.speed_mps > 0.0;
+            path_ok &= c.positive_at_most(sp, path.speed_mps, MAX_SPEED_MPS, "m/s");
         }
         if pos_ok && shape_ok && path_ok {
             shapes.push((i, Shape::from_spec(&o.shape), Motion::from_spec(o)));
         }
     }
+    shapes
+}
 
-    // Placement: robots must start clear of obstacles and of each other, goals clear of
-    // static obstacles (all on the true shapes).
-    for (i, r) in s.robots.iter().enumerate() {
-        if !(r.radius_m.is_finite() && r.radius_m > 0.0 && r.start.iter().chain(&r.goal).all(|v| v.is_finite())) {
-            continue;
-        }
+/// Placement: robots must start clear of obstacles and of each other, goals clear of static
+/// obstacles (all on the true shapes). Candidates come from grids, so this is about linear in
+/// the number of robots and obstacles.
+fn check_placement(c: &mut Checker<'_, '_>, s: &Scenario, shapes: &[(usize, Shape, Motion)]) {
+    let placed = |r: &super::model::RobotSpec| {
+        r.radius_m.is_finite()
+            && r.radius_m > 0.0
+            && r.radius_m <= MAX_SIZE_M
+            && r.start.iter().chain(&r.goal).all(|v| v.is_finite() && v.abs() <= MAX_COORD_M)
+    };
+    let robots: Vec<usize> = (0..s.robots.len()).filter(|&i| placed(&s.robots[i])).collect();
+    let max_radius = robots.iter().map(|&i| s.robots[i].radius_m).fold(0.0, f64::max);
+    let cell = (4.0 * max_radius).max(1.0);
+    let origins: Vec<Vec2> = shapes.iter().map(|(_, _, m)| m.state_at(0.0).0).collect();
+    let obstacle_grid = SpatialGrid::build(
+        cell,
+        shapes.iter().zip(&origins).enumerate().map(|(k, ((_, sh, _), o))| (k, sh.bounds(*o))),
+    );
+    let start_grid = SpatialGrid::build(
+        cell,
+        robots.iter().map(|&i| {
+            let p = Vec2::from_array(s.robots[i].start);
+            (i, (p, p))
+        }),
+    );
+    for &i in &robots {
+        let r = &s.robots[i];
         let start = Vec2::from_array(r.start);
         let goal = Vec2::from_array(r.goal);
-        for (k, shape, motion) in &shapes {
-            let (origin, _) = motion.state_at(0.0);
-            let d = shape.signed_distance(origin, start);
+        let mut near = obstacle_grid.query(start, r.radius_m);
+        near.extend(obstacle_grid.query(goal, r.radius_m));
+        near.sort_unstable();
+        near.dedup();
+        for k in near {
+            let (index, shape, motion) = &shapes[k];
+            let d = shape.signed_distance(origins[k], start);
             if d < r.radius_m {
                 c.report(
                     item("robots", i, "start"),
                     format!(
                         "robot {:?} starts overlapping obstacle {:?} (clearance {:.3} m)",
                         r.name,
-                        s.obstacles[*k].name,
+                        s.obstacles[*index].name,
                         d - r.radius_m
                     ),
                     "move the start so the robot's disc is clear of the obstacle",
                 );
             }
-            if motion.is_static() && shape.signed_distance(origin, goal) < r.radius_m {
+            if motion.is_static() && shape.signed_distance(origins[k], goal) < r.radius_m {
                 c.report(
                     item("robots", i, "goal"),
                     format!(
                         "robot {:?}'s goal is inside or too close to obstacle {:?}: the robot cannot stand there",
-                        r.name, s.obstacles[*k].name
+                        r.name, s.obstacles[*index].name
                     ),
                     "move the goal at least radius_m away from the obstacle",
                 );
             }
         }
-        for (j, other) in s.robots.iter().enumerate().skip(i + 1) {
-            if !(other.radius_m.is_finite() && other.start.iter().all(|v| v.is_finite())) {
+        for j in start_grid.query(start, r.radius_m + max_radius) {
+            if j <= i {
                 continue;
             }
+            let other = &s.robots[j];
             let d = (Vec2::from_array(other.start) - start).length();
             if d < r.radius_m + other.radius_m {
                 c.report(
@@ -272,8 +543,6 @@ pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
             }
         }
     }
-    c.problems.sort_by_key(|p| (p.line, p.column));
-    c.problems
 }
 
 fn check_shape(c: &mut Checker<'_, '_>, i: usize, shape: &ShapeSpec) -> bool {
@@ -282,8 +551,7 @@ fn check_shape(c: &mut Checker<'_, '_>, i: usize, shape: &ShapeSpec) -> bool {
         ShapeSpec::Circle { radius_m } => {
             at.push(Seg::Key("circle".into()));
             at.push(Seg::Key("radius_m".into()));
-            c.positive(at, *radius_m);
-            radius_m.is_finite() && *radius_m > 0.0
+            c.positive_at_most(at, *radius_m, MAX_SIZE_M, "m")
         }
         ShapeSpec::Polygon(pts) | ShapeSpec::Polyline(pts) => {
             let closed = matches!(shape, ShapeSpec::Polygon(_));
@@ -295,6 +563,9 @@ fn check_shape(c: &mut Checker<'_, '_>, i: usize, shape: &ShapeSpec) -> bool {
                     format!("{} points are too few", pts.len()),
                     format!("a {} needs at least {min} points", if closed { "polygon" } else { "polyline" }),
                 );
+                return false;
+            }
+            if !c.count(at.clone(), pts.len(), MAX_SHAPE_VERTICES, "vertices") {
                 return false;
             }
             let mut ok = true;
@@ -318,8 +589,21 @@ fn check_shape(c: &mut Checker<'_, '_>, i: usize, shape: &ShapeSpec) -> bool {
                     return false;
                 }
             }
-            for k in 0..n {
-                for m in (k + 1)..n {
+            // Sweep over the edges in order of their least x: only edges whose x-extents
+            // overlap are tested (about n log n for ordinary shapes).
+            let mut order: Vec<(f64, f64, usize)> = (0..n)
+                .map(|k| {
+                    let (a, b) = seg(k);
+                    (a.x.min(b.x), a.x.max(b.x), k)
+                })
+                .collect();
+            order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+            for (pos, &(_, x_hi, k)) in order.iter().enumerate() {
+                for &(x_lo, _, m) in &order[pos + 1..] {
+                    if x_lo > x_hi {
+                        break;
+                    }
+                    let (k, m) = (k.min(m), k.max(m));
                     let adjacent = m == k + 1 || (closed && k == 0 && m == n - 1);
                     if adjacent {
                         continue;

@@ -17,6 +17,11 @@ fn cell_key(ix: i64, iy: i64) -> i64 {
     (ix << 32) ^ (iy & 0xffff_ffff)
 }
 
+/// The cell of a key (cell indices are clamped to ±1e9, within `i32`).
+fn cell_of_key(key: i64) -> (i64, i64) {
+    (key >> 32, i64::from(key as i32))
+}
+
 impl SpatialGrid {
     /// Buckets items given as `(index, (min, max))` into cells of `cell_m`.
     pub fn build(cell_m: f64, items: impl IntoIterator<Item = (usize, (Vec2, Vec2))>) -> Self {
@@ -50,11 +55,26 @@ impl SpatialGrid {
         let (x0, y0) = self.cell_of(center - Vec2::splat(radius_m));
         let (x1, y1) = self.cell_of(center + Vec2::splat(radius_m));
         let mut out = self.large.clone();
-        for ix in x0..=x1 {
-            for iy in y0..=y1 {
-                let key = cell_key(ix, iy);
-                let start = self.entries.partition_point(|e| e.0 < key);
-                out.extend(self.entries[start..].iter().take_while(|e| e.0 == key).map(|e| e.1));
+        let cells = (x1 - x0 + 1).saturating_mul(y1 - y0 + 1);
+        if cells > self.entries.len() as i64 {
+            // More cells than entries (a large radius): one pass over the entries costs less,
+            // so a query never costs more than O(entries) whatever the radius.
+            out.extend(
+                self.entries
+                    .iter()
+                    .filter(|e| {
+                        let (ix, iy) = cell_of_key(e.0);
+                        (x0..=x1).contains(&ix) && (y0..=y1).contains(&iy)
+                    })
+                    .map(|e| e.1),
+            );
+        } else {
+            for ix in x0..=x1 {
+                for iy in y0..=y1 {
+                    let key = cell_key(ix, iy);
+                    let start = self.entries.partition_point(|e| e.0 < key);
+                    out.extend(self.entries[start..].iter().take_while(|e| e.0 == key).map(|e| e.1));
+                }
             }
         }
         out.sort_unstable();
@@ -77,5 +97,40 @@ mod tests {
         let q = g.query(Vec2::new(50.0, 0.0), 1.5);
         assert!(q.contains(&49) && q.contains(&50) && q.contains(&51), "neighbours found: {q:?}");
         assert!(!q.contains(&10) && q.len() <= 6, "far ones left out: {q:?}");
+    }
+
+    #[test]
+    fn huge_radius_scans_the_entries_and_finds_the_same() {
+        // Items at negative and positive cells, so that keys of negative y are decoded too.
+        let items: Vec<(usize, (Vec2, Vec2))> = (0..50)
+            .map(|i| {
+                let p = Vec2::new(3.0 * i as f64 - 70.0, 2.0 * i as f64 - 40.0);
+                (i, (p - Vec2::splat(0.2), p + Vec2::splat(0.2)))
+            })
+            .collect();
+        let g = SpatialGrid::build(1.0, items.clone());
+        for (center, radius) in [
+            (Vec2::new(-1.0, 6.0), 2.0),
+            (Vec2::new(0.0, 0.0), 30.0),
+            (Vec2::new(-40.0, -20.0), 12.0),
+            (Vec2::ZERO, 1e12),
+        ] {
+            let fast = g.query(center, radius);
+            let expected: Vec<usize> = items
+                .iter()
+                .filter(|(_, (lo, hi))| {
+                    lo.x <= center.x + radius
+                        && hi.x >= center.x - radius
+                        && lo.y <= center.y + radius
+                        && hi.y >= center.y - radius
+                })
+                .map(|(i, _)| *i)
+                .collect();
+            assert!(!expected.is_empty() || radius > 1e6, "each box about {center} holds an item");
+            for i in &expected {
+                assert!(fast.contains(i), "item {i} within the box about {center} (radius {radius}) is found");
+            }
+        }
+        assert_eq!(g.query(Vec2::ZERO, 1e12).len(), 50, "an unbounded query returns every item once");
     }
 }

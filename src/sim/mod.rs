@@ -8,5 +8,5 @@ mod state;
 
 pub use contact::{Contact, CONTACT_GAP_M, TOUCH_M};
 pub use metrics::{DecideTiming, Metrics, RobotMetrics, TURN_THRESHOLD_FRACTION};
-pub use simulation::{PeriodOutput, Simulation};
+pub use simulation::{PeriodOutput, SimError, Simulation};
 pub use state::{ObstacleInstance, RobotState};

@@ -11,6 +11,27 @@ use crate::sensing::{perceive, ObstacleView, RobotView, SceneView, SpatialGrid};
 use crate::Vec2;
 use std::time::Instant;
 
+/// Why a simulation cannot go on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// A robot's state or planned acceleration stopped being a finite number. Validation rules
+    /// out the settings known to cause it (an unstable tracking loop, speeds beyond the limits),
+    /// so this is a bug or a setting near a limit.
+    #[error(
+        "robot {robot:?}: its {what} is not a finite number at t = {time_s:.3} s, so the simulation stopped there \
+         (no output files were written); fix: check the robot's mass, friction and their estimates and the \
+         [control] gains against the limits in the README, and report the scenario if they are well inside them"
+    )]
+    NonFinite {
+        /// The robot.
+        robot: String,
+        /// `position`, `velocity` or `planned acceleration`.
+        what: &'static str,
+        /// When it was found.
+        time_s: f64,
+    },
+}
+
 /// What one planning period produced.
 #[derive(Debug, Clone)]
 pub struct PeriodOutput {
@@ -60,6 +81,8 @@ pub struct Simulation {
     /// Robots whose motion a contact changed in the current control step (an impact, not their
     /// control: left out of `max_accel_mps2`).
     struck: Vec<bool>,
+    /// Set once a state stopped being finite; every later step returns it.
+    fault: Option<SimError>,
 }
 
 const ROBOT_ID_BASE: u64 = 1 << 40;
@@ -82,6 +105,7 @@ impl Simulation {
             periods: 0,
             decide_us: Vec::new(),
             grid_cell_m: scenario.sensor.range_m.max(2.0 * max_radius),
+            fault: None,
         };
         let states = sim.obstacle_states(0.0);
         sim.measure(0.0, &states, None, None);
@@ -217,9 +241,36 @@ impl Simulation {
         PeriodOutput { time_s: t0, start_states: self.robots.iter().map(|r| r.state).collect(), decisions }
     }
 
-    /// One planning period: plan, then track the plans at the control rate.
-    pub fn step_period(&mut self) -> PeriodOutput {
+    /// The first robot whose state is not finite (`what`, robot index).
+    fn non_finite(&self) -> Option<(&'static str, usize)> {
+        self.robots.iter().enumerate().find_map(|(i, r)| {
+            if !r.state.position.is_finite() {
+                Some(("position", i))
+            } else if !r.state.velocity.is_finite() {
+                Some(("velocity", i))
+            } else {
+                None
+            }
+        })
+    }
+
+    fn fail(&mut self, what: &'static str, index: usize, time_s: f64) -> SimError {
+        let e = SimError::NonFinite { robot: self.robots[index].name.clone(), what, time_s };
+        self.fault = Some(e.clone());
+        e
+    }
+
+    /// One planning period: plan, then track the plans at the control rate. Fails, for this
+    /// and every later call, once a robot's state or plan is not finite (checked at every
+    /// control step).
+    pub fn step_period(&mut self) -> Result<PeriodOutput, SimError> {
+        if let Some(e) = &self.fault {
+            return Err(e.clone());
+        }
         let out = self.plan();
+        if let Some(i) = out.decisions.iter().position(|d| !d.acceleration.is_finite()) {
+            return Err(self.fail("planned acceleration", i, out.time_s));
+        }
         let t1 = self.scenario.planner.period_s;
         let t0 = out.time_s;
         let radius_frac = super::metrics::TURN_THRESHOLD_FRACTION;
@@ -270,11 +321,14 @@ impl Simulation {
             let t = t0 + f64::from(k + 1) * dt;
             let states_b = self.obstacle_states(t);
             self.resolve_contacts(&before, (t - dt, &states_a), (t, &states_b), &neighbours);
+            if let Some((what, i)) = self.non_finite() {
+                return Err(self.fail(what, i, t));
+            }
             self.measure(t, &states_b, Some((&before, dt)), Some(&neighbours));
             states_a = states_b;
         }
         self.periods += 1;
-        out
+        Ok(out)
     }
 
     /// Finds and resolves every penetration of the control step from `before` (at `t_a`, the

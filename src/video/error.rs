@@ -21,6 +21,17 @@ pub enum VideoError {
         /// What was given.
         fps: f64,
     },
+    /// The frame rate is positive but above what any player shows.
+    #[error(
+        "frame rate {fps} frames/s is above the limit of {max} frames/s; fix: give --fps at most {max} (for real \
+         time at a short period, draw fewer frames with --every)"
+    )]
+    FrameRateTooHigh {
+        /// What was given.
+        fps: f64,
+        /// The limit.
+        max: f64,
+    },
     /// A file or folder could not be created or written (a full disk, permissions).
     #[error("cannot write {path}: {source}; fix: free disk space or choose another output (nothing was left under that name)")]
     Write {

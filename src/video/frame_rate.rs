@@ -12,12 +12,17 @@ impl FrameRate {
     /// The paper's real time: one frame per planning period T1 = 0.1 s.
     pub const PAPER_REAL_TIME: FrameRate = FrameRate { fps: 10.0 };
 
-    /// `fps` frames per second (at most 1000).
+    /// The highest rate accepted, frames/s.
+    pub const MAX_FPS: f64 = 1000.0;
+
+    /// `fps` frames per second (at most [`FrameRate::MAX_FPS`]).
     pub fn new(fps: f64) -> Result<FrameRate, VideoError> {
-        if fps.is_finite() && fps > 0.0 && fps <= 1000.0 {
-            Ok(FrameRate { fps })
-        } else {
+        if !(fps.is_finite() && fps > 0.0) {
             Err(VideoError::BadFrameRate { fps })
+        } else if fps > Self::MAX_FPS {
+            Err(VideoError::FrameRateTooHigh { fps, max: Self::MAX_FPS })
+        } else {
+            Ok(FrameRate { fps })
         }
     }
 

@@ -19,9 +19,7 @@ impl PendingFile {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|source| VideoError::Write { path: dir.to_path_buf(), source })?;
         }
-        let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
-        name.push(format!(".tmp{}", std::process::id()));
-        Ok(PendingFile { path: path.to_path_buf(), tmp: path.with_file_name(name), armed: true })
+        Ok(PendingFile { path: path.to_path_buf(), tmp: crate::interrupt::temp_sibling(path), armed: true })
     }
 
     /// A placeholder that names and removes nothing (to move a real one out of a value).
@@ -49,6 +47,7 @@ impl PendingFile {
         let write_error = |source| VideoError::Write { path: self.path.clone(), source };
         std::fs::File::open(&self.tmp).and_then(|f| f.sync_all()).map_err(write_error)?;
         std::fs::rename(&self.tmp, &self.path).map_err(write_error)?;
+        crate::interrupt::release_temp(&self.tmp);
         self.armed = false;
         Ok(())
     }
@@ -58,6 +57,7 @@ impl Drop for PendingFile {
     fn drop(&mut self) {
         if self.armed {
             let _ = std::fs::remove_file(&self.tmp);
+            crate::interrupt::release_temp(&self.tmp);
         }
     }
 }

@@ -47,6 +47,7 @@ pub struct Renderer {
     summary: AdapterSummary,
     sample_count: u32,
     max_dimension_px: u32,
+    max_buffer_bytes: u64,
     /// One pipeline per [`crate::render::gpu::sdf_pipeline::SdfProgram`], in `ALL` order.
     sdf_pipelines: Vec<wgpu::RenderPipeline>,
     /// `[Plain, Hatch]` fill pipelines.
@@ -222,6 +223,7 @@ impl Renderer {
             summary,
             sample_count,
             max_dimension_px: limits.max_texture_dimension_2d,
+            max_buffer_bytes: limits.max_buffer_size,
             sdf_pipelines,
             fill_pipelines,
             globals,
@@ -243,6 +245,34 @@ impl Renderer {
         };
         renderer.check_errors("creating pipelines")?;
         Ok(renderer)
+    }
+
+    /// Whether this adapter can draw an image of `width x height` (its maximum texture side,
+    /// and the readback buffer of padded rows within its maximum buffer size): checked before a
+    /// run starts, so that a size too large fails at once with the adapter's own limits.
+    pub fn check_image_size(&self, (width, height): (u32, u32)) -> Result<(), RenderError> {
+        let row = (u64::from(width) * 4).div_ceil(256) * 256;
+        let bytes = row * u64::from(height);
+        if width == 0 || height == 0 || width > self.max_dimension_px || height > self.max_dimension_px {
+            return Err(RenderError::BadOption {
+                what: format!(
+                    "image size {width}x{height} is beyond this adapter's largest texture side, {} pixels ({})",
+                    self.max_dimension_px, self.summary
+                ),
+                fix: format!("give a size of at most {0}x{0} (--size or [render] size)", self.max_dimension_px),
+            });
+        }
+        if bytes > self.max_buffer_bytes {
+            return Err(RenderError::BadOption {
+                what: format!(
+                    "image size {width}x{height} needs a readback buffer of {bytes} bytes, beyond this adapter's \
+                     limit of {} bytes ({})",
+                    self.max_buffer_bytes, self.summary
+                ),
+                fix: "give a smaller --size or [render] size".to_string(),
+            });
+        }
+        Ok(())
     }
 
     /// The adapter this renderer draws with.

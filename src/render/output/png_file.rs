@@ -1,6 +1,6 @@
-//! PNG encoding and atomic PNG files (`NAME.tmp` in the same folder, then a rename).
+//! PNG encoding and atomic PNG files (`NAME.tmpPID` in the same folder, then a rename).
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::render::output::{OutputError, RgbaImage};
 
@@ -42,14 +42,7 @@ pub fn encode_png_rgba(
     Ok(bytes)
 }
 
-/// The temporary sibling `NAME.tmp` of `path`.
-fn temp_path(path: &Path) -> PathBuf {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".tmp");
-    path.with_file_name(name)
-}
-
-/// Write `bytes` to `path` atomically: to `NAME.tmp` in the same folder, flushed to disk, then
+/// Write `bytes` to `path` atomically: to `NAME.tmpPID` in the same folder, flushed to disk, then
 /// renamed over `path`, so a reader never sees a half-written file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     write_atomic_with(path, bytes, true)
@@ -59,7 +52,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// skip the flush (a reader still never sees a partial file under the final name; only a power
 /// cut could leave an empty one).
 pub(crate) fn write_atomic_with(path: &Path, bytes: &[u8], sync: bool) -> Result<(), OutputError> {
-    let tmp = temp_path(path);
+    let tmp = crate::interrupt::temp_sibling(path);
     let io = |action: &'static str, p: &Path| {
         let p = p.to_path_buf();
         move |source| OutputError::Io { action, path: p, source }
@@ -76,6 +69,7 @@ pub(crate) fn write_atomic_with(path: &Path, bytes: &[u8], sync: bool) -> Result
         // Best effort: do not leave a partial temporary file behind.
         let _ = std::fs::remove_file(&tmp);
     }
+    crate::interrupt::release_temp(&tmp);
     result
 }
 
@@ -136,7 +130,8 @@ mod tests {
         let image = RgbaImage { width: 3, height: 2, pixels: (0..24).map(|i| (i * 10) as u8).collect() };
         write_png_atomic(&path, &image, png::Compression::Fast).unwrap();
         assert_eq!(read_png(&path).unwrap(), image, "round trip");
-        assert!(!temp_path(&path).exists(), "tmp renamed away");
+        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(left, vec![std::ffi::OsString::from("a.png")], "only the PNG: its temporary was renamed away");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -78,6 +78,7 @@ impl RunPictures {
                 fix: "give --every 1 (every period) or more".to_string(),
             });
         }
+        renderer.check_image_size(options.size)?;
         let writer = if options.frames {
             Some(FrameWriter::new(&dir.join("frames"), "frame_", options.encoder_threads, QUEUE_FRAMES)?)
         } else {
