@@ -12,6 +12,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
+#[cfg(feature = "cli")]
 use std::time::Duration;
 
 static REQUESTED: AtomicBool = AtomicBool::new(false);
@@ -57,6 +58,7 @@ pub fn release_temp(tmp: &Path) {
 }
 
 /// Removes every registered temporary file; returns how many there were.
+#[cfg(feature = "cli")]
 fn remove_pending() -> usize {
     let files = match PENDING.lock() {
         Ok(mut pending) => std::mem::take(&mut *pending),
@@ -68,6 +70,7 @@ fn remove_pending() -> usize {
     files.len()
 }
 
+#[cfg(feature = "cli")]
 fn exit_now(why: &str) -> ! {
     let removed = remove_pending();
     eprintln!(
@@ -78,8 +81,9 @@ fn exit_now(why: &str) -> ! {
     std::process::exit(i32::from(EXIT_STATUS));
 }
 
-/// Installs the handler: the first signal sets the flag and starts the [`GRACE_S`] deadline, a
+/// Installs the handler (feature `cli`): the first signal sets the flag and starts the [`GRACE_S`] deadline, a
 /// second exits at once. Call once, from `main`.
+#[cfg(feature = "cli")]
 pub fn install_handler() -> Result<(), ctrlc::Error> {
     ctrlc::set_handler(|| {
         if REQUESTED.swap(true, Ordering::Relaxed) {

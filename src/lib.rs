@@ -12,14 +12,19 @@ pub mod dynamics;
 pub mod frame;
 pub mod geometry;
 pub mod interrupt;
+pub mod model;
 pub mod output;
+#[cfg(feature = "render")]
 pub mod paper;
 pub mod planner;
+#[cfg(feature = "render")]
 pub mod progress;
+#[cfg(feature = "render")]
 pub mod render;
 pub mod scenario;
 pub mod sensing;
 pub mod sim;
+#[cfg(feature = "render")]
 pub mod video;
 pub mod world;
 

@@ -1,8 +1,10 @@
 //! Bad input: every kind of malformed scenario gives an error naming the key path and
-//! line:column and saying how to fix it; the CLI exits non-zero and never panics.
+//! line:column and saying how to fix it; the CLI exits non-zero and never panics (the tests of
+//! the `bdmp` command need the `cli` feature).
 
 use bdmp::scenario::{parse_str, Problem, ScenarioError};
 use std::path::Path;
+#[cfg(feature = "cli")]
 use std::process::Command;
 
 const ROBOT: &str = "name = \"t\"\n[[robots]]\nname = \"R1\"\nstart = [0.0, 0.0]\ngoal = [5.0, 0.0]\n";
@@ -148,10 +150,12 @@ fn every_problem_is_reported_at_once() {
     assert!(p.len() >= 3, "all three problems: {p:?}");
 }
 
+#[cfg(feature = "cli")]
 fn bdmp(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_bdmp")).args(args).output().expect("bdmp runs")
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn cli_check_reports_file_line_and_column_and_fails() {
     let dir = std::env::temp_dir().join(format!("bdmp-bad-{}", std::process::id()));
@@ -272,6 +276,7 @@ fn accepted_settings_near_the_controller_bound_give_finite_runs() {
     }
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn a_file_that_is_not_utf8_is_located() {
     let dir = std::env::temp_dir().join(format!("bdmp-utf8-{}", std::process::id()));
@@ -288,6 +293,7 @@ fn a_file_that_is_not_utf8_is_located() {
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn decide_past_the_duration_names_it() {
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/single_disc.toml");
@@ -297,6 +303,7 @@ fn decide_past_the_duration_names_it() {
     assert!(err.contains("duration_s = 40 s"), "names the duration: {err}");
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn too_high_a_frame_rate_says_so() {
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/single_disc.toml");
@@ -306,6 +313,7 @@ fn too_high_a_frame_rate_says_so() {
     assert!(err.contains("above the limit of 1000 frames/s"), "{err}");
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn output_folder_stays_under_out() {
     // `name = ".."` would have written into the folder above out/: it is refused before any run.

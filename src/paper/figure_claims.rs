@@ -6,7 +6,6 @@ use super::common_claims::{longest_stall_s, MAX_STALL_S};
 use super::scene_run::SceneRun;
 use super::wall_following::{longest_wall_following, WALL_FOLLOWING_BAND_M, WALL_FOLLOWING_MIN_LENGTH_M};
 use crate::geometry::segments_intersect;
-use crate::world::Shape;
 use crate::Vec2;
 
 /// Half the window around the robots' closest approach in which Fig. 12's "passing each other"
@@ -94,7 +93,7 @@ pub fn passing_side(run: &SceneRun, robot: usize, k: usize) -> Option<f64> {
     if s.static_clearance_m[k] >= limit {
         return None;
     }
-    let shape = Shape::from_spec(&o.shape);
+    let shape = o.shape.shape();
     let nearest = shape.nearest_boundary_point(Vec2::from_array(o.position), s.position);
     let v = if s.velocity.length() > 1e-6 { s.velocity } else { track.goal - s.position };
     let cross = v.perp_dot(nearest - s.position);

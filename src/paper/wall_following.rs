@@ -57,7 +57,7 @@ fn qualifies(run: &SceneRun, track: &RobotTrack, i: usize, k: usize) -> bool {
     let s = &track.samples[i];
     let c = s.static_clearance_m[k];
     let o = &run.scenario.obstacles[k];
-    let shape = Shape::from_spec(&o.shape);
+    let shape = o.shape.shape();
     c.is_finite()
         && c < run.scenario.planner.static_range_m - track.radius_m
         && s.velocity.length() >= WALL_FOLLOWING_MIN_SPEED_MPS

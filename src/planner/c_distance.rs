@@ -1,6 +1,6 @@
 //! The C-distance li (Fig. 4, Prop. 4).
 
-use super::perception::PerceivedObstacle;
+use crate::model::PerceivedObstacle;
 use crate::Vec2;
 
 /// C-distance `li`: the distance from the robot's centre along the unit direction `e(Vi)` to

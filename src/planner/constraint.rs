@@ -6,7 +6,7 @@
 //! decision frame (x along v, y to its left; Vr the planning speed): its centre is `(-Vr, 0)`,
 //! its radius Vmax (`planner.speed_limit`, README "What the project chose").
 
-use crate::scenario::SpeedLimit;
+use crate::model::SpeedLimit;
 use crate::Vec2;
 
 /// Radius of the constraint circle (29a): `x² + y² <= (T1 amax)²`.

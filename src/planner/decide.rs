@@ -9,7 +9,6 @@ use super::fallback::{fallback_point, predicted_clearances, Hazard, Manoeuvre};
 use super::mutual_stop::MutualStop;
 use super::objective::{goal_guidance, GoalTerms, Objective};
 use super::obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
-use super::perception::{PerceivedObstacle, Perception};
 use super::psi_bound::psi_bound;
 use super::record::{CandidateRecord, DecisionRecord, GoalRecord, ObstacleRecord, WeightsRecord};
 use super::redesigned_angle::redesigned_tangent_angle;
@@ -18,7 +17,8 @@ use super::solver::{solve, DecisionSet};
 use super::stopping_distance::stopping_distance;
 use super::tangent_angles::tangent_angles;
 use crate::geometry::{angle_of, perp, unit};
-use crate::scenario::{Fallback, LowSpeedModel, OtherRobots, PlannerParams};
+use crate::model::{Fallback, LowSpeedModel, OtherRobots, PlannerParams};
+use crate::model::{PerceivedObstacle, Perception};
 use crate::sensing::SensedElement;
 use crate::Vec2;
 
@@ -455,8 +455,8 @@ pub fn emergency_point(urgent_relative_velocity: Option<Vec2>, velocity: Vec2, e
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::SpeedLimit;
     use crate::planner::PerceivedObstacle;
-    use crate::scenario::SpeedLimit;
     use crate::sensing::{clip_to_range, tangent_cones};
     use crate::world::Shape;
 

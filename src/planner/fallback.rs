@@ -23,7 +23,7 @@
 use super::constraint::FeasibleSet;
 use super::mutual_stop::MutualStop;
 use super::objective::Objective;
-use super::perception::PerceivedObstacle;
+use crate::model::PerceivedObstacle;
 use crate::Vec2;
 
 /// Samples of the braking phase.

@@ -2,7 +2,7 @@
 //! the renderer's decision panel draws it.
 
 use super::solver::DecisionSet;
-use crate::scenario::SpeedLimit;
+use crate::model::SpeedLimit;
 use serde::Serialize;
 
 /// The goal terms of the record.

@@ -1,5 +1,6 @@
 //! Scenario files: the TOML model, loading with located errors, and validation.
 
+mod convert;
 mod error;
 pub mod limits;
 mod load;

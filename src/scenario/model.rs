@@ -3,6 +3,11 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::model::{
+    ControlParams, Fallback, LowSpeedModel, OnContact, OtherRobots, PathMode, PlannerParams, SensorParams, SimParams,
+    SpeedLimit,
+};
+
 /// A whole scene: robots, obstacles and the settings of planner, sensor and controller.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -46,168 +51,6 @@ fn default_duration_s() -> f64 {
 }
 fn default_goal_tolerance_m() -> f64 {
     0.05
-}
-
-/// Which feasibility test the planner uses for an obstacle of low relative speed
-/// (ALGORITHM.md section 6b).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum LowSpeedModel {
-    /// The exact cone of directions when the relative speed is below `2 T1 amax` (default).
-    #[default]
-    Cone,
-    /// The paper to the letter: always the first-order dangerous band (28).
-    Band,
-}
-
-/// How a robot plans around another robot (ALGORITHM.md section 1: "another robot is, to each
-/// robot, a moving disc obstacle").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum OtherRobots {
-    /// Reciprocal (default): each of two robots takes half of the change of their relative
-    /// velocity that their DLs ask for, as in reciprocal velocity obstacles (van den Berg et al.
-    /// 2008): the other robot, planning by the same rule, takes the other half. Its DLs and
-    /// exact cone are those of relative speed Vi / 2 (the band offsets `Vi γ±` halve; the
-    /// cone's apex moves to `-Vi e(αi) / 2`).
-    #[default]
-    Reciprocal,
-    /// The paper to the letter: another robot is an obstacle that keeps its velocity. Two
-    /// robots that meet both take the whole change, overshoot together and, in contact at low
-    /// relative speed, flip between the two sides of each other's cone every period.
-    Obstacles,
-}
-
-/// What the planner does when neither `Ū_avoid ∩ Ωfea` nor `Ū_safe ∩ Ωfea` has a point (the
-/// paper falls back to all of Ωfea, ignoring the obstacles).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Fallback {
-    /// Full braking of the sum of the relative velocities of the threats on a collision course
-    /// (default): blind to static obstacles beside them.
-    #[default]
-    Braking,
-    /// The point of Ωfea whose braking manoeuvre keeps the most clearance: first to static
-    /// obstacles (never closer to one within the margin), then to moving ones and robots, then
-    /// the least J (`planner::fallback`).
-    Clearance,
-}
-
-/// How the speed limit `|v| <= Vmax` enters Ωfea (ALGORITHM.md section 5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum SpeedLimit {
-    /// The exact disc of admissible velocities (default): in the decision frame
-    /// `(Vr + x)² + y² <= Vmax²`, in place of the paper's linear cap.
-    #[default]
-    Exact,
-    /// The paper to the letter: the linear cap (29b) `x <= Vmax - Vr`, which a lateral change
-    /// exceeds (up to `sqrt(Vmax² + (T1 amax)²)`).
-    Paper,
-}
-
-/// The planner's settings. Defaults are the paper's (Sec. 4).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct PlannerParams {
-    /// Planning period T1 in seconds.
-    pub period_s: f64,
-    /// Weight k1 of (47).
-    pub k1: f64,
-    /// Weight k2 of (47).
-    pub k2: f64,
-    /// Gain ks of the redesigned tangent angles (41).
-    pub ks: f64,
-    /// Dead band δ: a tangent angle with |γ| <= δ is set to 0 (Sec. 4).
-    pub dead_band_rad: f64,
-    /// Static obstacles are considered only when closer than this to the robot's centre.
-    pub static_range_m: f64,
-    /// Safety margin added to the robot radius when obstacles are enlarged (Sec. 3.1).
-    pub margin_m: f64,
-    /// Low relative speed model (ALGORITHM.md section 6b).
-    pub low_speed_model: LowSpeedModel,
-    /// How other robots are avoided.
-    pub other_robots: OtherRobots,
-    /// The fallback when no avoid or safe point exists.
-    pub fallback: Fallback,
-    /// How the speed limit enters Ωfea.
-    pub speed_limit: SpeedLimit,
-}
-
-impl Default for PlannerParams {
-    fn default() -> Self {
-        Self {
-            period_s: 0.1,
-            k1: 0.8,
-            k2: 0.2,
-            ks: 100.0,
-            dead_band_rad: 0.02,
-            static_range_m: 1.0,
-            margin_m: 0.05,
-            low_speed_model: LowSpeedModel::Cone,
-            other_robots: OtherRobots::Reciprocal,
-            fallback: Fallback::Braking,
-            speed_limit: SpeedLimit::Exact,
-        }
-    }
-}
-
-/// The range sensor (8 sonars and a camera in the paper).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SensorParams {
-    /// Sensing range about the robot's centre.
-    pub range_m: f64,
-    /// Static obstacles block the view (default): another robot or a moving obstacle is not
-    /// sensed while every line of sight to its near side crosses a static obstacle, as for the
-    /// paper's sonars and camera. `false`: the sensor sees through everything (the paper's
-    /// simulations do not say).
-    pub occlusion: bool,
-}
-
-impl Default for SensorParams {
-    fn default() -> Self {
-        Self { range_m: 1.5, occlusion: true }
-    }
-}
-
-/// What the simulator does when a robot's true disc touches an obstacle or another robot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum OnContact {
-    /// The robot halts at the contact point and stays there for the rest of the run (default):
-    /// a collision ends its episode, as in CrowdNav and ir-sim. To the others it is then a
-    /// static disc.
-    #[default]
-    Stop,
-    /// The robot is pushed back to the surface and loses its velocity into it; it may go on.
-    Slide,
-}
-
-/// The simulator's settings (`[sim]`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct SimParams {
-    /// What a contact does.
-    pub on_contact: OnContact,
-}
-
-/// The computed-torque tracking controller (13), (17c)-(17d).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ControlParams {
-    /// Control steps per planning period (the control rate is `substeps / period_s`).
-    pub substeps: u32,
-    /// Velocity-error gain K2 of (17c), 1/s.
-    pub velocity_gain_per_s: f64,
-    /// Position-error gain K3 of (17c), 1/s².
-    pub position_gain_per_s2: f64,
-}
-
-impl Default for ControlParams {
-    fn default() -> Self {
-        Self { substeps: 10, velocity_gain_per_s: 40.0, position_gain_per_s2: 400.0 }
-    }
 }
 
 /// One omni-directional robot.
@@ -275,19 +118,6 @@ pub enum ShapeSpec {
     Polygon(Vec<[f64; 2]>),
     /// An open chain of segments (a wall).
     Polyline(Vec<[f64; 2]>),
-}
-
-/// How a path obstacle runs through its waypoints.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum PathMode {
-    /// There and back again, for ever.
-    #[default]
-    Pingpong,
-    /// Around the closed loop `position, waypoints..., position`, for ever.
-    Loop,
-    /// Once to the last waypoint, then stop.
-    Once,
 }
 
 /// A waypoint path: the obstacle moves from `position` through `waypoints` at `speed_mps`.

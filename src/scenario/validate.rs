@@ -463,7 +463,7 @@ fn check_obstacles(c: &mut Checker<'_, '_>, s: &Scenario) -> Vec<(usize, Shape, 
             path_ok &= c.positive_at_most(sp, path.speed_mps, MAX_SPEED_MPS, "m/s");
         }
         if pos_ok && shape_ok && path_ok {
-            shapes.push((i, Shape::from_spec(&o.shape), Motion::from_spec(o)));
+            shapes.push((i, o.shape.shape(), o.motion()));
         }
     }
     shapes

@@ -1,8 +1,8 @@
 //! Clipping a true boundary to the sensor disc (ALGORITHM.md section 2: only the part of the
 //! boundary within range is sensed).
 
-use super::element::SensedElement;
 use crate::geometry::{angle_of, segment_circle_crossings};
+use crate::model::SensedElement;
 use crate::world::Shape;
 use crate::Vec2;
 use std::f64::consts::TAU;

@@ -4,14 +4,13 @@
 
 mod angular_interval;
 mod clip;
-mod element;
 mod perceive;
 mod spatial_grid;
 mod tangent_cone;
 
+pub use crate::model::SensedElement;
 pub use angular_interval::{merge_circular, ArcInterval};
 pub use clip::clip_to_range;
-pub use element::SensedElement;
 pub use perceive::{perceive, ObstacleView, RobotView, SceneView};
 pub use spatial_grid::SpatialGrid;
 pub use tangent_cone::{tangent_cones, ConeGroup};

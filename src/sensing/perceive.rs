@@ -1,11 +1,11 @@
 //! Building one robot's [`Perception`] from a view of the scene.
 
 use super::clip::clip_to_range;
-use super::element::SensedElement;
 use super::spatial_grid::SpatialGrid;
 use super::tangent_cone::tangent_cones;
 use crate::geometry::{angle_of, distance_to_segment, segments_intersect, unit};
-use crate::planner::{PerceivedObstacle, Perception};
+use crate::model::SensedElement;
+use crate::model::{PerceivedObstacle, Perception};
 use crate::world::Shape;
 use crate::Vec2;
 

@@ -2,8 +2,9 @@
 //! grouped into the disjoint cones of directions that hit them.
 
 use super::angular_interval::merge_circular;
-use super::element::{Extent, SensedElement};
 use crate::geometry::{angle_of, wrap_angle};
+use crate::model::{Extent, PerceivedObstacle, SensedElement};
+use crate::Vec2;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// A cone of directions from the robot's centre that hit an enlarged sensed piece.
@@ -56,6 +57,33 @@ pub fn tangent_cones(elements: &[SensedElement], rho: f64) -> Vec<ConeGroup> {
             ConeGroup { center_rad, half_width_rad, inside: is_inside, distance_m, elements: members }
         })
         .collect()
+}
+
+impl PerceivedObstacle {
+    /// One tangent cone of a sensed obstacle, enlarged by `enlarge_m`, with zero acceleration.
+    pub fn from_cone(
+        name: &str,
+        part: usize,
+        is_static: bool,
+        velocity: Vec2,
+        enlarge_m: f64,
+        cone: ConeGroup,
+    ) -> Self {
+        PerceivedObstacle {
+            name: name.to_string(),
+            part,
+            is_static,
+            is_robot: false,
+            velocity,
+            acceleration: Vec2::ZERO,
+            cone_center_rad: cone.center_rad,
+            cone_half_width_rad: cone.half_width_rad,
+            inside: cone.inside,
+            distance_m: cone.distance_m,
+            enlarge_m,
+            elements: cone.elements,
+        }
+    }
 }
 
 #[cfg(test)]

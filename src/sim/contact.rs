@@ -14,7 +14,7 @@
 //! sliding) is pushed out of it along the contact normal, a passive body. Contacts between two
 //! moving obstacles are not the robots' business and are not resolved.
 
-use crate::scenario::OnContact;
+use crate::model::OnContact;
 use crate::world::Shape;
 use crate::Vec2;
 use serde::Serialize;

@@ -60,7 +60,7 @@ pub struct Metrics {
     /// Scenario name.
     pub scenario: String,
     /// Planner settings used.
-    pub planner: crate::scenario::PlannerParams,
+    pub planner: crate::model::PlannerParams,
     /// Simulated time at the end.
     pub sim_time_s: f64,
     /// Per robot.

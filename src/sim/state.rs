@@ -64,10 +64,6 @@ pub struct ObstacleInstance {
 impl ObstacleInstance {
     /// An obstacle from its scenario entry.
     pub fn from_spec(spec: &ObstacleSpec) -> Self {
-        ObstacleInstance {
-            name: spec.name.clone(),
-            shape: Shape::from_spec(&spec.shape),
-            motion: Motion::from_spec(spec),
-        }
+        ObstacleInstance { name: spec.name.clone(), shape: spec.shape.shape(), motion: spec.motion() }
     }
 }

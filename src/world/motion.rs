@@ -1,6 +1,6 @@
 //! How an obstacle moves: static, constant velocity, or along a waypoint path.
 
-use crate::scenario::{ObstacleSpec, PathMode};
+use crate::model::PathMode;
 use crate::Vec2;
 
 /// The motion of an obstacle's origin over time.
@@ -29,30 +29,32 @@ pub enum Motion {
 }
 
 impl Motion {
-    /// The motion a scenario obstacle describes.
-    pub fn from_spec(spec: &ObstacleSpec) -> Self {
-        let position = Vec2::from_array(spec.position);
-        if let Some(path) = &spec.path {
-            let mut points = vec![position];
-            points.extend(path.waypoints.iter().map(|p| Vec2::from_array(*p)));
-            if path.mode == PathMode::Loop {
-                points.push(position);
-            }
-            let mut arc_m = vec![0.0];
-            for w in points.windows(2) {
-                let last = *arc_m.last().unwrap_or(&0.0);
-                arc_m.push(last + (w[1] - w[0]).length());
-            }
-            if *arc_m.last().unwrap_or(&0.0) > 0.0 {
-                return Motion::Path { points, arc_m, speed_mps: path.speed_mps, mode: path.mode };
-            }
-            return Motion::Static(position);
-        }
-        let velocity = Vec2::from_array(spec.velocity);
+    /// An origin at `position` moving at constant `velocity` (static when it is zero).
+    pub fn constant(position: Vec2, velocity: Vec2) -> Self {
         if velocity == Vec2::ZERO {
             Motion::Static(position)
         } else {
             Motion::Constant { position, velocity }
+        }
+    }
+
+    /// An origin moving from `position` through `waypoints` at `speed_mps` (static when the
+    /// path has no length).
+    pub fn path(position: Vec2, waypoints: &[Vec2], speed_mps: f64, mode: PathMode) -> Self {
+        let mut points = vec![position];
+        points.extend_from_slice(waypoints);
+        if mode == PathMode::Loop {
+            points.push(position);
+        }
+        let mut arc_m = vec![0.0];
+        for w in points.windows(2) {
+            let last = *arc_m.last().unwrap_or(&0.0);
+            arc_m.push(last + (w[1] - w[0]).length());
+        }
+        if *arc_m.last().unwrap_or(&0.0) > 0.0 {
+            Motion::Path { points, arc_m, speed_mps, mode }
+        } else {
+            Motion::Static(position)
         }
     }
 
@@ -99,35 +101,28 @@ impl Motion {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::{PathSpec, ShapeSpec};
 
-    fn path_obstacle(mode: PathMode) -> ObstacleSpec {
-        ObstacleSpec {
-            name: "O".into(),
-            shape: ShapeSpec::Circle { radius_m: 0.2 },
-            position: [0.0, 0.0],
-            velocity: [0.0, 0.0],
-            path: Some(PathSpec { waypoints: vec![[2.0, 0.0]], speed_mps: 0.5, mode }),
-        }
+    fn path_obstacle(mode: PathMode) -> Motion {
+        Motion::path(Vec2::ZERO, &[Vec2::new(2.0, 0.0)], 0.5, mode)
     }
 
     #[test]
     fn pingpong_returns() {
-        let m = Motion::from_spec(&path_obstacle(PathMode::Pingpong));
+        let m = path_obstacle(PathMode::Pingpong);
         let (p, v) = m.state_at(6.0);
         assert!((p.x - 1.0).abs() < 1e-12 && (v.x + 0.5).abs() < 1e-12, "on the way back at t=6: {p} {v}");
     }
 
     #[test]
     fn once_stops_at_the_end() {
-        let m = Motion::from_spec(&path_obstacle(PathMode::Once));
+        let m = path_obstacle(PathMode::Once);
         let (p, v) = m.state_at(10.0);
         assert!((p.x - 2.0).abs() < 1e-12 && v == Vec2::ZERO, "stopped at the end: {p} {v}");
     }
 
     #[test]
     fn loop_wraps() {
-        let m = Motion::from_spec(&path_obstacle(PathMode::Loop));
+        let m = path_obstacle(PathMode::Loop);
         let (p, v) = m.state_at(5.0);
         assert!((p.x - 1.5).abs() < 1e-12 && (v.x + 0.5).abs() < 1e-12, "2.5 m along the 4 m loop: {p} {v}");
     }

@@ -1,7 +1,6 @@
 //! True obstacle shapes in local coordinates: disc, simple polygon (convex or not), polyline.
 
 use crate::geometry::{closest_point_on_segment, distance_to_segment};
-use crate::scenario::ShapeSpec;
 use crate::Vec2;
 
 /// A shape relative to its origin.
@@ -19,16 +18,6 @@ pub enum Shape {
 }
 
 impl Shape {
-    /// The shape a scenario describes.
-    pub fn from_spec(spec: &ShapeSpec) -> Self {
-        let pts = |v: &[[f64; 2]]| v.iter().map(|p| Vec2::from_array(*p)).collect::<Vec<_>>();
-        match spec {
-            ShapeSpec::Circle { radius_m } => Shape::Circle { radius_m: *radius_m },
-            ShapeSpec::Polygon(p) => Shape::Polygon(pts(p)),
-            ShapeSpec::Polyline(p) => Shape::Polyline(pts(p)),
-        }
-    }
-
     /// The boundary segments, placed at `origin` (empty for a disc).
     pub fn segments(&self, origin: Vec2) -> Vec<(Vec2, Vec2)> {
         match self {

@@ -1,7 +1,8 @@
 //! What the planner is given: the robot's own state and what its sensors saw, all local
-//! except the goal direction (ALGORITHM.md section 2).
+//! except the goal direction (ALGORITHM.md section 2). Built by [`crate::sensing`], read by
+//! [`crate::planner`].
 
-use crate::sensing::{ConeGroup, SensedElement};
+use super::element::SensedElement;
 use crate::Vec2;
 
 /// One sensed obstacle piece (one tangent cone), as one robot perceives it.
@@ -14,7 +15,7 @@ pub struct PerceivedObstacle {
     /// Whether the obstacle is static (static ones count only within the static range).
     pub is_static: bool,
     /// Whether it is another robot planning by the same method (see
-    /// [`crate::scenario::OtherRobots`]).
+    /// [`crate::model::OtherRobots`]).
     pub is_robot: bool,
     /// Its measured velocity vOi (world frame).
     pub velocity: Vec2,
@@ -32,33 +33,6 @@ pub struct PerceivedObstacle {
     pub enlarge_m: f64,
     /// The sensed boundary pieces, relative to the robot's centre.
     pub elements: Vec<SensedElement>,
-}
-
-impl PerceivedObstacle {
-    /// One tangent cone of a sensed obstacle, enlarged by `enlarge_m`, with zero acceleration.
-    pub fn from_cone(
-        name: &str,
-        part: usize,
-        is_static: bool,
-        velocity: Vec2,
-        enlarge_m: f64,
-        cone: ConeGroup,
-    ) -> Self {
-        PerceivedObstacle {
-            name: name.to_string(),
-            part,
-            is_static,
-            is_robot: false,
-            velocity,
-            acceleration: Vec2::ZERO,
-            cone_center_rad: cone.center_rad,
-            cone_half_width_rad: cone.half_width_rad,
-            inside: cone.inside,
-            distance_m: cone.distance_m,
-            enlarge_m,
-            elements: cone.elements,
-        }
-    }
 }
 
 /// Everything one planning step knows.

@@ -1,0 +1,14 @@
+//! The plain model layer: parameters, perceptions and sensed boundary pieces. It imports only
+//! [`crate::geometry`]; the scenario loader converts a file into it, sensing builds its
+//! perceptions, the planner reads them.
+
+mod element;
+mod params;
+mod perception;
+
+pub use element::{Extent, SensedElement};
+pub use params::{
+    ControlParams, Fallback, LowSpeedModel, OnContact, OtherRobots, PathMode, PlannerParams, SensorParams, SimParams,
+    SpeedLimit,
+};
+pub use perception::{PerceivedObstacle, Perception};
