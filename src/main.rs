@@ -69,11 +69,11 @@ enum Command {
         #[arg(long)]
         png: Option<PathBuf>,
         /// Size of the --png image, WIDTHxHEIGHT (default: square, the [render] height).
-        #[arg(long)]
-        size: Option<String>,
+        #[arg(long, value_parser = size_arg)]
+        size: Option<(u32, u32)>,
         /// Graphics backend for --png: auto, vulkan or gl (default: WGPU_BACKEND, else auto).
-        #[arg(long)]
-        backend: Option<String>,
+        #[arg(long, value_parser = backend_arg)]
+        backend: Option<BackendChoice>,
     },
     /// Run the paper's scenes (Figs. 8-14) and the scenes beyond it, check every claim, write
     /// the figures, metrics and SUMMARY.md; fails if a claim fails that is not a documented finding.
@@ -91,18 +91,18 @@ enum Command {
         /// --video-format says gif or mp4 (needs ffmpeg).
         #[arg(long)]
         video: bool,
-        /// Format of the --video files: apng, gif or mp4.
-        #[arg(long, requires = "video", default_value = "apng", value_parser = ["apng", "png", "gif", "mp4"])]
-        video_format: String,
+        /// Format of the --video files.
+        #[arg(long, requires = "video", value_enum, default_value_t = VideoFormatArg::Apng)]
+        video_format: VideoFormatArg,
         /// With --video: draw every N-th planning period (played in real time).
         #[arg(long, requires = "video", default_value_t = 1)]
         every: u64,
         /// With --video: frame size WIDTHxHEIGHT.
-        #[arg(long, requires = "video", default_value = "960x480")]
-        video_size: String,
+        #[arg(long, requires = "video", default_value = "960x480", value_parser = size_arg)]
+        video_size: (u32, u32),
         /// Graphics backend: auto, vulkan or gl (default: WGPU_BACKEND, else auto).
-        #[arg(long)]
-        backend: Option<String>,
+        #[arg(long, value_parser = backend_arg)]
+        backend: Option<BackendChoice>,
     },
     /// Validate scenario files and report every problem.
     Check {
@@ -135,12 +135,44 @@ struct PictureArgs {
     #[arg(long)]
     focus: Option<String>,
     /// Image size WIDTHxHEIGHT (default: [render] size, 1600x800).
-    #[arg(long)]
-    size: Option<String>,
+    #[arg(long, value_parser = size_arg)]
+    size: Option<(u32, u32)>,
     /// Graphics backend: auto, vulkan or gl (default: WGPU_BACKEND, else auto: a GPU, then
     /// Vulkan lavapipe, then GL llvmpipe).
-    #[arg(long)]
-    backend: Option<String>,
+    #[arg(long, value_parser = backend_arg)]
+    backend: Option<BackendChoice>,
+}
+
+/// The formats of `bdmp figures --video-format`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum VideoFormatArg {
+    /// Animated PNG, lossless (`<id>_video.png`).
+    #[value(alias = "png")]
+    Apng,
+    /// GIF, quantised to 256 colours.
+    Gif,
+    /// H.264 MP4 (needs ffmpeg on PATH).
+    Mp4,
+}
+
+impl VideoFormatArg {
+    fn extension(self) -> &'static str {
+        match self {
+            VideoFormatArg::Apng => "png",
+            VideoFormatArg::Gif => "gif",
+            VideoFormatArg::Mp4 => "mp4",
+        }
+    }
+}
+
+/// `--backend`: auto, vulkan, gl, metal or dx12.
+fn backend_arg(text: &str) -> std::result::Result<BackendChoice, String> {
+    BackendChoice::parse(text, "--backend").map_err(|e| e.to_string())
+}
+
+/// `--size WIDTHxHEIGHT`.
+fn size_arg(text: &str) -> std::result::Result<(u32, u32), String> {
+    parse_size(text).map_err(|e| e.to_string())
 }
 
 /// `--quiet`: nothing on stdout or stderr but errors (and `decide`'s JSON record, the
@@ -183,19 +215,30 @@ fn quiet_headless_driver() {
 }
 
 /// Open the renderer for `--backend` (or `WGPU_BACKEND`, or auto) and log the adapter.
-fn open_renderer(backend: Option<&str>) -> Result<Renderer> {
-    let choice = match backend {
-        Some(b) => BackendChoice::parse(b, "--backend")?,
-        None => BackendChoice::Auto,
-    };
-    quiet_headless_driver();
-    let renderer = Renderer::new(choice)?;
+fn open_renderer(backend: Option<BackendChoice>) -> Result<Renderer> {
+    let renderer = Renderer::new(backend.unwrap_or(BackendChoice::Auto))?;
     note!("renderer: {}", renderer.adapter_info());
     Ok(renderer)
 }
 
+impl Command {
+    /// Whether the command opens a graphics adapter.
+    fn renders(&self) -> bool {
+        match self {
+            Command::Run { no_render, .. } => !no_render,
+            Command::Decide { png, .. } => png.is_some(),
+            Command::Figures { no_render, .. } => !no_render,
+            Command::Check { .. } | Command::Video { .. } => false,
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Environment first, while this is the only thread (the Ctrl-C handler starts one).
+    if cli.command.renders() {
+        quiet_headless_driver();
+    }
     if let Err(e) = bdmp::interrupt::install_handler() {
         eprintln!("warning: Ctrl-C will not stop cleanly ({e})");
     }
@@ -217,230 +260,257 @@ fn run(cli: Cli) -> Result<()> {
     let progress_style = ProgressStyle::detect(cli.quiet);
     match cli.command {
         Command::Run { scenario, out, decisions, frames, every, no_render, picture, video, fps } => {
-            let s = load_file(&scenario)?;
-            let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
-            let sim = Simulation::new(&s);
-            // Open the video first: a bad extension or a missing ffmpeg fails before any work.
-            let video_writer = match &video {
-                Some(path) => {
-                    let rate = match fps {
-                        Some(f) => FrameRate::new(f)?,
-                        None => FrameRate::real_time(s.planner.period_s * every.max(1) as f64)?,
-                    };
-                    Some(VideoWriter::create(path, rate)?)
-                }
-                None => None,
-            };
-            let mut pictures = if no_render {
-                None
-            } else {
-                let size = match &picture.size {
-                    Some(text) => parse_size(text)?,
-                    None => (s.render.size[0], s.render.size[1]),
-                };
-                let options = PictureOptions {
-                    frames,
-                    every,
-                    size,
-                    focus: resolve_focus(&s, picture.focus.as_deref())?,
-                    encoder_threads: std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(2, 8),
-                };
-                let renderer = open_renderer(picture.backend.as_deref())?;
-                std::fs::create_dir_all(&dir)
-                    .with_context(|| format!("cannot create folder {}; fix: choose another --out", dir.display()))?;
-                let p = RunPictures::new(renderer, &sim, &dir, options)?;
-                Some(match video_writer {
-                    Some(v) => p.with_video(v),
-                    None => p,
-                })
-            };
-            let total = (s.duration_s / s.planner.period_s - 1e-9).ceil().max(0.0) as u64;
-            let mut progress = progress_style.start("simulation", "periods", Some(total));
-            let mut periods = 0;
-            let result = run_to_files(sim, &dir, RunOptions { decisions }, |sim, period| {
-                periods += 1;
-                progress.set_position(periods);
-                if let Some(p) = pictures.as_mut() {
-                    p.on_period(sim, period);
-                }
-            });
-            progress.finish(if result.is_ok() { "done" } else { "stopped" });
-            let summary = match result {
-                Ok(summary) => summary,
-                Err(e) => {
-                    // Let the frame encoders finish what they hold before counting what is kept.
-                    drop(pictures);
-                    let kept = if frames { kept_frames(&dir.join("frames")) } else { String::new() };
-                    return Err(anyhow::Error::new(e).context(format!("running {}{kept}", scenario.display())));
-                }
-            };
-            if let Some(p) = pictures {
-                let drawn = p.finish(&dir).context("drawing the run")?;
-                if drawn.frames > 0 {
-                    let n = drawn.frames as f64;
-                    let ms = |s: f64| 1e3 * s / n;
-                    say!(
-                        "frames: {} in {:.2} s ({:.1} frames/s) at {}x{}; per frame: compose {:.2} ms, prepare {:.2} ms, \
-                         render {:.2} ms, readback {:.2} ms (this thread); encode {:.2} ms, write {:.2} ms \
-                         (encoder threads); waited for encoders {:.2} ms; cached layer reused in {} frames, \
-                         drawn in {}",
-                        drawn.frames,
-                        drawn.frames_wall_s,
-                        drawn.frames_per_s(),
-                        drawn.size.0,
-                        drawn.size.1,
-                        ms(drawn.compose_s),
-                        ms(drawn.gpu.prepare_s),
-                        ms(drawn.gpu.render_s),
-                        ms(drawn.gpu.readback_s),
-                        ms(drawn.writer.encode_s),
-                        ms(drawn.writer.write_s),
-                        ms(drawn.writer.push_wait_s),
-                        drawn.gpu.layer_reused,
-                        drawn.gpu.layer_drawn,
-                    );
-                }
-                say!("wrote {} (adapter {})", drawn.figure.display(), drawn.adapter);
-                if let Some(path) = &video {
-                    say!("wrote {} ({} frames)", path.display(), drawn.frames);
-                }
-            }
-            let m = &summary.metrics;
-            for r in &m.robots {
-                if let Some(c) = &r.contact {
-                    say!(
-                        "{}: COLLIDED with {} at {:.1} s at ({:.3}, {:.3}){}",
-                        r.name,
-                        c.with,
-                        c.time_s,
-                        c.position[0],
-                        c.position[1],
-                        match s.sim.on_contact {
-                            bdmp::scenario::OnContact::Stop => ", halted there",
-                            bdmp::scenario::OnContact::Slide => ", slid on",
-                        }
-                    );
-                }
-                let goal = match r.time_to_goal_s {
-                    Some(t) => format!("goal at {t:.1} s"),
-                    None => format!("goal NOT reached ({:.2} m from it at the end)", r.final_distance_to_goal_m),
-                };
-                let clearance = r.min_clearance_m.map_or("-".to_string(), |c| format!("{c:.3} m"));
-                say!(
-                    "{}: {goal}, path {:.2} m, min clearance {clearance}, {} collisions, max |v| {:.3} m/s, max |a| {:.3} m/s², {} emergency steps",
-                    r.name, r.path_length_m, r.collisions, r.max_speed_mps, r.max_accel_mps2, r.emergency_steps
-                );
-            }
-            say!(
-                "wrote {} (sim time {:.1} s, decide median {:.1} us)",
-                dir.display(),
-                m.sim_time_s,
-                m.decide_time_us.median
-            );
-            Ok(())
+            let options = RunCommand { out, decisions, frames, every, no_render, picture, video, fps };
+            run_command(&scenario, options, progress_style)
         }
         Command::Decide { scenario, robot, at, png, size, backend } => {
-            let s = load_file(&scenario)?;
-            if !at.is_finite() || at < 0.0 {
-                bail!("--at {at} is not a time in seconds; fix: give 0 or a positive number");
-            }
-            if at > s.duration_s {
-                bail!(
-                    "--at {at} s is past the end of {} (duration_s = {} s); fix: give a time from 0 to {} s",
-                    scenario.display(),
-                    s.duration_s,
-                    s.duration_s
-                );
-            }
-            let index = match &robot {
-                Some(name) => s.robots.iter().position(|r| &r.name == name).with_context(|| {
-                    let names: Vec<&str> = s.robots.iter().map(|r| r.name.as_str()).collect();
-                    format!("no robot named {name:?} in {}; fix: use one of {names:?}", scenario.display())
-                })?,
-                None => 0,
-            };
-            let mut sim = Simulation::new(&s);
-            let periods = (at / s.planner.period_s + 1e-9).floor() as u64;
-            for _ in 0..periods {
-                if bdmp::interrupt::requested() {
-                    bail!("interrupted at t = {:.1} s: no record was printed", sim.time_s());
-                }
-                sim.step_period().with_context(|| format!("running {} to {at} s", scenario.display()))?;
-            }
-            let out = sim.plan();
-            let record = &out.decisions[index].record;
-            println!("{}", serde_json::to_string_pretty(record)?);
-            if let Some(path) = png {
-                let (w, h) = match &size {
-                    Some(text) => parse_size(text)?,
-                    None => (s.render.size[1], s.render.size[1]),
-                };
-                let mut renderer = open_renderer(backend.as_deref())?;
-                renderer.check_image_size((w, h))?;
-                let palette = Palette::new(
-                    s.obstacles.iter().map(|o| o.name.as_str()),
-                    s.robots.iter().map(|r| r.name.as_str()),
-                    &record.robot,
-                );
-                let image = renderer.render(&decision_scene(record, &palette, w, h)?)?;
-                write_png_atomic(&path, &image, png::Compression::Fast)?;
-                note!("wrote {}", path.display());
-            }
-            Ok(())
+            decide_command(&scenario, robot.as_deref(), at, png.as_deref(), size, backend)
         }
         Command::Figures { out, scenarios, no_render, video, video_format, every, video_size, backend } => {
-            let mut drawer = if no_render {
-                None
-            } else {
-                let video = if video {
-                    let extension = if video_format == "apng" { "png" } else { video_format.as_str() };
-                    Some(bdmp::paper::VideoOptions {
-                        extension: extension.to_string(),
-                        every,
-                        size: parse_size(&video_size)?,
-                    })
-                } else {
-                    None
-                };
-                Some(bdmp::paper::FigureDrawer::new(open_renderer(backend.as_deref())?, video)?)
-            };
-            let report = bdmp::paper::run_figures(&scenarios, &out, drawer.as_mut(), |line| say!("{line}"))?;
-            if !report.pictures.is_empty() {
-                say!("wrote {} pictures and videos into {}", report.pictures.len(), out.display());
-            }
-            say!("\n{}", bdmp::paper::scene_table(&report.outcomes));
-            say!("wrote {} ({:.2} s wall time)", report.summary_path.display(), report.wall_time_s);
-            let failures = report.unexpected_failures();
-            for c in &failures {
-                eprintln!("FAIL {} {}: {}", c.scene, c.claim, c.measured);
-            }
-            if !failures.is_empty() {
-                bail!("{} claims failed (see {})", failures.len(), report.summary_path.display());
-            }
-            Ok(())
+            let video = video.then(|| bdmp::paper::VideoOptions {
+                extension: video_format.extension().to_string(),
+                every,
+                size: video_size,
+            });
+            figures_command(&scenarios, &out, no_render, video, backend)
         }
-        Command::Check { scenarios } => {
-            let mut failed = 0;
-            for path in &scenarios {
-                match load_file(path) {
-                    Ok(s) => {
-                        say!("{}: ok ({} robots, {} obstacles)", path.display(), s.robots.len(), s.obstacles.len())
-                    }
-                    Err(e) => {
-                        eprintln!("{e}");
-                        failed += 1;
-                    }
-                }
-            }
-            if failed > 0 {
-                bail!("{failed} of {} scenario files are invalid", scenarios.len());
-            }
-            Ok(())
-        }
+        Command::Check { scenarios } => check_command(&scenarios),
         Command::Video { frames_dir, output, fps, period } => {
             video_command(&frames_dir, &output, fps, period, progress_style)
         }
     }
+}
+
+/// The options of `bdmp run` besides the scenario.
+struct RunCommand {
+    out: Option<PathBuf>,
+    decisions: bool,
+    frames: bool,
+    every: u64,
+    no_render: bool,
+    picture: PictureArgs,
+    video: Option<PathBuf>,
+    fps: Option<f64>,
+}
+
+/// `bdmp run`: simulate, write the data files and the pictures, print one line per robot.
+fn run_command(scenario: &Path, o: RunCommand, progress_style: ProgressStyle) -> Result<()> {
+    let s = load_file(scenario)?;
+    let dir = o.out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
+    let sim = Simulation::new(&s);
+    // Open the video first: a bad extension or a missing ffmpeg fails before any work.
+    let video_writer = match &o.video {
+        Some(path) => {
+            let rate = match o.fps {
+                Some(f) => FrameRate::new(f)?,
+                None => FrameRate::real_time(s.planner.period_s * o.every.max(1) as f64)?,
+            };
+            Some(VideoWriter::create(path, rate)?)
+        }
+        None => None,
+    };
+    let mut pictures = if o.no_render {
+        None
+    } else {
+        let options = PictureOptions {
+            frames: o.frames,
+            every: o.every,
+            size: o.picture.size.unwrap_or((s.render.size[0], s.render.size[1])),
+            focus: resolve_focus(&s, o.picture.focus.as_deref())?,
+            encoder_threads: std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(2, 8),
+        };
+        let renderer = open_renderer(o.picture.backend)?;
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create folder {}; fix: choose another --out", dir.display()))?;
+        let p = RunPictures::new(renderer, &sim, &dir, options)?;
+        Some(match video_writer {
+            Some(v) => p.with_video(v),
+            None => p,
+        })
+    };
+    let total = (s.duration_s / s.planner.period_s - 1e-9).ceil().max(0.0) as u64;
+    let mut progress = progress_style.start("simulation", "periods", Some(total));
+    let mut periods = 0;
+    let result = run_to_files(sim, &dir, RunOptions { decisions: o.decisions }, |sim, period| {
+        periods += 1;
+        progress.set_position(periods);
+        if let Some(p) = pictures.as_mut() {
+            p.on_period(sim, period);
+        }
+    });
+    progress.finish(if result.is_ok() { "done" } else { "stopped" });
+    let summary = match result {
+        Ok(summary) => summary,
+        Err(e) => {
+            // Let the frame encoders finish what they hold before counting what is kept.
+            drop(pictures);
+            let kept = if o.frames { kept_frames(&dir.join("frames")) } else { String::new() };
+            return Err(anyhow::Error::new(e).context(format!("running {}{kept}", scenario.display())));
+        }
+    };
+    if let Some(p) = pictures {
+        let drawn = p.finish(&dir).context("drawing the run")?;
+        report_pictures(&drawn, o.video.as_deref());
+    }
+    report_robots(&summary.metrics, s.sim.on_contact);
+    let m = &summary.metrics;
+    say!("wrote {} (sim time {:.1} s, decide median {:.1} us)", dir.display(), m.sim_time_s, m.decide_time_us.median);
+    Ok(())
+}
+
+/// The frame timings and the files of a drawn run.
+fn report_pictures(drawn: &bdmp::render::run::RunPicturesSummary, video: Option<&Path>) {
+    if drawn.frames > 0 {
+        let n = drawn.frames as f64;
+        let ms = |s: f64| 1e3 * s / n;
+        say!(
+            "frames: {} in {:.2} s ({:.1} frames/s) at {}x{}; per frame: compose {:.2} ms, prepare {:.2} ms, \
+             render {:.2} ms, readback {:.2} ms (this thread); encode {:.2} ms, write {:.2} ms \
+             (encoder threads); waited for encoders {:.2} ms; cached layer reused in {} frames, \
+             drawn in {}",
+            drawn.frames,
+            drawn.frames_wall_s,
+            drawn.frames_per_s(),
+            drawn.size.0,
+            drawn.size.1,
+            ms(drawn.compose_s),
+            ms(drawn.gpu.prepare_s),
+            ms(drawn.gpu.render_s),
+            ms(drawn.gpu.readback_s),
+            ms(drawn.writer.encode_s),
+            ms(drawn.writer.write_s),
+            ms(drawn.writer.push_wait_s),
+            drawn.gpu.layer_reused,
+            drawn.gpu.layer_drawn,
+        );
+    }
+    say!("wrote {} (adapter {})", drawn.figure.display(), drawn.adapter);
+    if let Some(path) = video {
+        say!("wrote {} ({} frames)", path.display(), drawn.frames);
+    }
+}
+
+/// One line per robot: its contact, if any, then its goal, path and limits.
+fn report_robots(m: &bdmp::sim::Metrics, on_contact: bdmp::scenario::OnContact) {
+    for r in &m.robots {
+        if let Some(c) = &r.contact {
+            say!(
+                "{}: COLLIDED with {} at {:.1} s at ({:.3}, {:.3}){}",
+                r.name,
+                c.with,
+                c.time_s,
+                c.position[0],
+                c.position[1],
+                match on_contact {
+                    bdmp::scenario::OnContact::Stop => ", halted there",
+                    bdmp::scenario::OnContact::Slide => ", slid on",
+                }
+            );
+        }
+        let goal = match r.time_to_goal_s {
+            Some(t) => format!("goal at {t:.1} s"),
+            None => format!("goal NOT reached ({:.2} m from it at the end)", r.final_distance_to_goal_m),
+        };
+        let clearance = r.min_clearance_m.map_or("-".to_string(), |c| format!("{c:.3} m"));
+        say!(
+            "{}: {goal}, path {:.2} m, min clearance {clearance}, {} collisions, max |v| {:.3} m/s, max |a| {:.3} m/s², {} emergency steps",
+            r.name, r.path_length_m, r.collisions, r.max_speed_mps, r.max_accel_mps2, r.emergency_steps
+        );
+    }
+}
+
+/// `bdmp decide`: one robot's decision record at a time, as JSON, and optionally its panel.
+fn decide_command(
+    scenario: &Path,
+    robot: Option<&str>,
+    at: f64,
+    png: Option<&Path>,
+    size: Option<(u32, u32)>,
+    backend: Option<BackendChoice>,
+) -> Result<()> {
+    let s = load_file(scenario)?;
+    if !at.is_finite() || at < 0.0 {
+        bail!("--at {at} is not a time in seconds; fix: give 0 or a positive number");
+    }
+    if at > s.duration_s {
+        bail!(
+            "--at {at} s is past the end of {} (duration_s = {} s); fix: give a time from 0 to {} s",
+            scenario.display(),
+            s.duration_s,
+            s.duration_s
+        );
+    }
+    let index = match robot {
+        Some(name) => s.robots.iter().position(|r| r.name == name).with_context(|| {
+            let names: Vec<&str> = s.robots.iter().map(|r| r.name.as_str()).collect();
+            format!("no robot named {name:?} in {}; fix: use one of {names:?}", scenario.display())
+        })?,
+        None => 0,
+    };
+    let out = bdmp::frame::plan_at(&s, at).with_context(|| format!("running {} to {at} s", scenario.display()))?;
+    let record = &out.decisions[index].record;
+    println!("{}", serde_json::to_string_pretty(record)?);
+    if let Some(path) = png {
+        let (w, h) = size.unwrap_or((s.render.size[1], s.render.size[1]));
+        let mut renderer = open_renderer(backend)?;
+        renderer.check_image_size((w, h))?;
+        let palette = Palette::new(
+            s.obstacles.iter().map(|o| o.name.as_str()),
+            s.robots.iter().map(|r| r.name.as_str()),
+            &record.robot,
+        );
+        let image = renderer.render(&decision_scene(record, &palette, w, h)?)?;
+        write_png_atomic(path, &image, png::Compression::Fast)?;
+        note!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `bdmp figures`: the paper's scenes, their claims, figures and SUMMARY.md.
+fn figures_command(
+    scenarios: &Path,
+    out: &Path,
+    no_render: bool,
+    video: Option<bdmp::paper::VideoOptions>,
+    backend: Option<BackendChoice>,
+) -> Result<()> {
+    let mut drawer =
+        if no_render { None } else { Some(bdmp::paper::FigureDrawer::new(open_renderer(backend)?, video)?) };
+    let report = bdmp::paper::run_figures(scenarios, out, drawer.as_mut(), |line| say!("{line}"))?;
+    if !report.pictures.is_empty() {
+        say!("wrote {} pictures and videos into {}", report.pictures.len(), out.display());
+    }
+    say!("\n{}", bdmp::paper::scene_table(&report.outcomes));
+    say!("wrote {} ({:.2} s wall time)", report.summary_path.display(), report.wall_time_s);
+    let failures = report.unexpected_failures();
+    for c in &failures {
+        eprintln!("FAIL {} {}: {}", c.scene, c.claim, c.measured);
+    }
+    if !failures.is_empty() {
+        bail!("{} claims failed (see {})", failures.len(), report.summary_path.display());
+    }
+    Ok(())
+}
+
+/// `bdmp check`: every problem of every file.
+fn check_command(scenarios: &[PathBuf]) -> Result<()> {
+    let mut failed = 0;
+    for (checked, path) in scenarios.iter().enumerate() {
+        if bdmp::interrupt::requested() {
+            bail!("interrupted after checking {checked} of {} files", scenarios.len());
+        }
+        match load_file(path) {
+            Ok(s) => say!("{}: ok ({} robots, {} obstacles)", path.display(), s.robots.len(), s.obstacles.len()),
+            Err(e) => {
+                eprintln!("{e}");
+                failed += 1;
+            }
+        }
+    }
+    if failed > 0 {
+        bail!("{failed} of {} scenario files are invalid", scenarios.len());
+    }
+    Ok(())
 }
 
 /// What an interrupted or failed run leaves in its frames folder, for its error message.

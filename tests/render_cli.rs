@@ -92,7 +92,8 @@ fn bad_size_and_unknown_focus_fail_with_a_fix() {
         let dir = temp_dir("size");
         let out =
             bdmp(&["run", "scenarios/single_disc.toml", "--out", dir.to_str().expect("utf-8"), "--size", size], &[]);
-        assert_eq!(out.status.code(), Some(1), "clean failure, not a panic: {}", stderr(&out));
+        // A bad argument is a usage error: clap's exit status 2, before any work.
+        assert_eq!(out.status.code(), Some(2), "clean failure, not a panic: {}", stderr(&out));
         assert!(stderr(&out).contains(size) && stderr(&out).contains("fix:"), "{}", stderr(&out));
         no_png_left(&dir);
     }

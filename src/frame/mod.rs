@@ -9,5 +9,5 @@ mod view;
 pub use figure_data::{FigureData, FigureObstacle, FigureRobot, Snapshot};
 pub use frame_data::{FrameData, ObstacleFrame, RobotFrame, WorldGeometry};
 pub use history::RunHistory;
-pub use replay::{figure_of_run, frame_at};
+pub use replay::{figure_of_run, frame_at, plan_at};
 pub use view::{fit_view, ViewBounds};

@@ -1,9 +1,20 @@
 //! Replaying a scenario to get its pictures' data without writing files: the frame of one
 //! planning period (tests, `bdmp decide`) and the figure of the whole run.
 use crate::scenario::Scenario;
-use crate::sim::{SimError, Simulation};
+use crate::sim::{PeriodOutput, SimError, Simulation};
 
 use super::{fit_view, FigureData, FrameData, RunHistory};
+
+/// Every robot's plan at `at_s` rounded down to a planning period: the scene is run to that
+/// period's start and planned there, without advancing (what `bdmp decide` prints).
+pub fn plan_at(scenario: &Scenario, at_s: f64) -> Result<PeriodOutput, SimError> {
+    let mut sim = Simulation::new(scenario);
+    let periods = (at_s.max(0.0) / scenario.planner.period_s + 1e-9).floor() as u64;
+    for _ in 0..periods {
+        sim.step_period()?;
+    }
+    Ok(sim.plan())
+}
 
 /// The frame of the planning period that starts at `at_s` rounded down to a period (the first
 /// period for 0), with `focus` indexing the robots; `None` when the run ends before then.
