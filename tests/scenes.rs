@@ -75,7 +75,7 @@ fn robot_crosses_a_moving_obstacle() {
 
 #[test]
 fn single_robot_among_static_obstacles_needs_no_emergency() {
-    // ALGORITHM.md section 9: zero emergencies where the closing speed allows it.
+    // docs/METHOD.md section 9: zero emergencies where the closing speed allows it.
     for name in ["single_disc", "wall", "gap"] {
         let m = run(&scenario(name));
         assert_eq!(m.robots[0].emergency_steps, 0, "{name}: braking emergencies");

@@ -1,5 +1,5 @@
 //! Robot dynamics (12)-(14) and the computed-torque tracking controller (17c)-(17d)
-//! (ALGORITHM.md section 7), and the stability bound of their discrete loop.
+//! (docs/METHOD.md section 7), and the stability bound of their discrete loop.
 
 mod plant;
 mod stability;

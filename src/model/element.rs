@@ -99,7 +99,7 @@ impl SensedElement {
     }
 
     /// The angular extent of the element enlarged by `rho`: the angular hull of the discs of
-    /// radius `rho` about its points (ALGORITHM.md section 2).
+    /// radius `rho` about its points (docs/METHOD.md section 2).
     pub fn extent(&self, rho: f64) -> Extent {
         let near = self.nearest_point();
         if near.length() < rho {

@@ -1,12 +1,12 @@
 //! The parameters of the planner, the sensor, the controller and the simulator, and how a path
-//! obstacle runs: plain values with the paper's defaults (ALGORITHM.md section 8). The
+//! obstacle runs: plain values with the paper's defaults (docs/METHOD.md section 8). The
 //! scenario file deserialises straight into them; the planner, sensing and the simulation read
 //! them and know nothing of files.
 
 use serde::{Deserialize, Serialize};
 
 /// Which feasibility test the planner uses for an obstacle of low relative speed
-/// (ALGORITHM.md section 6b).
+/// (docs/METHOD.md section 6b).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum LowSpeedModel {
@@ -17,7 +17,7 @@ pub enum LowSpeedModel {
     Band,
 }
 
-/// How a robot plans around another robot (ALGORITHM.md section 1: "another robot is, to each
+/// How a robot plans around another robot (docs/METHOD.md section 1: "another robot is, to each
 /// robot, a moving disc obstacle").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
@@ -50,7 +50,7 @@ pub enum Fallback {
     Clearance,
 }
 
-/// How the speed limit `|v| <= Vmax` enters Ωfea (ALGORITHM.md section 5).
+/// How the speed limit `|v| <= Vmax` enters Ωfea (docs/METHOD.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum SpeedLimit {
@@ -81,7 +81,7 @@ pub struct PlannerParams {
     pub static_range_m: f64,
     /// Safety margin added to the robot radius when obstacles are enlarged (Sec. 3.1).
     pub margin_m: f64,
-    /// Low relative speed model (ALGORITHM.md section 6b).
+    /// Low relative speed model (docs/METHOD.md section 6b).
     pub low_speed_model: LowSpeedModel,
     /// How other robots are avoided.
     pub other_robots: OtherRobots,

@@ -1,5 +1,5 @@
 //! What the planner is given: the robot's own state and what its sensors saw, all local
-//! except the goal direction (ALGORITHM.md section 2). Built by [`crate::sensing`], read by
+//! except the goal direction (docs/METHOD.md section 2). Built by [`crate::sensing`], read by
 //! [`crate::planner`].
 
 use super::element::SensedElement;

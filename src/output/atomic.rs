@@ -46,62 +46,106 @@ pub enum OutputError {
     },
 }
 
-/// A file being written under `NAME.tmpPID`; [`AtomicFile::commit`] renames it to `NAME`.
-/// Dropped without commit, the temporary file is removed.
-pub struct AtomicFile {
+/// The one mechanism behind every output file (data files, PNGs, frames, videos): a temporary
+/// sibling `NAME.tmpPID` ([`crate::interrupt::temp_sibling`]) that [`PendingPath::commit`]
+/// renames to `NAME` once complete. Dropped uncommitted (an error, Ctrl-C) it is removed, and
+/// the Ctrl-C deadline removes it too, so nothing half-written is ever left under either name.
+#[derive(Debug)]
+pub struct PendingPath {
     path: PathBuf,
     tmp: PathBuf,
+    armed: bool,
+}
+
+impl PendingPath {
+    /// Plans to write `path`: names (and registers) its temporary sibling, creates nothing.
+    pub fn new(path: &Path) -> PendingPath {
+        PendingPath { path: path.to_path_buf(), tmp: crate::interrupt::temp_sibling(path), armed: true }
+    }
+
+    /// A placeholder that names and removes nothing (to move a real one out of a value).
+    pub fn detached() -> PendingPath {
+        PendingPath { path: PathBuf::new(), tmp: PathBuf::new(), armed: false }
+    }
+
+    /// The final name.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The temporary name, where the content is written.
+    pub fn tmp(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// Optionally syncs the temporary file to disk, then renames it to the final name. On an
+    /// error the temporary file is removed.
+    pub fn commit(mut self, sync: bool) -> std::io::Result<()> {
+        let result = (|| {
+            if sync {
+                File::open(&self.tmp)?.sync_all()?;
+            }
+            std::fs::rename(&self.tmp, &self.path)
+        })();
+        if result.is_ok() {
+            self.armed = false;
+            crate::interrupt::release_temp(&self.tmp);
+        }
+        result
+    }
+}
+
+impl Drop for PendingPath {
+    fn drop(&mut self) {
+        if self.armed {
+            let _ = std::fs::remove_file(&self.tmp);
+            crate::interrupt::release_temp(&self.tmp);
+        }
+    }
+}
+
+/// A file being written under `NAME.tmpPID` (a [`PendingPath`]); [`AtomicFile::commit`] syncs
+/// and renames it to `NAME`. Dropped without commit, the temporary file is removed.
+pub struct AtomicFile {
+    // The writer is dropped (closed) before the pending path removes the temporary file.
     writer: Option<BufWriter<File>>,
+    pending: PendingPath,
 }
 
 impl AtomicFile {
     /// Starts writing `path` (its folder must exist).
     pub fn create(path: &Path) -> Result<Self, OutputError> {
-        let tmp = crate::interrupt::temp_sibling(path);
-        let file = match File::create(&tmp) {
-            Ok(f) => f,
-            Err(source) => {
-                crate::interrupt::release_temp(&tmp);
-                return Err(OutputError::Write { path: tmp.clone(), source });
-            }
-        };
-        Ok(AtomicFile { path: path.to_path_buf(), tmp, writer: Some(BufWriter::new(file)) })
+        let pending = PendingPath::new(path);
+        let file = File::create(pending.tmp())
+            .map_err(|source| OutputError::Write { path: pending.tmp().to_path_buf(), source })?;
+        Ok(AtomicFile { writer: Some(BufWriter::new(file)), pending })
+    }
+
+    fn write_error(&self, source: std::io::Error) -> OutputError {
+        OutputError::Write { path: self.pending.path().to_path_buf(), source }
     }
 
     /// Appends bytes.
     pub fn write_all(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
-        let w = self.writer.as_mut().ok_or_else(|| OutputError::Write {
-            path: self.path.clone(),
-            source: std::io::Error::other("already committed"),
-        })?;
-        w.write_all(bytes).map_err(|source| OutputError::Write { path: self.path.clone(), source })
+        match self.writer.as_mut() {
+            Some(w) => w
+                .write_all(bytes)
+                .map_err(|source| OutputError::Write { path: self.pending.path().to_path_buf(), source }),
+            None => Err(self.write_error(std::io::Error::other("already committed"))),
+        }
     }
 
     /// Flushes, syncs and renames into place.
     pub fn commit(mut self) -> Result<(), OutputError> {
-        let w = self.writer.take().ok_or_else(|| OutputError::Write {
-            path: self.path.clone(),
-            source: std::io::Error::other("already committed"),
-        })?;
-        let file =
-            w.into_inner().map_err(|e| OutputError::Write { path: self.path.clone(), source: e.into_error() })?;
-        file.sync_all().map_err(|source| OutputError::Write { path: self.path.clone(), source })?;
+        let Some(w) = self.writer.take() else {
+            return Err(self.write_error(std::io::Error::other("already committed")));
+        };
+        let file = w.into_inner().map_err(|e| self.write_error(e.into_error()))?;
+        file.sync_all().map_err(|e| self.write_error(e))?;
         drop(file);
-        let renamed = std::fs::rename(&self.tmp, &self.path);
-        if renamed.is_err() {
-            let _ = std::fs::remove_file(&self.tmp);
-        }
-        crate::interrupt::release_temp(&self.tmp);
-        renamed.map_err(|source| OutputError::Write { path: self.path.clone(), source })
-    }
-}
-
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        if self.writer.take().is_some() {
-            let _ = std::fs::remove_file(&self.tmp);
-            crate::interrupt::release_temp(&self.tmp);
-        }
+        let path = self.pending.path().to_path_buf();
+        let pending = std::mem::replace(&mut self.pending, PendingPath::detached());
+        pending.commit(false).map_err(|source| OutputError::Write { path, source })
     }
 }
 

@@ -4,5 +4,5 @@
 mod atomic;
 mod run_files;
 
-pub use atomic::{write_atomic, AtomicFile, OutputError};
+pub use atomic::{write_atomic, AtomicFile, OutputError, PendingPath};
 pub use run_files::{run_to_files, RunOptions, RunSummary};

@@ -1,4 +1,4 @@
-//! The claims every scene is checked for (ALGORITHM.md section 8): goals reached, no
+//! The claims every scene is checked for (docs/METHOD.md section 8): goals reached, no
 //! collision, |v| <= Vmax and |a| <= amax, no chattering, and emergencies only where the
 //! closing speed explains them (section 9).
 
@@ -152,7 +152,7 @@ pub fn single_robot_static(run: &SceneRun) -> bool {
     run.tracks.len() == 1 && run.scenario.obstacles.iter().all(|o| o.velocity == [0.0, 0.0] && o.path.is_none())
 }
 
-/// Why one emergency period happened (ALGORITHM.md section 9): a considered moving obstacle (a
+/// Why one emergency period happened (docs/METHOD.md section 9): a considered moving obstacle (a
 /// robot or a mover) on a collision course whose stopping distance at the closing speed,
 /// `li0 = Vi² / (2 amax)`, exceeds the C-distance `li` left to it, so that its Ψ is empty; or
 /// an obstacle closing in that demands braking (Ψ bound below 0: its safe part is the

@@ -1,6 +1,6 @@
 //! The wall-following measure: does a robot run along a static obstacle at a nearly constant
 //! clearance while that obstacle stands between it and its goal? The planner has no
-//! wall-following rule (ALGORITHM.md section 3); this measures whether the behaviour emerges
+//! wall-following rule (docs/METHOD.md section 3); this measures whether the behaviour emerges
 //! from collision avoidance alone, as the paper says of Figs. 8 and 9.
 
 use super::scene_run::{RobotTrack, SceneRun};

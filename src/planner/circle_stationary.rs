@@ -1,5 +1,5 @@
 //! Stationary points of the evaluation function on the constraint circle: the candidates where
-//! the minimiser lies on the circle's arc (ALGORITHM.md section 6), found exactly from the
+//! the minimiser lies on the circle's arc (docs/METHOD.md section 6), found exactly from the
 //! Lagrange (secular) equation.
 
 use super::objective::Objective;

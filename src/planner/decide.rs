@@ -79,7 +79,7 @@ pub struct DecisionSpace {
     pub obstacle_records: Vec<ObstacleRecord>,
 }
 
-/// Builds the decision-making space (sections 1-5 of ALGORITHM.md) from a perception.
+/// Builds the decision-making space (sections 1-5 of docs/METHOD.md) from a perception.
 pub fn decision_space(perception: &Perception, params: &PlannerParams) -> DecisionSpace {
     let t1 = params.period_s;
     let amax = perception.max_accel_mps2;
@@ -123,7 +123,7 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         // found every direction blocked and stayed there.
         let stop_speed = relative_velocity(perception.velocity, o.velocity).length();
         let li0 = stopping_distance(stop_speed, amax, o.acceleration.dot(e_vi));
-        // (41) redesigns the DLs of an obstacle on a collision course only (ALGORITHM.md section
+        // (41) redesigns the DLs of an obstacle on a collision course only (docs/METHOD.md section
         // 4). Off a collision course li is infinite (Prop. 4) except when the robot's centre is
         // already inside the enlargement (li = 0): redesigning there would send two tangent
         // angles of the same sign to the same ±π and collapse the band, freeing the robot to

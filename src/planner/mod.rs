@@ -1,4 +1,4 @@
-//! The BDMP planner (ALGORITHM.md sections 1-7): a pure function from a robot's perception to
+//! The BDMP planner (docs/METHOD.md sections 1-7): a pure function from a robot's perception to
 //! its decision point and acceleration. Each equation lives in a function named after it.
 
 mod c_distance;

@@ -1,5 +1,5 @@
 //! One obstacle's constraint in the decision-making space: its dangerous region (the band (28),
-//! or the exact cone of ALGORITHM.md section 6b at low relative speed) and its safe part Ψi.
+//! or the exact cone of docs/METHOD.md section 6b at low relative speed) and its safe part Ψi.
 
 use super::decision_line::{DangerousBand, DecisionLine};
 use super::mutual_stop::MutualStop;
@@ -12,7 +12,7 @@ pub(crate) const LINE_EPS: f64 = 1e-12;
 /// Angular tolerance for the exact cone's boundary rays.
 const ANGLE_EPS: f64 = 1e-9;
 
-/// The exact cone (ALGORITHM.md section 6b): `Vi + Δv` must point outside the directions
+/// The exact cone (docs/METHOD.md section 6b): `Vi + Δv` must point outside the directions
 /// `(αi + γ̄i-, αi + γ̄i+)`, in the decision frame. Its boundary: two rays from the apex
 /// `-Vi (cos αi, sin αi)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,7 +88,7 @@ pub struct SafePart {
     /// The bound of (35)-(38) (`-∞`: no point of the band is safe by (35) itself).
     pub bound: f64,
     /// Full braking along `e(Vi)`, `-T1 amax e(Vi)`, where it stops the robot within li plus
-    /// [`crate::planner::PSI_DISTANCE_SLACK_M`] although (35) with the exact li just misses the
+    /// `PSI_DISTANCE_SLACK_M` (planner/decide.rs) although (35) with the exact li just misses the
     /// circle: an isolated safe point (see that constant for why).
     pub brake_point: Option<Vec2>,
 }

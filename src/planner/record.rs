@@ -71,7 +71,7 @@ pub struct ObstacleRecord {
     pub psi_direction: Option<[f64; 2]>,
     /// Ψ: `psi_direction · p <= psi_bound` (`null`: no safe part; a very large value: all).
     pub psi_bound: Option<f64>,
-    /// `band` or `cone` (ALGORITHM.md section 6b).
+    /// `band` or `cone` (docs/METHOD.md section 6b).
     pub model: &'static str,
     /// Another robot avoided reciprocally: the least clearance (m) between the two enlarged
     /// discs if this robot coasts this period (decision 0) and then both brake to rest
@@ -104,7 +104,8 @@ pub struct DecisionRecord {
     pub speed_mps: f64,
     /// θr used for planning (world angle of the decision frame's x axis).
     pub heading_rad: f64,
-    /// Whether the robot was at rest and planned with `0.05 e(G - R)` (Sec. 3.3).
+    /// Whether the robot was at rest and planned with the virtual velocity `T1 amax e(G - R)`
+    /// (Sec. 3.3).
     pub virtual_velocity: bool,
     /// At rest, what the start rule did (see `planner::decide::REST_KEEP_MARGINS`): `null` (the
     /// solver's point was a start that approaches nothing close), `"redirected"` (the best

@@ -1,4 +1,4 @@
-//! Relative velocity and its angle α (ALGORITHM.md section 1).
+//! Relative velocity and its angle α (docs/METHOD.md section 1).
 
 use crate::geometry::wrap_angle;
 use crate::Vec2;

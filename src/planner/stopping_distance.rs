@@ -16,7 +16,7 @@ mod tests {
 
     #[test]
     fn two_robots_head_on_need_a_metre() {
-        // ALGORITHM.md section 9: closing at 1 m/s with amax 0.5 needs li0 = 1 m.
+        // docs/METHOD.md section 9: closing at 1 m/s with amax 0.5 needs li0 = 1 m.
         assert!((stopping_distance(1.0, 0.5, 0.0) - 1.0).abs() < 1e-15, "1 m");
         assert!((stopping_distance(0.5, 0.5, 0.0) - 0.25).abs() < 1e-15, "0.25 m");
         assert!(stopping_distance(0.5, 0.5, -0.5).is_infinite(), "cannot out-brake");

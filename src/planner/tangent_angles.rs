@@ -1,4 +1,4 @@
-//! Tangent angles γ± (ALGORITHM.md section 1).
+//! Tangent angles γ± (docs/METHOD.md section 1).
 
 use crate::geometry::wrap_angle;
 

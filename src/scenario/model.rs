@@ -1,5 +1,5 @@
 //! The scenario model: serde structs with `deny_unknown_fields` and the paper's values
-//! (ALGORITHM.md section 8) as defaults.
+//! (docs/METHOD.md section 8) as defaults.
 
 use serde::{Deserialize, Serialize};
 
@@ -23,13 +23,13 @@ pub struct Scenario {
     /// A robot whose centre is this close to its goal has reached it.
     #[serde(default = "default_goal_tolerance_m")]
     pub goal_tolerance_m: f64,
-    /// The planner's settings (ALGORITHM.md sections 4-6).
+    /// The planner's settings (docs/METHOD.md sections 4-6).
     #[serde(default)]
     pub planner: PlannerParams,
     /// The range sensor.
     #[serde(default)]
     pub sensor: SensorParams,
-    /// The tracking controller and its control rate (ALGORITHM.md section 7).
+    /// The tracking controller and its control rate (docs/METHOD.md section 7).
     #[serde(default)]
     pub control: ControlParams,
     /// The simulator's own settings (what a contact does).

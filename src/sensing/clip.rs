@@ -1,4 +1,4 @@
-//! Clipping a true boundary to the sensor disc (ALGORITHM.md section 2: only the part of the
+//! Clipping a true boundary to the sensor disc (docs/METHOD.md section 2: only the part of the
 //! boundary within range is sensed).
 
 use crate::geometry::{angle_of, segment_circle_crossings};

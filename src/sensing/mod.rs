@@ -1,4 +1,4 @@
-//! Sensing (ALGORITHM.md section 2): what one robot perceives of the world, in its own local
+//! Sensing (docs/METHOD.md section 2): what one robot perceives of the world, in its own local
 //! coordinates: range-limited, clipped boundaries, enlarged by radius plus margin, grouped into
 //! tangent cones.
 

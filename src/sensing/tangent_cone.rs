@@ -1,4 +1,4 @@
-//! Tangent cones (ALGORITHM.md sections 1-2): the sensed elements of one obstacle, enlarged,
+//! Tangent cones (docs/METHOD.md sections 1-2): the sensed elements of one obstacle, enlarged,
 //! grouped into the disjoint cones of directions that hit them.
 
 use super::angular_interval::merge_circular;

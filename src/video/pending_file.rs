@@ -1,17 +1,15 @@
-//! An output written under a temporary name and renamed into place only when complete.
+//! A video written under a temporary name and renamed into place only when complete: the
+//! project's one [`PendingPath`] with the video module's errors and its folder created.
 
 use super::VideoError;
-use std::path::{Path, PathBuf};
+use crate::output::PendingPath;
+use std::path::Path;
 
 /// The temporary name `NAME.tmpPID` beside `NAME`; [`PendingFile::commit`] renames it.
 /// Dropped uncommitted, the temporary file is removed (an error, Ctrl-C), so nothing
 /// half-written is ever left under either name.
 #[derive(Debug)]
-pub(crate) struct PendingFile {
-    path: PathBuf,
-    tmp: PathBuf,
-    armed: bool,
-}
+pub(crate) struct PendingFile(PendingPath);
 
 impl PendingFile {
     /// Plans to write `path`: creates its folder, names the temporary file, creates nothing else.
@@ -19,45 +17,32 @@ impl PendingFile {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|source| VideoError::Write { path: dir.to_path_buf(), source })?;
         }
-        Ok(PendingFile { path: path.to_path_buf(), tmp: crate::interrupt::temp_sibling(path), armed: true })
+        Ok(PendingFile(PendingPath::new(path)))
     }
 
     /// A placeholder that names and removes nothing (to move a real one out of a value).
     pub(crate) fn detached() -> PendingFile {
-        PendingFile { path: PathBuf::new(), tmp: PathBuf::new(), armed: false }
+        PendingFile(PendingPath::detached())
     }
 
     /// The final name.
     pub(crate) fn path(&self) -> &Path {
-        &self.path
+        self.0.path()
     }
 
     /// The temporary name.
     pub(crate) fn tmp(&self) -> &Path {
-        &self.tmp
+        self.0.tmp()
     }
 
     /// Creates (truncates) the temporary file.
     pub(crate) fn create(&self) -> Result<std::fs::File, VideoError> {
-        std::fs::File::create(&self.tmp).map_err(|source| VideoError::Write { path: self.tmp.clone(), source })
+        std::fs::File::create(self.tmp()).map_err(|source| VideoError::Write { path: self.tmp().to_path_buf(), source })
     }
 
     /// Syncs the temporary file to disk and renames it to the final name.
-    pub(crate) fn commit(mut self) -> Result<(), VideoError> {
-        let write_error = |source| VideoError::Write { path: self.path.clone(), source };
-        std::fs::File::open(&self.tmp).and_then(|f| f.sync_all()).map_err(write_error)?;
-        std::fs::rename(&self.tmp, &self.path).map_err(write_error)?;
-        crate::interrupt::release_temp(&self.tmp);
-        self.armed = false;
-        Ok(())
-    }
-}
-
-impl Drop for PendingFile {
-    fn drop(&mut self) {
-        if self.armed {
-            let _ = std::fs::remove_file(&self.tmp);
-            crate::interrupt::release_temp(&self.tmp);
-        }
+    pub(crate) fn commit(self) -> Result<(), VideoError> {
+        let path = self.path().to_path_buf();
+        self.0.commit(true).map_err(|source| VideoError::Write { path, source })
     }
 }

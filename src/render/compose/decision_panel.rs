@@ -1,4 +1,4 @@
-//! The right panel of a frame: the focus robot's decision-making space (ALGORITHM.md section
+//! The right panel of a frame: the focus robot's decision-making space (docs/METHOD.md section
 //! 4), drawn from its decision record, with axes `x = ΔVr·T1`, `y = Vr·Δθr·T1` in m/s.
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -45,7 +45,7 @@ fn lerp(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
 }
 
 /// The dangerous region of one obstacle as convex pieces: the band (28) clipped to `window`,
-/// or the exact cone (ALGORITHM.md section 6b) split into wedges of at most 90 degrees.
+/// or the exact cone (docs/METHOD.md section 6b) split into wedges of at most 90 degrees.
 fn dangerous_region(o: &ObstacleRecord, window: &[[f64; 2]], reach: f64) -> Vec<Vec<[f64; 2]>> {
     if o.model == "cone" {
         let apex = [-o.dl_speed_mps * o.alpha_rad.cos(), -o.dl_speed_mps * o.alpha_rad.sin()];

@@ -52,25 +52,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// skip the flush (a reader still never sees a partial file under the final name; only a power
 /// cut could leave an empty one).
 pub(crate) fn write_atomic_with(path: &Path, bytes: &[u8], sync: bool) -> Result<(), OutputError> {
-    let tmp = crate::interrupt::temp_sibling(path);
+    // Dropped on an error, the pending path removes the partial temporary file.
+    let pending = crate::output::PendingPath::new(path);
     let io = |action: &'static str, p: &Path| {
         let p = p.to_path_buf();
         move |source| OutputError::Io { action, path: p, source }
     };
-    let result = (|| {
-        let mut file = std::fs::File::create(&tmp).map_err(io("creating", &tmp))?;
-        file.write_all(bytes).map_err(io("writing", &tmp))?;
-        if sync {
-            file.sync_all().map_err(io("flushing", &tmp))?;
-        }
-        std::fs::rename(&tmp, path).map_err(io("renaming into", path))
-    })();
-    if result.is_err() {
-        // Best effort: do not leave a partial temporary file behind.
-        let _ = std::fs::remove_file(&tmp);
-    }
-    crate::interrupt::release_temp(&tmp);
-    result
+    let mut file = std::fs::File::create(pending.tmp()).map_err(io("creating", pending.tmp()))?;
+    file.write_all(bytes).map_err(io("writing", pending.tmp()))?;
+    drop(file);
+    pending.commit(sync).map_err(io("renaming into", path))
 }
 
 /// Encode `image` and write it to `path` atomically.
