@@ -175,7 +175,7 @@ fn mp4_without_ffmpeg_on_path_fails_naming_the_package_and_other_formats() {
 #[test]
 fn unknown_extension_lists_the_formats() {
     let dir = temp_dir("ext");
-    let e = VideoWriter::create(&dir.join("a.avi"), FrameRate::PAPER_REAL_TIME).err().expect("avi is refused");
+    let e = VideoWriter::create(&dir.join("a.avi"), FrameRate::PAPER_REAL_TIME).expect_err("avi is refused");
     assert!(matches!(e, VideoError::UnknownFormat { .. }), "kind: {e}");
     let text = e.to_string();
     assert!(text.contains(".png") && text.contains(".gif") && text.contains(".mp4"), "lists formats: {text}");

@@ -156,6 +156,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     f.commit()
 }
 
+impl std::fmt::Debug for AtomicFile {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("AtomicFile").field("pending", &self.pending).field("open", &self.writer.is_some()).finish()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

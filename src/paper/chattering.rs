@@ -43,14 +43,14 @@ pub const MIN_JUDGED_PATH_M: f64 = 3.0;
 /// 1.5 mm): in fig11, three robots braking into each other inside their safe parts Ψ wobble the
 /// heading by ±0.03 rad each period while the decision's y flips sign (see
 /// [`turn_sign_changes`]); the path does not zig-zag.
-pub const HEADING_REVERSAL_RAD: f64 = 0.05;
+pub(super) const HEADING_REVERSAL_RAD: f64 = 0.05;
 
 /// Below this speed the heading is not defined well enough to follow, m/s.
-pub const MIN_HEADING_SPEED_MPS: f64 = 0.02;
+pub(super) const MIN_HEADING_SPEED_MPS: f64 = 0.02;
 
 /// Reversals of the heading's turning direction before `until_s` (the goal time, or the end of
 /// the run), with a hysteresis of [`HEADING_REVERSAL_RAD`] (see the module notes).
-pub fn heading_reversals(track: &RobotTrack, until_s: f64) -> u32 {
+pub(super) fn heading_reversals(track: &RobotTrack, until_s: f64) -> u32 {
     let mut headings = track
         .samples
         .iter()

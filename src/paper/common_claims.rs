@@ -58,7 +58,7 @@ fn names_join(parts: Vec<String>) -> String {
 }
 
 /// Every robot reaches its goal within the scene's duration.
-pub fn goal_reached(id: &str, run: &SceneRun) -> ClaimResult {
+pub(super) fn goal_reached(id: &str, run: &SceneRun) -> ClaimResult {
     let parts = run
         .metrics
         .robots
@@ -79,7 +79,7 @@ pub fn goal_reached(id: &str, run: &SceneRun) -> ClaimResult {
 }
 
 /// Zero collisions with true shapes, and a positive least clearance.
-pub fn no_collision(id: &str, run: &SceneRun) -> ClaimResult {
+pub(super) fn no_collision(id: &str, run: &SceneRun) -> ClaimResult {
     let collisions: u32 = run.metrics.robots.iter().map(|r| r.collisions).sum();
     let least = run.metrics.robots.iter().filter_map(|r| r.min_clearance_m).fold(f64::INFINITY, f64::min);
     let contacts: Vec<String> = run
@@ -96,7 +96,7 @@ pub fn no_collision(id: &str, run: &SceneRun) -> ClaimResult {
 }
 
 /// |v| <= Vmax throughout, within [`LIMIT_TOLERANCE`].
-pub fn speed_within_vmax(id: &str, run: &SceneRun) -> ClaimResult {
+pub(super) fn speed_within_vmax(id: &str, run: &SceneRun) -> ClaimResult {
     let (mut worst, mut pass) = (0.0_f64, true);
     for (m, t) in run.metrics.robots.iter().zip(&run.tracks) {
         worst = worst.max(m.max_speed_mps / t.max_speed_mps);
@@ -108,7 +108,7 @@ pub fn speed_within_vmax(id: &str, run: &SceneRun) -> ClaimResult {
 }
 
 /// |a| <= amax throughout, within [`LIMIT_TOLERANCE`].
-pub fn accel_within_amax(id: &str, run: &SceneRun) -> ClaimResult {
+pub(super) fn accel_within_amax(id: &str, run: &SceneRun) -> ClaimResult {
     let (mut worst, mut pass) = (0.0_f64, true);
     for (m, t) in run.metrics.robots.iter().zip(&run.tracks) {
         worst = worst.max(m.max_accel_mps2 / t.max_accel_mps2);
@@ -121,7 +121,7 @@ pub fn accel_within_amax(id: &str, run: &SceneRun) -> ClaimResult {
 
 /// No chattering: heading reversals along each path within [`MAX_TURN_SIGN_CHANGES_PER_M`]
 /// (see [`super::chattering`]); the raw sign changes of the decision's y are reported beside.
-pub fn no_chattering(id: &str, run: &SceneRun) -> ClaimResult {
+pub(super) fn no_chattering(id: &str, run: &SceneRun) -> ClaimResult {
     let mut pass = true;
     let parts = run
         .tracks
@@ -190,7 +190,7 @@ pub fn emergency_cause(sample: &PeriodSample) -> Option<(&str, f64)> {
 
 /// Emergencies: none for one robot among static obstacles; elsewhere counted, and each one
 /// explained by a closing speed whose stopping distance exceeds the distance left.
-pub fn emergencies(id: &str, run: &SceneRun) -> ClaimResult {
+pub(super) fn emergencies(id: &str, run: &SceneRun) -> ClaimResult {
     let total: u32 = run.metrics.robots.iter().map(|r| r.emergency_steps).sum();
     if single_robot_static(run) {
         return ClaimResult::new(id, "no_emergency", format!("{total} emergency steps"), total == 0);

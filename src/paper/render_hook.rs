@@ -268,3 +268,15 @@ impl SceneRecorder<'_> {
         Ok((figure, path))
     }
 }
+
+impl std::fmt::Debug for FigureDrawer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FigureDrawer").field("renderer", &self.renderer).field("video", &self.video).finish()
+    }
+}
+
+impl std::fmt::Debug for SceneRecorder<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SceneRecorder").finish_non_exhaustive()
+    }
+}

@@ -33,13 +33,13 @@ pub const VIRTUAL_SPEED_THRESHOLD_MPS: f64 = 1e-9;
 /// the ray cast rounds at 1e-11 m; without slack, exact full braking at `li = li0` would then
 /// count as an emergency. The slack admits only that one braking point (the exact Ψ line stays
 /// where (35) puts it), so the robot never rides into the slack.
-pub const PSI_DISTANCE_SLACK_M: f64 = 1e-4;
+pub(super) const PSI_DISTANCE_SLACK_M: f64 = 1e-4;
 
 /// At rest, a start may not approach any obstacle whose true clearance is below this many
 /// margins. (The margin itself is protected by the cones and Ψ; between one and two margins a
 /// robot at rest that starts towards an obstacle, brakes and is at rest again creeps towards
 /// it, period after period: the stop-go creeping of a robot in a pocket of clutter.)
-pub const REST_KEEP_MARGINS: f64 = 2.0;
+pub(super) const REST_KEEP_MARGINS: f64 = 2.0;
 
 /// Relative speeds below this are treated as zero when taking a direction.
 const ZERO_RELATIVE_SPEED_MPS: f64 = 1e-12;

@@ -174,6 +174,16 @@ fn hidden(eye: Vec2, occluders: &[Occluder<'_>], points: impl FnOnce() -> Vec<Ve
             .all(|&p| occluders.iter().any(|o| o.blocks(eye, eye + p) || o.shape.contains(o.origin, eye + p)))
 }
 
+impl std::fmt::Debug for SceneView<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SceneView")
+            .field("time_s", &self.time_s)
+            .field("robots", &self.robots.len())
+            .field("obstacles", &self.obstacles.len())
+            .finish_non_exhaustive()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -532,3 +532,13 @@ impl Simulation {
         }
     }
 }
+
+impl std::fmt::Debug for Simulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Simulation")
+            .field("scenario", &self.scenario.name)
+            .field("time_s", &self.time_s())
+            .field("robots", &self.robots)
+            .finish_non_exhaustive()
+    }
+}

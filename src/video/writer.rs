@@ -130,3 +130,9 @@ impl VideoWriter {
         Ok(self.frames)
     }
 }
+
+impl std::fmt::Debug for VideoWriter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("VideoWriter").field("path", &self.path).finish_non_exhaustive()
+    }
+}

@@ -14,16 +14,16 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// SplitMix64: a small deterministic generator.
-pub struct Rng(u64);
+pub(crate) struct Rng(u64);
 
 impl Rng {
     /// A generator from a seed.
-    pub fn new(seed: u64) -> Rng {
+    pub(crate) fn new(seed: u64) -> Rng {
         Rng(seed ^ 0x9e37_79b9_7f4a_7c15)
     }
 
     /// The next 64 random bits.
-    pub fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -32,13 +32,13 @@ impl Rng {
     }
 
     /// A number in `0..n` (`n > 0`).
-    pub fn below(&mut self, n: usize) -> usize {
+    pub(crate) fn below(&mut self, n: usize) -> usize {
         (self.next() % n as u64) as usize
     }
 }
 
 /// Every `.toml` file under `dir`, sorted by path, with its bytes.
-pub fn corpus(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+pub(crate) fn corpus(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     let mut files = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -63,7 +63,7 @@ const EXTREMES: &[&str] =
     &["nan", "inf", "-inf", "1e308", "-1e308", "-0.0", "0", "1e-308", "1e9", "-1", "4294967296", "1e6", "100.000001"];
 
 /// One mutated file.
-pub struct Case {
+pub(crate) struct Case {
     /// The file it came from.
     pub base: PathBuf,
     /// What was done to it, in order.
@@ -163,7 +163,7 @@ fn mutate(bytes: &mut Vec<u8>, rng: &mut Rng) -> String {
 }
 
 /// The case of `seed` over `corpus`.
-pub fn make_case(corpus: &[(PathBuf, Vec<u8>)], seed: u64) -> Case {
+pub(crate) fn make_case(corpus: &[(PathBuf, Vec<u8>)], seed: u64) -> Case {
     let mut rng = Rng::new(seed);
     let (base, bytes) = &corpus[rng.below(corpus.len())];
     let mut bytes = bytes.clone();
@@ -174,7 +174,7 @@ pub fn make_case(corpus: &[(PathBuf, Vec<u8>)], seed: u64) -> Case {
 
 /// How a case ended, when it passed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Outcome {
+pub(crate) enum Outcome {
     /// Rejected with located problems.
     Rejected,
     /// Accepted, and this many periods ran with finite numbers.
@@ -182,7 +182,7 @@ pub enum Outcome {
 }
 
 /// Loads, validates and simulates up to `periods` periods of `case`; `Err` says what failed.
-pub fn run_case(case: &Case, periods: u64) -> Result<(Outcome, Duration), String> {
+pub(crate) fn run_case(case: &Case, periods: u64) -> Result<(Outcome, Duration), String> {
     let started = Instant::now();
     let result = std::panic::catch_unwind(|| check(case, periods));
     let elapsed = started.elapsed();

@@ -3,7 +3,7 @@
 use crate::render::draw::Rgba;
 
 /// The focus robot's colour.
-pub const FOCUS_COLOR: Rgba = Rgba::rgb(31, 119, 180);
+pub(super) const FOCUS_COLOR: Rgba = Rgba::rgb(31, 119, 180);
 
 /// Colours for everything else (matplotlib's tab10 without the focus blue).
 const COLORS: [Rgba; 9] = [

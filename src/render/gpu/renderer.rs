@@ -600,3 +600,13 @@ struct Pending {
     /// The scene's background is opaque, so is every pixel (no unpremultiplying needed).
     opaque: bool,
 }
+
+impl std::fmt::Debug for Renderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Renderer")
+            .field("adapter", &self.summary)
+            .field("sample_count", &self.sample_count)
+            .field("max_dimension_px", &self.max_dimension_px)
+            .finish_non_exhaustive()
+    }
+}

@@ -3,7 +3,7 @@ use crate::render::RenderError;
 use crate::scenario::Scenario;
 
 /// The largest image side accepted, px (wgpu's guaranteed 2-D texture limit).
-pub const MAX_SIDE_PX: u32 = 8192;
+pub(super) const MAX_SIDE_PX: u32 = 8192;
 
 /// What a run draws besides its data files.
 #[derive(Clone, Debug, PartialEq)]

@@ -231,3 +231,9 @@ impl RunPictures {
         Ok(self.summary)
     }
 }
+
+impl std::fmt::Debug for RunPictures {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RunPictures").field("renderer", &self.renderer).finish_non_exhaustive()
+    }
+}
