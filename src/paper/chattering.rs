@@ -14,43 +14,13 @@
 //! per inflection of the path, which is once or twice per obstacle passed.
 
 use super::scene_run::RobotTrack;
+use super::thresholds::{HEADING_REVERSAL_RAD, MAX_HEADING_REVERSALS_PER_M, MIN_HEADING_SPEED_MPS, MIN_JUDGED_PATH_M};
 
 pub use crate::sim::TURN_THRESHOLD_FRACTION;
 
-/// Most heading reversals ([`heading_reversals`]) per metre of path that still count as a
-/// smooth path.
-///
-/// Why 1 per metre: an inflection per obstacle passed gives one or two changes per obstacle,
-/// and the paper's scenes put obstacles a metre or more apart along a path, so a smooth path
-/// stays well below one per metre (the paper's scenes measure 0 to about 0.6 per metre, see
-/// SUMMARY.md); a path that chatters between two band edges flips the sign nearly every
-/// period, some 20 per metre at Vmax. The bound sits twenty times below chattering and above
-/// everything a path with one bend per obstacle can produce.
-pub const MAX_TURN_SIGN_CHANGES_PER_M: f64 = 1.0;
-
-/// Paths shorter than this are judged by count, not rate: [`MAX_TURN_SIGN_CHANGES_PER_M`] times
-/// this many changes are allowed however short the path (a robot that barely moves has no
-/// meaningful rate).
-pub const MIN_JUDGED_PATH_M: f64 = 3.0;
-
-/// Smallest swing of the heading back from its last extreme that counts as a reversal, rad
-/// (about 3°). Why 0.05 rad: it is 2.5 times the paper's dead band δ = 0.02 rad, the angle below
-/// which the method itself treats a tangent angle as zero to stop oscillation along a boundary
-/// (Sec. 4), and it is what one period's turn at the constraint circle's edge does to the
-/// heading at Vmax (`T1 amax / Vmax` = 0.1 rad) halved; a period-by-period bang between two
-/// band edges at speed swings the heading by about that much every period. Swings below it
-/// move the path sideways by a few millimetres (0.05 rad over one 0.1 s period at 0.3 m/s is
-/// 1.5 mm): in fig11, three robots braking into each other inside their safe parts Ψ wobble the
-/// heading by ±0.03 rad each period while the decision's y flips sign (see
-/// [`turn_sign_changes`]); the path does not zig-zag.
-pub(super) const HEADING_REVERSAL_RAD: f64 = 0.05;
-
-/// Below this speed the heading is not defined well enough to follow, m/s.
-pub(super) const MIN_HEADING_SPEED_MPS: f64 = 0.02;
-
 /// Reversals of the heading's turning direction before `until_s` (the goal time, or the end of
 /// the run), with a hysteresis of [`HEADING_REVERSAL_RAD`] (see the module notes).
-pub(super) fn heading_reversals(track: &RobotTrack, until_s: f64) -> u32 {
+pub fn heading_reversals(track: &RobotTrack, until_s: f64) -> u32 {
     let mut headings = track
         .samples
         .iter()
@@ -83,24 +53,16 @@ pub(super) fn heading_reversals(track: &RobotTrack, until_s: f64) -> u32 {
 /// Sign changes of the decision's y (the turn rate) above 10 % of `T1 amax` before `until_s`
 /// (the goal time, or the end of the run), however small the turn that follows.
 pub fn turn_sign_changes(track: &RobotTrack, until_s: f64) -> u32 {
-    let mut last = 0.0;
-    let mut changes = 0;
+    let mut signs = crate::sim::TurnSigns::default();
     for s in track.samples.iter().take_while(|s| s.time_s < until_s) {
-        let y = s.decision.y;
-        if y.abs() > TURN_THRESHOLD_FRACTION * s.constraint_radius {
-            let sign = y.signum();
-            if last != 0.0 && sign != last {
-                changes += 1;
-            }
-            last = sign;
-        }
+        signs.observe(s.decision.y, s.constraint_radius);
     }
-    changes
+    signs.changes()
 }
 
 /// Whether `changes` reversals over a path of `path_m` are within the bound.
 pub fn is_smooth(changes: u32, path_m: f64) -> bool {
-    f64::from(changes) <= MAX_TURN_SIGN_CHANGES_PER_M * path_m.max(MIN_JUDGED_PATH_M)
+    f64::from(changes) <= MAX_HEADING_REVERSALS_PER_M * path_m.max(MIN_JUDGED_PATH_M)
 }
 
 #[cfg(test)]

@@ -2,28 +2,12 @@
 //! collision, |v| <= Vmax and |a| <= amax, no chattering, and emergencies only where the
 //! closing speed explains them (section 9).
 
-use super::chattering::{
-    heading_reversals, is_smooth, turn_sign_changes, HEADING_REVERSAL_RAD, MAX_TURN_SIGN_CHANGES_PER_M,
-};
+use super::chattering::{heading_reversals, is_smooth, turn_sign_changes};
 use super::claim::ClaimResult;
 use super::scene_run::SensedObstacle;
 use super::scene_run::{PeriodSample, SceneRun};
+use super::thresholds::{HEADING_REVERSAL_RAD, LIMIT_TOLERANCE, MAX_HEADING_REVERSALS_PER_M, STALL_SPEED_MPS};
 use crate::planner::DecisionSet;
-
-/// Relative tolerance on |v| <= Vmax and |a| <= amax. The default exact speed disc holds
-/// |v| <= Vmax up to rounding; with `planner.speed_limit = "paper"` the speed cap (29b) is
-/// linear in x, so a lateral decision at full speed can exceed Vmax by
-/// `sqrt(Vmax² + (T1 amax)²) - Vmax`, 0.5 % with the paper's values; 1 % covers that and
-/// rounding (as `tests/scenes.rs`).
-pub const LIMIT_TOLERANCE: f64 = 0.01;
-
-/// Below this speed a robot that has not reached its goal counts as stalled, m/s.
-pub const STALL_SPEED_MPS: f64 = 0.05;
-
-/// A stall longer than this is a dead-lock or a local minimum, s. Braking for a crossing
-/// robot and waiting for it to pass takes a few seconds (a 0.6 m robot at 0.5 m/s clears a
-/// path in about 2.4 s with margins); ten seconds without progress is no longer waiting.
-pub const MAX_STALL_S: f64 = 10.0;
 
 /// The end of a robot's path for the per-path measures: its goal time, else the run's end.
 pub fn path_end_s(run: &SceneRun, robot: usize) -> f64 {
@@ -119,7 +103,7 @@ pub(super) fn accel_within_amax(id: &str, run: &SceneRun) -> ClaimResult {
     ClaimResult::new(id, "accel_within_amax", measured, pass)
 }
 
-/// No chattering: heading reversals along each path within [`MAX_TURN_SIGN_CHANGES_PER_M`]
+/// No chattering: heading reversals along each path within [`MAX_HEADING_REVERSALS_PER_M`]
 /// (see [`super::chattering`]); the raw sign changes of the decision's y are reported beside.
 pub(super) fn no_chattering(id: &str, run: &SceneRun) -> ClaimResult {
     let mut pass = true;
@@ -140,7 +124,7 @@ pub(super) fn no_chattering(id: &str, run: &SceneRun) -> ClaimResult {
         })
         .collect();
     let measured = format!(
-        "heading reversals > {HEADING_REVERSAL_RAD} rad: {} (bound {MAX_TURN_SIGN_CHANGES_PER_M}/m)",
+        "heading reversals > {HEADING_REVERSAL_RAD} rad: {} (bound {MAX_HEADING_REVERSALS_PER_M}/m)",
         names_join(parts)
     );
     ClaimResult::new(id, "no_chattering", measured, pass)

@@ -2,15 +2,12 @@
 
 use super::catalogue::{FigureClaim, Gate};
 use super::claim::ClaimResult;
-use super::common_claims::{longest_stall_s, MAX_STALL_S};
+use super::common_claims::longest_stall_s;
 use super::scene_run::SceneRun;
-use super::wall_following::{longest_wall_following, WALL_FOLLOWING_BAND_M, WALL_FOLLOWING_MIN_LENGTH_M};
+use super::thresholds::{MAX_STALL_S, PASSING_WINDOW_S, WALL_FOLLOWING_BAND_M, WALL_FOLLOWING_MIN_LENGTH_M};
+use super::wall_following::longest_wall_following;
 use crate::geometry::segments_intersect;
 use crate::Vec2;
-
-/// Half the window around the robots' closest approach in which Fig. 12's "passing each other"
-/// is judged, s: the periods just before and after the moment matter as much as the moment.
-pub const PASSING_WINDOW_S: f64 = 1.0;
 
 /// Evaluates one figure claim.
 pub fn figure_claim(id: &str, run: &SceneRun, claim: &FigureClaim) -> ClaimResult {
@@ -229,8 +226,20 @@ fn moving_obstacles_avoided(id: &str, run: &SceneRun) -> ClaimResult {
             continue;
         }
         let least = run.obstacle_clearance_m.iter().map(|row| row[k]).fold(f64::INFINITY, f64::min);
-        pass &= least > 0.0;
-        parts.push(format!("{} least clearance {least:.3} m", o.name));
+        // A contact is resolved to zero overlap, so the clearance alone cannot show it.
+        let struck: Vec<&str> = run
+            .metrics
+            .robots
+            .iter()
+            .filter(|r| r.contact.as_ref().is_some_and(|c| c.with == o.name))
+            .map(|r| r.name.as_str())
+            .collect();
+        pass &= least > 0.0 && struck.is_empty();
+        if struck.is_empty() {
+            parts.push(format!("{} least clearance {least:.3} m", o.name));
+        } else {
+            parts.push(format!("{} least clearance {least:.3} m, in contact with {}", o.name, struck.join(", ")));
+        }
     }
     if parts.is_empty() {
         return ClaimResult::new(id, "moving_obstacles_avoided", "no moving obstacle".into(), false);

@@ -13,20 +13,16 @@ mod figures;
 mod render_hook;
 mod scene_run;
 mod summary;
+pub mod thresholds;
 mod wall_following;
 
 pub use catalogue::{scene, ExpectedFinding, FigureClaim, Gate, Group, SceneEntry, FIG12_GATES, SCENES};
-pub use chattering::{
-    is_smooth, turn_sign_changes, MAX_TURN_SIGN_CHANGES_PER_M, MIN_JUDGED_PATH_M, TURN_THRESHOLD_FRACTION,
-};
+pub use chattering::{heading_reversals, is_smooth, turn_sign_changes, TURN_THRESHOLD_FRACTION};
 pub use claim::ClaimResult;
-pub use common_claims::{
-    common_claims, emergency_cause, longest_stall_s, path_end_s, single_robot_static, LIMIT_TOLERANCE, MAX_STALL_S,
-    STALL_SPEED_MPS,
-};
+pub use common_claims::{common_claims, emergency_cause, longest_stall_s, path_end_s, single_robot_static};
 pub use error::PaperError;
 pub use evaluate::evaluate_scene;
-pub use figure_claims::{figure_claim, passing_side, PASSING_WINDOW_S};
+pub use figure_claims::{figure_claim, passing_side};
 pub use figures::{check_scene, run_figures, FiguresReport};
 pub use render_hook::{
     decision_snapshots, paper_figure_size, scene_palette, speed_profiles, FigureDrawer, FigureInputs, SceneRecorder,
@@ -37,7 +33,5 @@ pub use scene_run::{
     SceneRun, SensedObstacle,
 };
 pub use summary::{scene_table, summary_markdown, SceneOutcome};
-pub use wall_following::{
-    blocks_goal, longest_wall_following, WallFollowing, WALL_FOLLOWING_BAND_M, WALL_FOLLOWING_MIN_LENGTH_M,
-    WALL_FOLLOWING_MIN_SPEED_MPS,
-};
+pub use thresholds::*;
+pub use wall_following::{blocks_goal, longest_wall_following, WallFollowing};

@@ -4,25 +4,11 @@
 //! from collision avoidance alone, as the paper says of Figs. 8 and 9.
 
 use super::scene_run::{RobotTrack, SceneRun};
+use super::thresholds::{WALL_FOLLOWING_BAND_M, WALL_FOLLOWING_MIN_SPEED_MPS};
 use crate::geometry::segments_intersect;
 use crate::world::Shape;
 use crate::Vec2;
 use std::collections::VecDeque;
-
-/// The clearance must stay within a band this wide over the stretch, m. The planner keeps a
-/// robot sliding along a boundary at about the enlargement margin (0.05 m by default, see
-/// `margin_m`), give or take the few centimetres of one period's lateral correction
-/// (`T1 amax · T1` = 0.005 m per period); a robot that merely passes a wall at an angle changes
-/// its clearance by 0.05 m within a few decimetres of path, so a 1 m stretch inside this band
-/// is a path that follows the wall.
-pub const WALL_FOLLOWING_BAND_M: f64 = 0.05;
-
-/// The robot must be moving: below this speed a constant clearance is standing, not following.
-/// A fifth of the paper's Vmax.
-pub const WALL_FOLLOWING_MIN_SPEED_MPS: f64 = 0.1;
-
-/// The paper's claim needs a stretch at least this long (issue 4: "at least 1 m").
-pub const WALL_FOLLOWING_MIN_LENGTH_M: f64 = 1.0;
 
 /// The longest wall-following stretch of one robot along one obstacle.
 #[derive(Debug, Clone, PartialEq)]

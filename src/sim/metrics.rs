@@ -10,6 +10,34 @@ use serde::Serialize;
 /// between band edges uses the whole circle, |y| near `T1 amax`.
 pub const TURN_THRESHOLD_FRACTION: f64 = 0.1;
 
+/// Sign changes of the decision's y (the turn rate, (24)) whose |y| is above
+/// [`TURN_THRESHOLD_FRACTION`] of the constraint circle's radius, however small the turn that
+/// follows: the one definition behind `metrics.json`'s `turn_sign_changes` and the count the
+/// claims report beside the heading reversals.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TurnSigns {
+    last: f64,
+    changes: u32,
+}
+
+impl TurnSigns {
+    /// Takes one period's decision `y` with the constraint circle's `radius`.
+    pub fn observe(&mut self, y: f64, radius: f64) {
+        if y.abs() > TURN_THRESHOLD_FRACTION * radius {
+            let sign = y.signum();
+            if self.last != 0.0 && sign != self.last {
+                self.changes += 1;
+            }
+            self.last = sign;
+        }
+    }
+
+    /// The sign changes so far.
+    pub fn changes(&self) -> u32 {
+        self.changes
+    }
+}
+
 /// Metrics of one robot.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RobotMetrics {

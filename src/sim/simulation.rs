@@ -61,8 +61,7 @@ struct Accumulator {
     jerk_sum: f64,
     jerk_count: u32,
     last_accel: Option<Vec2>,
-    last_turn_sign: f64,
-    turn_sign_changes: u32,
+    turn_signs: super::metrics::TurnSigns,
 }
 
 /// A running scene.
@@ -273,7 +272,6 @@ impl Simulation {
         }
         let t1 = self.scenario.planner.period_s;
         let t0 = out.time_s;
-        let radius_frac = super::metrics::TURN_THRESHOLD_FRACTION;
         for (i, d) in out.decisions.iter().enumerate() {
             let r = &mut self.robots[i];
             // A halted robot plans (its record shows what it saw) but does not move.
@@ -287,14 +285,7 @@ impl Simulation {
                 a.jerk_count += 1;
             }
             a.last_accel = Some(d.acceleration);
-            let y = d.record.decision[1];
-            if y.abs() > radius_frac * d.record.constraint_radius {
-                let s = y.signum();
-                if a.last_turn_sign != 0.0 && s != a.last_turn_sign {
-                    a.turn_sign_changes += 1;
-                }
-                a.last_turn_sign = s;
-            }
+            a.turn_signs.observe(d.record.decision[1], d.record.constraint_radius);
         }
         let references: Vec<Reference> =
             self.robots.iter().map(|r| Reference { start: r.state, acceleration: r.planned_accel }).collect();
@@ -525,7 +516,7 @@ impl Simulation {
                     max_accel_mps2: a.max_accel_mps2,
                     emergency_steps: a.emergency_steps,
                     mean_abs_jerk_mps3: if a.jerk_count > 0 { a.jerk_sum / f64::from(a.jerk_count) } else { 0.0 },
-                    turn_sign_changes: a.turn_sign_changes,
+                    turn_sign_changes: a.turn_signs.changes(),
                 })
                 .collect(),
             decide_time_us: DecideTiming::from_samples(self.decide_us.clone()),
