@@ -12,6 +12,14 @@ use crate::render::gpu::tessellate::{fan_triangles_px, fill_triangles_px};
 use crate::render::gpu::SceneWork;
 use crate::render::RenderError;
 
+/// An arrow's shaft runs this fraction of the head's length (at most 1 px) into the head, so
+/// that no seam shows between them.
+const ARROW_SHAFT_OVERLAP: f32 = 0.3;
+
+/// Half the width of an arrow's head at its base, as a fraction of the head's length (a head
+/// 0.7 times as wide as it is long).
+const ARROW_HEAD_HALF_WIDTH: f32 = 0.35;
+
 /// Vertices of the polygon standing in for a circle in a stretched (non equal-aspect) panel.
 const ELLIPSE_VERTICES: usize = 128;
 /// Largest distance (pixels) of a dropped polyline vertex from the simplified line.
@@ -138,6 +146,66 @@ struct Lowerer<'a> {
     scissor: [u32; 4],
     clip: [i32; 4],
     tessellator: &'a mut FillTessellator,
+}
+
+/// The error of an item with a number that is not finite.
+fn invalid_numbers(location: &str, what: &str) -> RenderError {
+    RenderError::invalid(
+        location,
+        what.to_string(),
+        "give finite coordinates and sizes (check for NaN or infinity upstream)",
+    )
+}
+
+/// Every number of `item` is finite (and its stroke valid), before it is lowered.
+fn check_item(item: &Item, location: &str) -> Result<(), RenderError> {
+    let all = |points: &[[f64; 2]]| points.iter().all(|p| finite_point(*p));
+    let (ok, what) = match item {
+        Item::Line { points, width_px, .. } => {
+            (all(points) && width_px.is_finite(), "a point or the width is not finite")
+        }
+        Item::Arrow { from, to, width_px, head_px, .. } => (
+            finite_point(*from) && finite_point(*to) && width_px.is_finite() && head_px.is_finite(),
+            "an end point or a size is not finite",
+        ),
+        Item::Disc { center, radius, stroke, .. } => {
+            if let Some(s) = stroke {
+                check_stroke(s, location)?;
+            }
+            (finite_point(*center) && radius.is_finite(), "the centre or radius is not finite")
+        }
+        Item::Polygon { points, stroke, .. } => {
+            if let Some(s) = stroke {
+                check_stroke(s, location)?;
+            }
+            (all(points), "a vertex is not finite")
+        }
+        Item::HalfPlane { normal, offset, .. } => {
+            (finite_point(*normal) && offset.is_finite(), "the normal or offset is not finite")
+        }
+        Item::Band { normal, lo, hi, .. } => {
+            (finite_point(*normal) && lo.is_finite() && hi.is_finite(), "the normal or a bound is not finite")
+        }
+        Item::Hatch { points, spacing_px, width_px, .. } => (
+            all(points) && spacing_px.is_finite() && width_px.is_finite(),
+            "a vertex, the spacing or the width is not finite",
+        ),
+        Item::Marker { pos, size_px, .. } => {
+            (finite_point(*pos) && size_px.is_finite(), "the position or size is not finite")
+        }
+        Item::Text { pos, size_px, .. } => {
+            let pos_ok = match pos {
+                TextPos::World(p) => finite_point(*p),
+                TextPos::Px(p) => p[0].is_finite() && p[1].is_finite(),
+            };
+            (pos_ok && size_px.is_finite(), "the position or size is not finite")
+        }
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(invalid_numbers(location, what))
+    }
 }
 
 fn finite_point(p: [f64; 2]) -> bool {
@@ -275,64 +343,27 @@ impl Lowerer<'_> {
     }
 
     fn item(&mut self, item: &Item, map: &WorldToPixel, location: &str) -> Result<(), RenderError> {
-        let bad = |what: &str| {
-            RenderError::invalid(
-                location,
-                what.to_string(),
-                "give finite coordinates and sizes (check for NaN or infinity upstream)",
-            )
-        };
+        check_item(item, location)?;
         match item {
             Item::Line { points, width_px, color, dash, closed } => {
-                if !points.iter().all(|p| finite_point(*p)) || !width_px.is_finite() {
-                    return Err(bad("a point or the width is not finite"));
-                }
                 let dash = check_dash(*dash, location)?;
                 let px: Vec<[f32; 2]> = points.iter().map(|p| map.map_f32(*p)).collect();
                 self.polyline(&px, *width_px, *color, dash, *closed);
             }
             Item::Arrow { from, to, width_px, head_px, color } => {
-                if !finite_point(*from) || !finite_point(*to) || !width_px.is_finite() || !head_px.is_finite() {
-                    return Err(bad("an end point or a size is not finite"));
-                }
                 self.arrow(map.map_f32(*from), map.map_f32(*to), *width_px, *head_px, *color);
             }
-            Item::Disc { center, radius, fill, stroke } => {
-                if !finite_point(*center) || !radius.is_finite() {
-                    return Err(bad("the centre or radius is not finite"));
-                }
-                if let Some(s) = stroke {
-                    check_stroke(s, location)?;
-                }
-                self.disc(map, *center, *radius, *fill, *stroke);
-            }
+            Item::Disc { center, radius, fill, stroke } => self.disc(map, *center, *radius, *fill, *stroke),
             Item::Polygon { points, fill, stroke } => {
-                if !points.iter().all(|p| finite_point(*p)) {
-                    return Err(bad("a vertex is not finite"));
-                }
-                if let Some(s) = stroke {
-                    check_stroke(s, location)?;
-                }
                 let px: Vec<[f32; 2]> = points.iter().map(|p| map.map_f32(*p)).collect();
                 self.polygon(&px, *fill, *stroke, location)?;
             }
-            Item::HalfPlane { normal, offset, color } => {
-                if !finite_point(*normal) || !offset.is_finite() {
-                    return Err(bad("the normal or offset is not finite"));
-                }
-                self.half_planes(map, &[(*normal, *offset)], *color);
-            }
+            Item::HalfPlane { normal, offset, color } => self.half_planes(map, &[(*normal, *offset)], *color),
             Item::Band { normal, lo, hi, color } => {
-                if !finite_point(*normal) || !lo.is_finite() || !hi.is_finite() {
-                    return Err(bad("the normal or a bound is not finite"));
-                }
                 let minus = [-normal[0], -normal[1]];
                 self.half_planes(map, &[(*normal, *hi), (minus, -*lo)], *color);
             }
             Item::Hatch { points, spacing_px, width_px, color } => {
-                if !points.iter().all(|p| finite_point(*p)) || !spacing_px.is_finite() || !width_px.is_finite() {
-                    return Err(bad("a vertex, the spacing or the width is not finite"));
-                }
                 if *spacing_px <= 0.0 || *width_px <= 0.0 {
                     return Ok(());
                 }
@@ -349,24 +380,14 @@ impl Lowerer<'_> {
                 planes[1][3] = 0.5 * width_px;
                 self.push_fill(&triangles, *color, planes);
             }
-            Item::Marker { pos, kind, size_px, color } => {
-                if !finite_point(*pos) || !size_px.is_finite() {
-                    return Err(bad("the position or size is not finite"));
-                }
-                self.marker(map.map_f32(*pos), *kind, *size_px, *color);
-            }
+            Item::Marker { pos, kind, size_px, color } => self.marker(map.map_f32(*pos), *kind, *size_px, *color),
             Item::Text { pos, text, size_px, color, anchor } => {
                 let pos_px = match pos {
-                    TextPos::World(p) => {
-                        if !finite_point(*p) {
-                            return Err(bad("the position is not finite"));
-                        }
-                        map.map_f32(*p)
-                    }
+                    TextPos::World(p) => map.map_f32(*p),
                     TextPos::Px(p) => *p,
                 };
-                if !pos_px[0].is_finite() || !pos_px[1].is_finite() || !size_px.is_finite() {
-                    return Err(bad("the position or size is not finite"));
+                if !pos_px[0].is_finite() || !pos_px[1].is_finite() {
+                    return Err(invalid_numbers(location, "the position is not finite"));
                 }
                 if *size_px > 0.0 && !text.is_empty() && color.0[3] > 0 {
                     self.out.texts.push(TextJob {
@@ -449,13 +470,13 @@ impl Lowerer<'_> {
         let base = [to[0] - dir[0] * head, to[1] - dir[1] * head];
         if length - head > 1e-3 && width_px > 0.0 {
             // The shaft ends inside the head so that no seam shows.
-            let overlap = (0.3 * head).min(1.0);
+            let overlap = (ARROW_SHAFT_OVERLAP * head).min(1.0);
             let shaft_end = [base[0] + dir[0] * overlap, base[1] + dir[1] * overlap];
             // Drawn by the arrow program with the heads: a run of arrows is one draw.
             self.segment_of_kind(kind::ARROW_SHAFT, (from, shaft_end), width_px, color, ([0.0; 2], 0.0));
         }
         if head > 0.0 {
-            let half = 0.35 * head;
+            let half = ARROW_HEAD_HALF_WIDTH * head;
             self.push_sdf(SdfInstance {
                 p0_p1: [to[0], to[1], base[0] + normal[0] * half, base[1] + normal[1] * half],
                 p2_size_stroke: [base[0] - normal[0] * half, base[1] - normal[1] * half, 0.0, 0.0],

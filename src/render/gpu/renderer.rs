@@ -138,38 +138,83 @@ fn lock_errors(errors: &Mutex<Vec<String>>) -> std::sync::MutexGuard<'_, Vec<Str
     }
 }
 
+/// The adapter `choice` (or `WGPU_BACKEND`) picks, ranked as [`auto_rank`] says, and a device
+/// on it with WebGL2-level limits raised to the adapter's resolution.
+fn open_device(
+    choice: BackendChoice,
+) -> Result<(wgpu::Adapter, AdapterSummary, wgpu::Limits, wgpu::Device, wgpu::Queue), RenderError> {
+    let (choice, requested) = choice.resolve_env()?;
+    let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+    descriptor.backends = choice.backends();
+    let instance = wgpu::Instance::new(descriptor);
+    let adapters = pollster::block_on(instance.enumerate_adapters(choice.backends()));
+    let adapter = adapters
+        .into_iter()
+        .min_by_key(|a| {
+            let info = a.get_info();
+            auto_rank(&info, AdapterSummary::from_info(&info).is_software)
+        })
+        .ok_or_else(|| RenderError::NoAdapter {
+            requested: requested.clone(),
+            tried: format!("{:?}", choice.backends()),
+        })?;
+    let summary = AdapterSummary::from_info(&adapter.get_info());
+    let limits =
+        wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()).using_alignment(adapter.limits());
+    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("bdmp renderer"),
+        required_features: wgpu::Features::empty(),
+        required_limits: limits.clone(),
+        experimental_features: wgpu::ExperimentalFeatures::disabled(),
+        memory_hints: wgpu::MemoryHints::Performance,
+        trace: wgpu::Trace::Off,
+    }))
+    .map_err(|e| RenderError::RequestDevice { adapter: summary.to_string(), reason: e.to_string() })?;
+    Ok((adapter, summary, limits, device, queue))
+}
+
+/// The uniform buffer of [`Globals`], its layout and bind group, and the pipeline layout every
+/// pipeline shares.
+fn create_globals(
+    device: &wgpu::Device,
+) -> (wgpu::Buffer, wgpu::BindGroupLayout, wgpu::BindGroup, wgpu::PipelineLayout) {
+    let globals = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("bdmp globals"),
+        size: std::mem::size_of::<Globals>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("bdmp globals layout"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        }],
+    });
+    let globals_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("bdmp globals"),
+        layout: &globals_layout,
+        entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("bdmp pipeline layout"),
+        bind_group_layouts: &[Some(&globals_layout)],
+        immediate_size: 0,
+    });
+    (globals, globals_layout, globals_bind_group, layout)
+}
+
 impl Renderer {
     /// Open an adapter for `choice` (see [`BackendChoice`]; `WGPU_BACKEND` overrides `Auto`)
     /// and build the pipelines.
     pub fn new(choice: BackendChoice) -> Result<Renderer, RenderError> {
-        let (choice, requested) = choice.resolve_env()?;
-        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
-        descriptor.backends = choice.backends();
-        let instance = wgpu::Instance::new(descriptor);
-        let adapters = pollster::block_on(instance.enumerate_adapters(choice.backends()));
-        let adapter = adapters
-            .into_iter()
-            .min_by_key(|a| {
-                let info = a.get_info();
-                auto_rank(&info, AdapterSummary::from_info(&info).is_software)
-            })
-            .ok_or_else(|| RenderError::NoAdapter {
-                requested: requested.clone(),
-                tried: format!("{:?}", choice.backends()),
-            })?;
-        let summary = AdapterSummary::from_info(&adapter.get_info());
-        let limits = wgpu::Limits::downlevel_webgl2_defaults()
-            .using_resolution(adapter.limits())
-            .using_alignment(adapter.limits());
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("bdmp renderer"),
-            required_features: wgpu::Features::empty(),
-            required_limits: limits.clone(),
-            experimental_features: wgpu::ExperimentalFeatures::disabled(),
-            memory_hints: wgpu::MemoryHints::Performance,
-            trace: wgpu::Trace::Off,
-        }))
-        .map_err(|e| RenderError::RequestDevice { adapter: summary.to_string(), reason: e.to_string() })?;
+        let (adapter, summary, limits, device, queue) = open_device(choice)?;
         let errors = Arc::new(Mutex::new(Vec::new()));
         let sink = Arc::clone(&errors);
         device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
@@ -184,35 +229,7 @@ impl Renderer {
         } else {
             1
         };
-        let globals = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("bdmp globals"),
-            size: std::mem::size_of::<Globals>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("bdmp globals layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-        let globals_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("bdmp globals"),
-            layout: &globals_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("bdmp pipeline layout"),
-            bind_group_layouts: &[Some(&globals_layout)],
-            immediate_size: 0,
-        });
+        let (globals, globals_layout, globals_bind_group, layout) = create_globals(&device);
         let sdf_pipelines = create_sdf_pipelines(&device, &layout, TARGET_FORMAT, sample_count);
         let fill_pipelines = create_fill_pipelines(&device, &layout, TARGET_FORMAT, sample_count);
         let text =
