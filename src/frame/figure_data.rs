@@ -1,12 +1,13 @@
 //! The paper-style figure as plain data (Figs. 8-13 of the paper): obstacles, full
 //! trajectories, robots and moving obstacles at numbered snapshots, starts and goals.
 use crate::sim::Simulation;
+use serde::{Deserialize, Serialize};
 
 use super::view::grow;
 use super::{RunHistory, ViewBounds, WorldGeometry};
 
 /// A robot or obstacle at one numbered snapshot.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
     /// Snapshot number, 0 at t = 0.
     pub number: usize,
@@ -19,7 +20,7 @@ pub struct Snapshot {
 }
 
 /// One robot of the figure.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FigureRobot {
     /// Name.
     pub name: String,
@@ -38,7 +39,7 @@ pub struct FigureRobot {
 }
 
 /// One obstacle of the figure: its shape at each snapshot (once for a static one).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FigureObstacle {
     /// Name.
     pub name: String,
@@ -49,7 +50,7 @@ pub struct FigureObstacle {
 }
 
 /// Everything the paper-style figure shows.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FigureData {
     /// Scenario name (the title).
     pub title: String,

@@ -4,11 +4,12 @@ use crate::planner::DecisionRecord;
 use crate::sim::{PeriodOutput, Simulation};
 use crate::world::Shape;
 use crate::Vec2;
+use serde::{Deserialize, Serialize};
 
 use super::{RunHistory, ViewBounds};
 
 /// An obstacle's shape placed in the world, metres.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum WorldGeometry {
     /// A disc.
     Circle {
@@ -48,7 +49,7 @@ impl WorldGeometry {
 }
 
 /// One obstacle in a frame.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ObstacleFrame {
     /// Name (as in the decision record's obstacle entries).
     pub name: String,
@@ -61,7 +62,7 @@ pub struct ObstacleFrame {
 }
 
 /// One robot in a frame.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RobotFrame {
     /// Name.
     pub name: String,
@@ -80,7 +81,7 @@ pub struct RobotFrame {
 }
 
 /// Everything one two-panel frame shows.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrameData {
     /// Simulated time, s.
     pub time_s: f64,

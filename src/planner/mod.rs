@@ -37,7 +37,7 @@ pub use objective::{goal_guidance, objective_eq47, GoalTerms, Objective};
 pub use obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
 pub use perception::{PerceivedObstacle, Perception};
 pub use psi_bound::psi_bound;
-pub use record::{CandidateRecord, DecisionRecord, GoalRecord, ObstacleRecord, WeightsRecord};
+pub use record::{CandidateRecord, DecisionRecord, GoalRecord, ObstacleRecord, RecordWord, WeightsRecord};
 pub use redesigned_angle::redesigned_tangent_angle;
 pub use relative_motion::{relative_angle_alpha, relative_velocity};
 pub use solver::{solve, DecisionSet, Solution};

@@ -3,10 +3,10 @@
 
 use super::solver::DecisionSet;
 use crate::scenario::SpeedLimit;
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 
 /// The goal terms of the record.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GoalRecord {
     /// γd, rad.
     pub gamma_d_rad: f64,
@@ -19,7 +19,7 @@ pub struct GoalRecord {
 }
 
 /// The weights of (47).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WeightsRecord {
     /// k1.
     pub k1: f64,
@@ -28,7 +28,7 @@ pub struct WeightsRecord {
 }
 
 /// One perceived obstacle piece in the record.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ObstacleRecord {
     /// Obstacle or robot name.
     pub name: String,
@@ -72,7 +72,8 @@ pub struct ObstacleRecord {
     /// Ψ: `psi_direction · p <= psi_bound` (`null`: no safe part; a very large value: all).
     pub psi_bound: Option<f64>,
     /// `band` or `cone` (ALGORITHM.md section 6b).
-    pub model: &'static str,
+    #[serde(deserialize_with = "model_name")]
+    pub model: RecordWord,
     /// Another robot avoided reciprocally: the least clearance (m) between the two enlarged
     /// discs if this robot coasts this period (decision 0) and then both brake to rest
     /// (negative: coasting is not passively safe, so Ψ of this robot demands braking now);
@@ -81,7 +82,7 @@ pub struct ObstacleRecord {
 }
 
 /// One enumerated candidate inside Ωfea.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CandidateRecord {
     /// The point.
     pub point: [f64; 2],
@@ -90,7 +91,7 @@ pub struct CandidateRecord {
 }
 
 /// The decision record of one robot at one planning step.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DecisionRecord {
     /// The robot.
     pub robot: String,
@@ -108,8 +109,10 @@ pub struct DecisionRecord {
     pub virtual_velocity: bool,
     /// At rest, what the start rule did (see `planner::decide::REST_KEEP_MARGINS`): `null` (the
     /// solver's point was a start that approaches nothing close), `"redirected"` (the best
-    /// candidate that approaches nothing close was taken instead) or `"held"` (none: it stays).
-    pub rest_start: Option<&'static str>,
+    /// candidate that approaches nothing close was taken instead), `"held"` (none: it stays) or
+    /// `"backs off"` (staying, it backs away from another robot in the way).
+    #[serde(deserialize_with = "rest_start_name")]
+    pub rest_start: Option<RecordWord>,
     /// In an emergency with `planner.fallback = "clearance"`, the clearances (m) the braking
     /// manoeuvre predicts for the chosen point: `[to static obstacles, capped at 0; to moving
     /// obstacles and robots, capped at the margin]` (`planner::fallback`); `null` otherwise.
@@ -140,4 +143,51 @@ pub struct DecisionRecord {
     pub cost: f64,
     /// The desired acceleration (15), world frame.
     pub acceleration_mps2: [f64; 2],
+}
+
+/// A word of the record from a fixed set (`band`, `cone`, `redirected`, ...): `&'static str`.
+/// Named, not written out in the fields: serde's derive makes a `&str` field borrow from the
+/// input, and a record read back from JSON (a golden fixture) must not need `'static` input.
+/// Read back by name: the field says which words it takes.
+pub type RecordWord = &'static str;
+
+/// The values of [`ObstacleRecord::model`].
+const MODEL_NAMES: [&str; 2] = ["band", "cone"];
+/// The values of [`DecisionRecord::rest_start`] other than `null`.
+const REST_START_NAMES: [&str; 3] = ["redirected", "held", "backs off"];
+
+/// `name` as the one of `names` it equals (the record's words are `&'static str`).
+fn known_name<E: serde::de::Error>(name: &str, names: &[&'static str], field: &str) -> Result<&'static str, E> {
+    names
+        .iter()
+        .copied()
+        .find(|n| *n == name)
+        .ok_or_else(|| E::custom(format!("unknown {field} `{name}` (expected one of: {})", names.join(", "))))
+}
+
+/// Reads [`ObstacleRecord::model`] (a record read back from JSON, e.g. a golden fixture).
+fn model_name<'de, D: Deserializer<'de>>(d: D) -> Result<&'static str, D::Error> {
+    let name = String::deserialize(d)?;
+    known_name(&name, &MODEL_NAMES, "model")
+}
+
+/// Reads [`DecisionRecord::rest_start`].
+fn rest_start_name<'de, D: Deserializer<'de>>(d: D) -> Result<Option<&'static str>, D::Error> {
+    Option::<String>::deserialize(d)?.map(|name| known_name(&name, &REST_START_NAMES, "rest_start")).transpose()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn words_read_back_by_name() {
+        assert_eq!(model_name(json!("cone")).unwrap(), "cone");
+        let unknown = model_name(json!("disc")).unwrap_err().to_string();
+        assert!(unknown.contains("unknown model `disc` (expected one of: band, cone)"), "{unknown}");
+        assert_eq!(rest_start_name(json!("backs off")).unwrap(), Some("backs off"));
+        assert_eq!(rest_start_name(json!(null)).unwrap(), None);
+        assert!(rest_start_name(json!("waits")).is_err());
+    }
 }

@@ -8,10 +8,10 @@ use super::decision_line::DecisionLine;
 use super::objective::Objective;
 use super::obstacle_constraint::ObstacleConstraint;
 use crate::Vec2;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Which set the decision point came from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DecisionSet {
     /// `Ū_avoid ∩ Ωfea`: clear of every dangerous region.
