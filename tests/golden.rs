@@ -1,24 +1,48 @@
-//! Golden-image tests: fixed frames, a decision panel and a paper-style figure must match
+//! Golden-image tests: fixed frames, a decision panel and paper-style figures must match
 //! `golden/<case>.png` on every backend.
 //!
-//! Run with `WGPU_BACKEND=gl` and `WGPU_BACKEND=vulkan` (the same goldens serve both);
-//! `BDMP_BLESS=1 cargo test --test golden` rewrites the goldens (look at them first);
-//! `BDMP_SKIP_GPU=1` skips, on purpose, only where there is no adapter at all.
+//! Two sets:
+//! - **Renderer goldens** (`frame_*`, `figure_crossing_mover`, `decision_panel_alone`, and the
+//!   renderer-only checks: pipelined frames, the layer cache, the glyph atlas) draw committed
+//!   data, never the live simulation: `golden/fixtures/<name>.json` (frame and figure data and a
+//!   decision record, `tests/support/golden_fixtures.rs`). A planner change leaves them alone;
+//!   one that fails is a rendering change. `cargo run --example golden_fixtures` writes the
+//!   fixtures from the live simulation, on purpose only (to change what a golden shows);
+//!   `fixtures_read_back_exactly` checks the files without a GPU.
+//! - **End-to-end goldens** (`paper_fig08` ... `paper_fig14`, the macro at the end): the paper
+//!   figures drawn from live runs of the paper scenes, simulation and renderer together. A
+//!   planner change that moves a trajectory changes them (bless after looking).
+//!
+//! Run with `WGPU_BACKEND=gl` and `WGPU_BACKEND=vulkan` (the same goldens serve both; the
+//! comparison budgets are in `src/render/golden/compare.rs`, `BDMP_GOLDEN_STATS=1` prints each
+//! case's measured difference); `BDMP_BLESS=1 cargo test --test golden` rewrites the goldens
+//! (look at them first).
+//!
+//! Skips: without any adapter every GPU test fails, unless `BDMP_SKIP_GPU=1` asks to skip on
+//! purpose; then each one that skips writes `GOLDEN SKIPPED: <case>: <reason>` to stderr past the
+//! harness's capture (so it shows and can be counted: `grep -c 'GOLDEN SKIPPED:'`) and passes.
+//! `.ci/run` fails on any such line: CI machines have a software adapter and never skip.
+#[path = "support/golden_fixtures.rs"]
+mod golden_fixtures;
+
+use std::io::Write;
 use std::path::Path;
 use std::sync::Mutex;
 
-use bdmp::frame::{figure_of_run, frame_at, FrameData};
+use bdmp::frame::{figure_of_run, FigureData, FrameData};
 use bdmp::render::compose::{decision_scene, figure_scene, frame_scene, Palette};
 use bdmp::render::draw::Scene;
 use bdmp::render::golden::check_golden;
 use bdmp::render::gpu::{BackendChoice, Renderer};
 use bdmp::render::RenderError;
 use bdmp::scenario::{load_file, Scenario};
+use golden_fixtures::{fixture_dir, fixture_path, load, reserialize, DecisionPanel, FIXTURES, REGENERATE};
 
 const W: u32 = 640;
 const H: u32 = 320;
 
 /// One renderer for all cases (adapter creation is the slow part), used one test at a time.
+/// `Err` holds the reason to skip (no adapter, `BDMP_SKIP_GPU=1`).
 static RENDERER: Mutex<Option<Result<Renderer, String>>> = Mutex::new(None);
 
 fn scenario(name: &str) -> Scenario {
@@ -26,32 +50,34 @@ fn scenario(name: &str) -> Scenario {
     load_file(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn frame(name: &str, at_s: f64, focus: usize) -> FrameData {
-    frame_at(&scenario(name), at_s, focus).expect("finite run").unwrap_or_else(|| panic!("{name} ends before {at_s} s"))
-}
-
-/// Run `f` with the shared renderer; skips (returns) only for no adapter with `BDMP_SKIP_GPU=1`.
-fn with_renderer(f: impl FnOnce(&mut Renderer)) {
+/// Run `f` with the shared renderer. Without an adapter it panics, unless `BDMP_SKIP_GPU=1`:
+/// then it writes `GOLDEN SKIPPED: <case>: <reason>` to stderr (not captured) and returns.
+fn with_renderer(case: &str, f: impl FnOnce(&mut Renderer)) {
     let mut slot = RENDERER.lock().unwrap_or_else(|p| p.into_inner());
     let state = slot.get_or_insert_with(|| match Renderer::new(BackendChoice::Auto) {
         Ok(renderer) => {
             eprintln!("adapter: {}", renderer.adapter_info());
             Ok(renderer)
         }
-        Err(error @ RenderError::NoAdapter { .. }) if std::env::var("BDMP_SKIP_GPU").is_ok_and(|v| v == "1") => {
-            Err(format!("BDMP_SKIP_GPU=1: skipping golden tests: {error}"))
+        Err(RenderError::NoAdapter { requested, tried }) if std::env::var("BDMP_SKIP_GPU").is_ok_and(|v| v == "1") => {
+            Err(format!("no graphics adapter (requested: {requested}; tried: {tried}) and BDMP_SKIP_GPU=1"))
         }
         Err(error) => panic!("{error}"),
     });
     match state {
         Ok(renderer) => f(renderer),
-        Err(skip) => eprintln!("{skip}"),
+        Err(reason) => {
+            // One write of the whole line straight to the process's stderr: the harness
+            // captures `eprintln!` of passing tests, and a skip must not look like a pass.
+            let line = format!("GOLDEN SKIPPED: {case}: {}\n", reason.replace('\n', " "));
+            let _ = std::io::stderr().write_all(line.as_bytes());
+        }
     }
 }
 
 /// Render `scene` and compare it with `golden/<case>.png`.
 fn check(case: &str, scene: &Scene) {
-    with_renderer(|renderer| {
+    with_renderer(case, |renderer| {
         let image = renderer.render(scene).unwrap_or_else(|e| panic!("{case}: {e}"));
         if let Err(failure) = check_golden(case, &image, renderer) {
             panic!("{failure}");
@@ -59,10 +85,31 @@ fn check(case: &str, scene: &Scene) {
     });
 }
 
+/// Every fixture file is there, and nothing else; each reads back (every f64 to the bit: the
+/// text written again from the data is the file's text). Needs no GPU.
+#[test]
+fn fixtures_read_back_exactly() {
+    let mut found: Vec<String> = std::fs::read_dir(fixture_dir())
+        .unwrap_or_else(|e| panic!("{}: {e}; to write the fixtures: {REGENERATE}", fixture_dir().display()))
+        .map(|entry| entry.expect("a folder entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    found.sort();
+    let mut expected: Vec<String> = FIXTURES.iter().map(|(stem, _)| format!("{stem}.json")).collect();
+    expected.sort();
+    assert_eq!(
+        found, expected,
+        "golden/fixtures/ holds other files than the fixtures of tests/support/golden_fixtures.rs"
+    );
+    for (stem, kind) in FIXTURES {
+        let text = std::fs::read_to_string(fixture_path(stem)).expect("readable");
+        assert!(reserialize(stem, kind, &text) == text, "{stem}: the fixture does not read back to the same text");
+    }
+}
+
 /// A static disc in front of the robot: its DLs are parallel to the x axis (α = 0).
 #[test]
 fn frame_static_obstacle() {
-    let f = frame("wall", 2.3, 0);
+    let f: FrameData = load("frame_static_obstacle");
     let o = f.decision.obstacles.iter().find(|o| o.considered).expect("the wall is considered at 2.3 s");
     assert!(o.is_static && o.normal[0].abs() < 1e-9, "static: DLs horizontal, normal {:?}", o.normal);
     check("frame_static_obstacle", &frame_scene(&f, W, H).expect("composes"));
@@ -71,7 +118,7 @@ fn frame_static_obstacle() {
 /// A slower obstacle moving ahead: tilted DLs and a non-empty safe part Ψ inside the view.
 #[test]
 fn frame_moving_obstacle() {
-    let f = frame("render/follow_mover", 5.0, 0);
+    let f: FrameData = load("frame_moving_obstacle");
     let o = f.decision.obstacles.iter().find(|o| o.considered && !o.is_static).expect("the mover is considered at 5 s");
     assert!(o.normal[0].abs() > 1e-3, "moving: DLs tilted, normal {:?}", o.normal);
     assert!(o.psi_bound.is_some(), "Ψ is not empty");
@@ -81,35 +128,34 @@ fn frame_moving_obstacle() {
 /// Three robots meeting: the other robots are obstacles in the focus robot's decision space.
 #[test]
 fn frame_three_robots() {
-    let f = frame("render/three_robots", 7.6, 2);
+    let f: FrameData = load("frame_three_robots");
     check("frame_three_robots", &frame_scene(&f, W, H).expect("composes"));
 }
 
 /// The paper-style figure of the crossing scene.
 #[test]
 fn figure_crossing_mover() {
-    let figure = figure_of_run(&scenario("crossing_mover")).expect("finite run");
+    let figure: FigureData = load("figure_crossing_mover");
     check("figure_crossing_mover", &figure_scene(&figure, W, H).expect("composes"));
 }
 
 /// The decision panel alone, as `bdmp decide --png` draws it (the paper's Fig. 8b).
 #[test]
 fn decision_panel_alone() {
-    let f = frame("render/three_robots", 7.6, 2);
-    let names: Vec<&str> = f.obstacles.iter().map(|o| o.name.as_str()).collect();
-    let palette = Palette::new(names, f.robots.iter().map(|r| r.name.as_str()), "R3");
-    check("decision_panel_alone", &decision_scene(&f.decision, &palette, 360, 360).expect("composes"));
+    let panel: DecisionPanel = load("decision_panel_alone");
+    let palette =
+        Palette::new(panel.obstacles.iter().map(String::as_str), panel.robots.iter().map(String::as_str), &panel.focus);
+    check("decision_panel_alone", &decision_scene(&panel.record, &palette, 360, 360).expect("composes"));
 }
 
 /// Pipelined rendering (a frame in flight while the next is prepared) gives the same images, in
 /// order, as one frame at a time.
 #[test]
 fn pipelined_frames_match_one_at_a_time() {
-    let scenes: Vec<Scene> = [4.0, 5.0, 6.0]
-        .iter()
-        .map(|&t| frame_scene(&frame("render/follow_mover", t, 0), 320, 160).expect("composes"))
-        .collect();
-    with_renderer(|renderer| {
+    let frames: Vec<FrameData> = load("pipelined_follow_mover");
+    let scenes: Vec<Scene> = frames.iter().map(|f| frame_scene(f, 320, 160).expect("composes")).collect();
+    assert_eq!(scenes.len(), 3, "three frames");
+    with_renderer("pipelined_frames_match_one_at_a_time", |renderer| {
         let single: Vec<_> = scenes.iter().map(|s| renderer.render(s).expect("renders")).collect();
         let mut piped = Vec::new();
         for s in &scenes {
@@ -140,11 +186,9 @@ fn pipelined_frames_match_one_at_a_time() {
 /// clear, and it is in use (the frames share the grid, the constraint disc, static obstacles).
 #[test]
 fn layer_cache_changes_no_pixel() {
-    let scenes: Vec<Scene> = [2.0, 2.1, 2.2, 2.3, 2.4, 6.0]
-        .iter()
-        .map(|&t| frame_scene(&frame("render/bench_crowd", t, 0), 480, 240).expect("composes"))
-        .collect();
-    with_renderer(|renderer| {
+    let frames: Vec<FrameData> = load("layer_cache_bench_crowd");
+    let scenes: Vec<Scene> = frames.iter().map(|f| frame_scene(f, 480, 240).expect("composes")).collect();
+    with_renderer("layer_cache_changes_no_pixel", |renderer| {
         renderer.set_layer_cache(true);
         let mut cached = Vec::new();
         let (mut reused, mut drawn) = (0, 0);
@@ -183,7 +227,7 @@ fn layer_cache_steps_aside_where_panels_overlap() {
     let mut right = Panel::new((130.0, 10.0, 100.0, 100.0), (0.0, 1.0, 0.0, 1.0));
     right.items = vec![disc];
     let scene = Scene { width_px: 240, height_px: 120, background: Rgba::WHITE, panels: vec![left, right] };
-    with_renderer(|renderer| {
+    with_renderer("layer_cache_steps_aside_where_panels_overlap", |renderer| {
         renderer.set_layer_cache(true);
         let _ = renderer.render(&scene).expect("renders");
         let second = renderer.render(&scene).expect("renders");
@@ -226,7 +270,7 @@ fn text_survives_a_full_glyph_atlas() {
     let upper = text_scene(&["ABCDEFGHIJKLM", "NOPQRSTUVWXYZ"], 190.0);
     let lower = text_scene(&["abcdefghijklm", "nopqrstuvwxyz", "0123456789"], 190.0);
     let all = text_scene(&["ABCDEFGHIJKLMNOP", "QRSTUVWXYZ", "abcdefghijklmnop", "qrstuvwxyz", "0123456789"], 260.0);
-    with_renderer(|renderer| {
+    with_renderer("text_survives_a_full_glyph_atlas", |renderer| {
         let first = renderer.render(&upper).expect("upper case renders");
         let _ = renderer.render(&lower).expect("lower case renders (the atlas starts afresh)");
         let again = renderer.render(&upper).expect("upper case renders again");
@@ -239,8 +283,8 @@ fn text_survives_a_full_glyph_atlas() {
     });
 }
 
-/// The paper-style figure of one paper scene (as `bdmp figures` draws `<id>.png`), small: 400 px
-/// wide, the height from the scene's aspect.
+/// End to end: the paper-style figure of a live run of one paper scene (as `bdmp figures` draws
+/// `<id>.png`), small: 400 px wide, the height from the scene's aspect.
 fn paper_figure(id: &str) {
     let entry = bdmp::paper::scene(id).unwrap_or_else(|| panic!("no scene {id}"));
     let figure = figure_of_run(&scenario(entry.file.trim_end_matches(".toml"))).expect("finite run");
