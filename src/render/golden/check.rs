@@ -1,12 +1,16 @@
 //! `check_golden`: compare a rendered image with `golden/<case>.png`, bless, write diff images.
 use std::path::PathBuf;
 
-use crate::render::golden::{compare, GoldenFailure, Mismatch};
+use crate::render::golden::{compare, diff_stats, flip_mean, GoldenFailure, Mismatch};
 use crate::render::gpu::Renderer;
 use crate::render::output::{read_png, write_png_atomic, RgbaImage};
 
 /// Set this environment variable to `1` to rewrite the goldens with the rendered images.
 pub const BLESS_ENV: &str = "BDMP_BLESS";
+/// Set this environment variable to `1` to print, for every case, how the rendered image
+/// differs from its golden (`GOLDEN STATS: <case> on <adapter>: ...`): how the budgets of
+/// [`compare`] were measured, and how to measure them on another adapter.
+pub const STATS_ENV: &str = "BDMP_GOLDEN_STATS";
 
 /// `golden/<case>.png` under the crate root.
 pub fn golden_path(case: &str) -> PathBuf {
@@ -59,6 +63,14 @@ pub fn check_golden(case: &str, image: &RgbaImage, renderer: &Renderer) -> Resul
         return Err(failure);
     }
     let expected = read_png(&path).map_err(|e| fail(Mismatch::Output(e)))?;
+    if std::env::var(STATS_ENV).is_ok_and(|v| v == "1") {
+        if let Some(stats) = diff_stats(image, &expected) {
+            // Straight to stderr, past the test harness's capture: a measurement to read.
+            let flip = flip_mean(image, &expected);
+            let line = format!("GOLDEN STATS: {case} on {adapter}: {stats}; FLIP mean {flip:.6}\n");
+            let _ = std::io::Write::write_all(&mut std::io::stderr(), line.as_bytes());
+        }
+    }
     let Err(mut failure) = compare(image, &expected, adapter) else {
         return Ok(());
     };

@@ -16,22 +16,26 @@ pub enum Mismatch {
         /// Golden height.
         expected_h: u32,
     },
-    /// Software adapter: too many pixels differ by more than the allowed channel delta.
+    /// Software adapter: too many pixels differ by more than the allowed channel delta, or too
+    /// many differ at all.
     #[error(
-        "{differing} of {total} pixels ({percent:.3}%) differ by more than {allowed_delta} in a \
-         channel (allowed: {allowed_percent:.3}%); largest channel difference {max_delta}"
+        "{over_delta} of {total} pixels differ by more than {allowed_delta} in a channel (allowed: \
+         {allowed_over_delta}); {differing} of {total} pixels differ at all (allowed: \
+         {allowed_differing}); largest channel difference {max_delta}"
     )]
     Pixels {
         /// Pixels over the channel delta.
-        differing: usize,
-        /// All pixels.
-        total: usize,
-        /// `differing / total * 100`.
-        percent: f64,
-        /// The allowed share in percent.
-        allowed_percent: f64,
+        over_delta: usize,
+        /// How many may be over it.
+        allowed_over_delta: usize,
         /// The allowed channel difference.
         allowed_delta: u8,
+        /// Pixels that differ at all.
+        differing: usize,
+        /// How many may differ at all.
+        allowed_differing: usize,
+        /// All pixels.
+        total: usize,
         /// Largest channel difference seen.
         max_delta: u8,
     },
@@ -66,6 +70,7 @@ pub struct GoldenFailure {
     pub mismatch: Box<Mismatch>,
     /// ` Wrote actual/expected/diff images: ...` or empty.
     pub files: String,
-    /// The diff image (software: red where over the delta; hardware: FLIP error map), if made.
+    /// The diff image (software: red where over the delta, pink where off by up to it, grey
+    /// elsewhere; hardware: FLIP error map), if made.
     pub diff: Option<Box<crate::render::output::RgbaImage>>,
 }
