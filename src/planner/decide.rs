@@ -258,9 +258,8 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let e_v = unit(heading);
     let n_v = perp(e_v);
     let solution = solve(&objective, &omega, &constraints, emergency);
-    let mut p = solution.point;
-    let mut cost = solution.cost;
-    let mut set = solution.set;
+    let frame = DecisionFrame { v, e_v, n_v, radius };
+    let mut choice = Choice { point: solution.point, cost: solution.cost, set: solution.set };
     // The clearance fallback, and what it predicts for its point: the clearances of the braking
     // manoeuvre (the braking rule does not compute them: on 32 obstacles in range they cost
     // about 30 µs, ten times the rest of `decide`).
@@ -271,108 +270,29 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
             .zip(&constraints)
             .map(|(&i, c)| Hazard { obstacle: &perception.obstacles[i], mutual: c.mutual })
             .collect();
-        let to_frame = |w: Vec2| Vec2::new(w.dot(e_v), w.dot(n_v));
         let manoeuvre = Manoeuvre {
-            velocity_now: to_frame(perception.velocity),
-            planning_velocity: to_frame(v),
+            velocity_now: frame.in_frame(perception.velocity),
+            planning_velocity: frame.in_frame(v),
             max_accel_mps2: perception.max_accel_mps2,
             period_s: t1,
             axes: (e_v, n_v),
         };
         let extra: Vec<Vec2> = solution.candidates.iter().map(|c| c.0).collect();
-        p = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
-        cost = objective.eval(p);
-        let (fixed, moving) = predicted_clearances(p, &hazards, &manoeuvre, params.margin_m);
+        choice.point = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
+        choice.cost = objective.eval(choice.point);
+        let (fixed, moving) = predicted_clearances(choice.point, &hazards, &manoeuvre, params.margin_m);
         fallback_clearance = Some([fixed, moving]);
     }
-    // At rest (Sec. 3.3) the robot plans as if it moved at the virtual velocity v: the
-    // decision p is the change of that velocity, so the velocity to start with is `w = v + p`
-    // (p = -v: stay), reached from rest within the constraint circle. The virtual velocity is
-    // a direction to plan with, not a velocity to brake. A start may not approach anything
-    // close (REST_KEEP_MARGINS): the best candidate of the solver's sets that does not is taken,
-    // else the robot stays; and a robot that stays with another robot in its way backs away
-    // from it, if that approaches nothing close (two robots stopped face to face would
-    // otherwise wait for each other for ever).
     let mut rest_start = None;
     let acceleration = if virtual_velocity {
-        let keep = REST_KEEP_MARGINS * params.margin_m;
-        let nearest = |o: &PerceivedObstacle| {
-            o.elements
-                .iter()
-                .map(|e| e.nearest_point())
-                .min_by(|a, b| a.length_squared().total_cmp(&b.length_squared()))
-                .map(|q| q.normalize_or_zero())
-        };
-        let close: Vec<Vec2> = perception
-            .obstacles
-            .iter()
-            .filter(|o| o.distance_m - o.enlarge_m + params.margin_m < keep)
-            .filter_map(nearest)
-            .collect();
-        let start = |q: Vec2| {
-            let w = v + e_v * q.x + n_v * q.y;
-            if w.length() > radius {
-                w * (radius / w.length())
-            } else {
-                w
-            }
-        };
-        let approaches = |w: Vec2| close.iter().any(|u| w.dot(*u) > 1e-12 * radius);
-        let stay = Vec2::new(-speed, 0.0);
-        if approaches(start(p)) {
-            let rank = |s: DecisionSet| if s == DecisionSet::Avoid { 0 } else { 1 };
-            let mut best: Option<(i32, f64, Vec2, DecisionSet)> = None;
-            for &(q, set) in &solution.candidates {
-                let Some(set) = set else { continue };
-                if approaches(start(q)) {
-                    continue;
-                }
-                let key = (rank(set), objective.eval(q));
-                if best.is_none_or(|b| (key.0, key.1, q.y) < (b.0, b.1, b.2.y)) {
-                    best = Some((key.0, key.1, q, set));
-                }
-            }
-            match best {
-                Some((_, j, q, s)) => {
-                    p = q;
-                    cost = j;
-                    set = s;
-                    rest_start = Some("redirected");
-                }
-                None => {
-                    p = stay;
-                    cost = objective.eval(p);
-                    rest_start = Some("held");
-                }
-            }
-        }
-        let mut w = start(p);
-        if w.length() < 1e-9 * radius {
-            // Staying: back away from another robot in the way (on a collision course with the
-            // virtual velocity), the most urgent first.
-            let blocking = perception
-                .obstacles
-                .iter()
-                .zip(&records)
-                .filter(|(o, r)| o.is_robot && r.on_collision_course)
-                .min_by(|a, b| a.0.distance_m.total_cmp(&b.0.distance_m))
-                .and_then(|(o, _)| nearest(o));
-            w = Vec2::ZERO;
-            if let Some(u) = blocking {
-                let back = -u * radius;
-                if !approaches(back) {
-                    w = back;
-                    let d = back - v;
-                    p = Vec2::new(d.dot(e_v), d.dot(n_v));
-                    cost = objective.eval(p);
-                    rest_start = Some("backs off");
-                }
-            }
-        }
+        let rest = RestContext { perception, records: &records, objective: &objective, frame: &frame };
+        let (w, how) = rest.start(&solution.candidates, params.margin_m, &mut choice);
+        rest_start = how;
         w / t1
     } else {
-        (e_v * p.x + n_v * p.y) / t1
+        (e_v * choice.point.x + n_v * choice.point.y) / t1
     };
+    let (p, cost, set) = (choice.point, choice.cost, choice.set);
     let record = DecisionRecord {
         robot: perception.robot.clone(),
         time_s: perception.time_s,
@@ -450,6 +370,139 @@ pub fn emergency_point(urgent_relative_velocity: Option<Vec2>, velocity: Vec2, e
     let world = -rel.normalize_or_zero() * omega.radius.min(rel.length());
     let p = Vec2::new(world.dot(e_v), perp(e_v).dot(world));
     omega.nearest_point(p)
+}
+
+/// The decision point, its cost J and the set it came from.
+#[derive(Debug, Clone, Copy)]
+struct Choice {
+    point: Vec2,
+    cost: f64,
+    set: DecisionSet,
+}
+
+/// The decision frame: the planning velocity v, its axes `e(v)` and its normal, and the
+/// constraint circle's radius `T1 amax`.
+#[derive(Debug, Clone, Copy)]
+struct DecisionFrame {
+    v: Vec2,
+    e_v: Vec2,
+    n_v: Vec2,
+    radius: f64,
+}
+
+impl DecisionFrame {
+    /// A world vector in the decision frame.
+    fn in_frame(&self, w: Vec2) -> Vec2 {
+        Vec2::new(w.dot(self.e_v), w.dot(self.n_v))
+    }
+
+    /// The velocity to start with from rest for the decision `q` (the change of v), within
+    /// the constraint circle.
+    fn start_velocity(&self, q: Vec2) -> Vec2 {
+        let w = self.v + self.e_v * q.x + self.n_v * q.y;
+        if w.length() > self.radius {
+            w * (self.radius / w.length())
+        } else {
+            w
+        }
+    }
+}
+
+/// What the start rule at rest reads (README choice 5).
+struct RestContext<'a> {
+    perception: &'a Perception,
+    records: &'a [ObstacleRecord],
+    objective: &'a Objective,
+    frame: &'a DecisionFrame,
+}
+
+/// Direction from the robot's centre to the nearest sensed point of `o` (`None`: no piece).
+fn nearest_direction(o: &PerceivedObstacle) -> Option<Vec2> {
+    o.elements
+        .iter()
+        .map(|e| e.nearest_point())
+        .min_by(|a, b| a.length_squared().total_cmp(&b.length_squared()))
+        .map(|q| q.normalize_or_zero())
+}
+
+impl RestContext<'_> {
+    /// At rest (Sec. 3.3) the robot plans as if it moved at the virtual velocity v: the
+    /// decision p is the change of that velocity, so the velocity to start with is `w = v + p`
+    /// (p = -v: stay), reached from rest within the constraint circle. The virtual velocity is
+    /// a direction to plan with, not a velocity to brake. A start may not approach anything
+    /// close (REST_KEEP_MARGINS): the best candidate of the solver's sets that does not is
+    /// taken, else the robot stays; and a robot that stays with another robot in its way backs
+    /// away from it, if that approaches nothing close (two robots stopped face to face would
+    /// otherwise wait for each other for ever). Returns the start velocity and how the rule
+    /// changed the choice (`None`: it did not), updating `choice`.
+    fn start(
+        &self,
+        candidates: &[(Vec2, Option<DecisionSet>)],
+        margin_m: f64,
+        choice: &mut Choice,
+    ) -> (Vec2, Option<&'static str>) {
+        let (frame, objective) = (self.frame, self.objective);
+        let radius = frame.radius;
+        let keep = REST_KEEP_MARGINS * margin_m;
+        let close: Vec<Vec2> = self
+            .perception
+            .obstacles
+            .iter()
+            .filter(|o| o.distance_m - o.enlarge_m + margin_m < keep)
+            .filter_map(nearest_direction)
+            .collect();
+        let approaches = |w: Vec2| close.iter().any(|u| w.dot(*u) > 1e-12 * radius);
+        let stay = Vec2::new(-frame.v.length(), 0.0);
+        let mut how = None;
+        if approaches(frame.start_velocity(choice.point)) {
+            let rank = |s: DecisionSet| if s == DecisionSet::Avoid { 0 } else { 1 };
+            let mut best: Option<(i32, f64, Vec2, DecisionSet)> = None;
+            for &(q, set) in candidates {
+                let Some(set) = set else { continue };
+                if approaches(frame.start_velocity(q)) {
+                    continue;
+                }
+                let key = (rank(set), objective.eval(q));
+                if best.is_none_or(|b| (key.0, key.1, q.y) < (b.0, b.1, b.2.y)) {
+                    best = Some((key.0, key.1, q, set));
+                }
+            }
+            match best {
+                Some((_, j, q, s)) => {
+                    *choice = Choice { point: q, cost: j, set: s };
+                    how = Some("redirected");
+                }
+                None => {
+                    choice.point = stay;
+                    choice.cost = objective.eval(stay);
+                    how = Some("held");
+                }
+            }
+        }
+        let w = frame.start_velocity(choice.point);
+        if w.length() >= 1e-9 * radius {
+            return (w, how);
+        }
+        // Staying: back away from another robot in the way (on a collision course with the
+        // virtual velocity), the most urgent first.
+        let blocking = self
+            .perception
+            .obstacles
+            .iter()
+            .zip(self.records)
+            .filter(|(o, r)| o.is_robot && r.on_collision_course)
+            .min_by(|a, b| a.0.distance_m.total_cmp(&b.0.distance_m))
+            .and_then(|(o, _)| nearest_direction(o));
+        if let Some(u) = blocking {
+            let back = -u * radius;
+            if !approaches(back) {
+                choice.point = frame.in_frame(back - frame.v);
+                choice.cost = objective.eval(choice.point);
+                return (back, Some("backs off"));
+            }
+        }
+        (Vec2::ZERO, how)
+    }
 }
 
 #[cfg(test)]
