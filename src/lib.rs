@@ -14,7 +14,6 @@ pub mod geometry;
 pub mod interrupt;
 pub mod model;
 pub mod output;
-#[cfg(feature = "render")]
 pub mod paper;
 pub mod planner;
 #[cfg(feature = "render")]

@@ -2,7 +2,9 @@
 //! its speed and acceleration limits; every scenario file loads; runs are bit-identical; and a
 //! numeric golden pins the trajectory of a fixed scene.
 
+// The claims' tolerance on |v| and |a| (src/paper/thresholds.rs gives its reason).
 use bdmp::output::{run_to_files, RunOptions};
+use bdmp::paper::LIMIT_TOLERANCE;
 use bdmp::scenario::{load_file, Scenario, SpeedLimit};
 use bdmp::sim::{Metrics, Simulation};
 use std::path::{Path, PathBuf};
@@ -19,12 +21,6 @@ fn run(s: &Scenario) -> Metrics {
     }
     sim.metrics()
 }
-
-/// Relative tolerance on |v| <= Vmax and |a| <= amax. With `planner.speed_limit = "paper"` the
-/// speed cap (29b) is linear in x, so a lateral decision at full speed can exceed Vmax by
-/// `sqrt(Vmax² + (T1 amax)²) - Vmax`, 0.5 % with the paper's values; 1 % covers that and
-/// rounding. The default exact speed disc is held far tighter (`speed_stays_within_vmax`).
-const LIMIT_TOLERANCE: f64 = 0.01;
 
 fn assert_clean_run(name: &str) {
     let s = scenario(name);

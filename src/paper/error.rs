@@ -17,9 +17,11 @@ pub enum PaperError {
     #[error(transparent)]
     Simulation(#[from] crate::sim::SimError),
     /// A picture could not be drawn or written (no graphics adapter, a full disk, ...).
+    #[cfg(feature = "render")]
     #[error(transparent)]
     Render(#[from] crate::render::RenderError),
     /// A review video could not be written.
+    #[cfg(feature = "render")]
     #[error(transparent)]
     Video(#[from] crate::video::VideoError),
 }

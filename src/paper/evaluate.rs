@@ -4,8 +4,11 @@
 use super::catalogue::SceneEntry;
 use super::claim::ClaimResult;
 use super::common_claims::common_claims;
+use super::error::PaperError;
 use super::figure_claims::figure_claim;
-use super::scene_run::SceneRun;
+use super::scene_run::{run_scene, SceneRun};
+use crate::scenario::load_file;
+use std::path::Path;
 
 /// Evaluates every claim of `entry` on its recorded `run`. A failing claim that the entry
 /// documents as an expected finding carries that finding's reason.
@@ -20,4 +23,12 @@ pub fn evaluate_scene(entry: &SceneEntry, run: &SceneRun) -> Vec<ClaimResult> {
         }
     }
     results
+}
+
+/// Loads and runs one catalogue scene in memory and evaluates its claims (what the tests use).
+pub fn check_scene(scenarios_dir: &Path, entry: &SceneEntry) -> Result<(SceneRun, Vec<ClaimResult>), PaperError> {
+    let scenario = load_file(&scenarios_dir.join(entry.file))?;
+    let run = run_scene(&scenario)?;
+    let claims = evaluate_scene(entry, &run);
+    Ok((run, claims))
 }

@@ -1,12 +1,12 @@
 //! `bdmp figures`: run every scene of the catalogue, check its claims, write its data files,
 //! its pictures (through the renderer hook) and `SUMMARY.md`.
 
-use super::catalogue::{SceneEntry, SCENES};
+use super::catalogue::SCENES;
 use super::claim::ClaimResult;
 use super::error::PaperError;
 use super::evaluate::evaluate_scene;
 use super::render_hook::{decision_snapshots, FigureDrawer, FigureInputs};
-use super::scene_run::{run_scene, run_scene_to_files, run_scene_to_files_with, scene_focus, SceneRun};
+use super::scene_run::{run_scene_to_files, run_scene_to_files_with, scene_focus};
 use super::summary::{summary_markdown, SceneOutcome};
 use crate::output::write_atomic;
 use crate::scenario::load_file;
@@ -31,14 +31,6 @@ impl FiguresReport {
     pub fn unexpected_failures(&self) -> Vec<&ClaimResult> {
         self.outcomes.iter().flat_map(|o| &o.claims).filter(|c| c.is_unexpected_failure()).collect()
     }
-}
-
-/// Loads and runs one catalogue scene in memory and evaluates its claims (what the tests use).
-pub fn check_scene(scenarios_dir: &Path, entry: &SceneEntry) -> Result<(SceneRun, Vec<ClaimResult>), PaperError> {
-    let scenario = load_file(&scenarios_dir.join(entry.file))?;
-    let run = run_scene(&scenario)?;
-    let claims = evaluate_scene(entry, &run);
-    Ok((run, claims))
 }
 
 /// Runs every scene of [`SCENES`] from `scenarios_dir`, writing into `out_dir`: per scene a

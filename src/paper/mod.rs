@@ -9,7 +9,9 @@ mod common_claims;
 mod error;
 mod evaluate;
 mod figure_claims;
+#[cfg(feature = "render")]
 mod figures;
+#[cfg(feature = "render")]
 mod render_hook;
 mod scene_run;
 mod summary;
@@ -21,9 +23,11 @@ pub use chattering::{heading_reversals, is_smooth, turn_sign_changes, TURN_THRES
 pub use claim::ClaimResult;
 pub use common_claims::{common_claims, emergency_cause, longest_stall_s, path_end_s, single_robot_static};
 pub use error::PaperError;
-pub use evaluate::evaluate_scene;
+pub use evaluate::{check_scene, evaluate_scene};
 pub use figure_claims::{figure_claim, passing_side};
-pub use figures::{check_scene, run_figures, FiguresReport};
+#[cfg(feature = "render")]
+pub use figures::{run_figures, FiguresReport};
+#[cfg(feature = "render")]
 pub use render_hook::{
     decision_snapshots, paper_figure_size, scene_palette, speed_profiles, FigureDrawer, FigureInputs, SceneRecorder,
     SpeedProfile, VideoOptions, DECISIONS_SIZE_PX, FIGURE_WIDTH_PX, SPEED_SIZE_PX,
