@@ -7,6 +7,7 @@
 //! [`dynamics`] is the robot model and its tracking controller, and [`sim`] advances it all and
 //! measures the outcome. None of these modules knows about rendering.
 
+pub mod baselines;
 pub mod digest;
 pub mod dynamics;
 pub mod frame;

@@ -11,6 +11,7 @@ const LAYERS: &[&[&str]] = &[
     &["world", "dynamics"],
     &["sensing"],
     &["planner"],
+    &["baselines"],
     &["scenario"],
     &["sim"],
     &["output", "frame"],

@@ -8,7 +8,7 @@ mod perception;
 
 pub use element::{Extent, SensedElement};
 pub use params::{
-    ControlParams, Fallback, LowSpeedModel, OnContact, OtherRobots, PathMode, PlannerParams, SensorParams, SimParams,
-    SpeedLimit,
+    ApfParams, ControlParams, DwaParams, Fallback, LowSpeedModel, OnContact, OrcaParams, OtherRobots, PathMode,
+    PlannerKind, PlannerParams, SensorParams, SimParams, SpeedLimit,
 };
 pub use perception::{PerceivedObstacle, Perception};

@@ -63,6 +63,99 @@ pub enum SpeedLimit {
     Paper,
 }
 
+/// Which planner a robot plans with (`[planner] kind`, or per robot `planner`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum PlannerKind {
+    /// Behavior-Dynamics-based Motion Planning, the paper's method (default).
+    #[default]
+    Bdmp,
+    /// Optimal reciprocal collision avoidance (van den Berg et al. 2009) through `dodgy_2d`.
+    Orca,
+    /// The dynamic window approach (Fox et al. 1997) for an omni-directional robot.
+    Dwa,
+    /// An artificial potential field (Khatib 1986).
+    Apf,
+}
+
+/// ORCA's settings (`[planner.orca]`). The time horizons keep RVO2's Circle example's ratio
+/// `tau Vmax / r` (10 s x 2 m/s / 1.5 m = 13.3) for the paper's robots: `13.3 x 0.3 / 0.5 = 8 s`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OrcaParams {
+    /// How far ahead collisions with other robots and moving obstacles count, s.
+    pub time_horizon_s: f64,
+    /// How far ahead collisions with static obstacles count, s.
+    pub obstacle_time_horizon_s: f64,
+}
+
+impl Default for OrcaParams {
+    fn default() -> Self {
+        Self { time_horizon_s: 8.0, obstacle_time_horizon_s: 8.0 }
+    }
+}
+
+/// The dynamic window approach's settings (`[planner.dwa]`); the gains and the cost are
+/// PythonRobotics' (heading 0.15 per rad, speed 1.0 per m/s, obstacle 1.0 per 1/m).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DwaParams {
+    /// Samples per axis of the window (a square grid, cut to the reachable disc).
+    pub samples: u32,
+    /// How long each sample is rolled out at constant velocity, s.
+    pub horizon_s: f64,
+    /// Weight of the heading error at the roll-out's end, per rad.
+    pub heading_gain: f64,
+    /// Weight of `1 / clearance` along the roll-out, m.
+    pub clearance_gain: f64,
+    /// Weight of the speed below Vmax, per m/s.
+    pub speed_gain: f64,
+    /// Clearances of at least this cost nothing, m.
+    pub clearance_cap_m: f64,
+}
+
+impl Default for DwaParams {
+    fn default() -> Self {
+        Self {
+            samples: 15,
+            horizon_s: 2.0,
+            heading_gain: 0.15,
+            clearance_gain: 1.0,
+            speed_gain: 1.0,
+            clearance_cap_m: 1.0,
+        }
+    }
+}
+
+/// The potential field's settings (`[planner.apf]`), as accelerations (unit mass).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ApfParams {
+    /// Attractive gain `k_att`, 1/s²: the pull is `k_att (G - R)`, saturated at
+    /// `attractive_saturation_m` from the goal.
+    pub attractive_gain: f64,
+    /// Beyond this distance to the goal the pull stops growing, m.
+    pub attractive_saturation_m: f64,
+    /// Repulsive gain `k_rep`, m³/s²: `k_rep (1/d - 1/d0) / d²` away from each sensed piece.
+    pub repulsive_gain: f64,
+    /// Influence distance `d0` of an obstacle, measured from the robot's enlarged disc, m.
+    pub influence_m: f64,
+    /// Velocity damping, 1/s.
+    pub damping_per_s: f64,
+}
+
+impl Default for ApfParams {
+    fn default() -> Self {
+        Self {
+            attractive_gain: 1.0,
+            attractive_saturation_m: 1.0,
+            repulsive_gain: 0.1,
+            influence_m: 1.0,
+            damping_per_s: 1.0,
+        }
+    }
+}
+
 /// The planner's settings. Defaults are the paper's (Sec. 4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -89,6 +182,14 @@ pub struct PlannerParams {
     pub fallback: Fallback,
     /// How the speed limit enters Ωfea.
     pub speed_limit: SpeedLimit,
+    /// The planner of every robot that does not name its own.
+    pub kind: PlannerKind,
+    /// ORCA's settings.
+    pub orca: OrcaParams,
+    /// DWA's settings.
+    pub dwa: DwaParams,
+    /// APF's settings.
+    pub apf: ApfParams,
 }
 
 impl Default for PlannerParams {
@@ -105,6 +206,10 @@ impl Default for PlannerParams {
             other_robots: OtherRobots::Reciprocal,
             fallback: Fallback::Braking,
             speed_limit: SpeedLimit::Exact,
+            kind: PlannerKind::Bdmp,
+            orca: OrcaParams::default(),
+            dwa: DwaParams::default(),
+            apf: ApfParams::default(),
         }
     }
 }

@@ -320,6 +320,8 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         decision: p.to_array(),
         cost,
         acceleration_mps2: acceleration.to_array(),
+        planner: crate::model::PlannerKind::Bdmp,
+        baseline: None,
     };
     Decision { acceleration, set, record }
 }

@@ -36,7 +36,10 @@ pub use mutual_stop::MutualStop;
 pub use objective::{goal_guidance, objective_eq47, GoalTerms, Objective};
 pub use obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
 pub use psi_bound::psi_bound;
-pub use record::{CandidateRecord, DecisionRecord, GoalRecord, ObstacleRecord, RecordWord, WeightsRecord};
+pub use record::{
+    BaselineRecord, CandidateRecord, DecisionRecord, GoalRecord, HalfPlaneRecord, ObstacleRecord, RecordWord,
+    WeightsRecord, WindowSample,
+};
 pub use redesigned_angle::redesigned_tangent_angle;
 pub use relative_motion::{relative_angle_alpha, relative_velocity};
 pub use solver::{solve, DecisionSet, Solution};

@@ -2,7 +2,7 @@
 //! the renderer's decision panel draws it.
 
 use super::solver::DecisionSet;
-use crate::model::SpeedLimit;
+use crate::model::{PlannerKind, SpeedLimit};
 use serde::{Deserialize, Deserializer, Serialize};
 
 /// The goal terms of the record.
@@ -144,6 +144,74 @@ pub struct DecisionRecord {
     pub cost: f64,
     /// The desired acceleration (15), world frame.
     pub acceleration_mps2: [f64; 2],
+    /// The planner that decided (written only when it is not BDMP).
+    #[serde(default, skip_serializing_if = "is_bdmp")]
+    pub planner: PlannerKind,
+    /// A baseline planner's own decision space (`null` for BDMP; written only when present).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub baseline: Option<BaselineRecord>,
+}
+
+fn is_bdmp(kind: &PlannerKind) -> bool {
+    *kind == PlannerKind::Bdmp
+}
+
+/// One ORCA half-plane of admissible velocities: those `u` with
+/// `(u - point) x direction <= 0`, i.e. on the left of the directed line (world frame, m/s).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HalfPlaneRecord {
+    /// A point of the boundary line.
+    pub point: [f64; 2],
+    /// The line's unit direction.
+    pub direction: [f64; 2],
+}
+
+/// One sampled velocity of the dynamic window.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WindowSample {
+    /// The velocity (world), m/s.
+    pub velocity: [f64; 2],
+    /// Whether the robot could still stop before the first contact along the roll-out.
+    pub admissible: bool,
+    /// The least clearance along the roll-out (capped), m.
+    pub clearance_m: f64,
+    /// The weighted score (admissible samples only; `null` otherwise).
+    pub score: Option<f64>,
+}
+
+/// What a baseline planner decided from, for the record and the decision panel.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum BaselineRecord {
+    /// ORCA: the half-planes, the preferred and the chosen velocity (world, m/s).
+    Orca {
+        /// The half-planes (obstacles first, then other agents).
+        half_planes: Vec<HalfPlaneRecord>,
+        /// Whether the linear program failed and ORCA fell back to its zero-velocity problem.
+        fallback: bool,
+        /// The preferred velocity (towards the goal at up to Vmax).
+        preferred: [f64; 2],
+        /// ORCA's velocity.
+        chosen: [f64; 2],
+    },
+    /// DWA: the window's samples and the chosen velocity (world, m/s).
+    Dwa {
+        /// Every sample inside the window and the speed limit.
+        samples: Vec<WindowSample>,
+        /// The chosen velocity (full braking when no sample is admissible).
+        chosen: [f64; 2],
+    },
+    /// APF: the forces as accelerations (world, m/s²).
+    Apf {
+        /// The goal's pull.
+        attractive: [f64; 2],
+        /// The obstacles' push, summed.
+        repulsive: [f64; 2],
+        /// The damping `-k_d v`.
+        damping: [f64; 2],
+        /// Their sum, before the limits.
+        total: [f64; 2],
+    },
 }
 
 /// A word of the record from a fixed set (`band`, `cone`, `redirected`, ...): `&'static str`.

@@ -52,3 +52,7 @@ pub const MAX_NAME_BYTES: usize = 100;
 pub const MAX_IMAGE_SIDE_PX: u32 = 8192;
 /// Narrowest world view, m (a view narrower than this maps a robot to more than ~10⁶ pixels).
 pub const MIN_VIEW_EXTENT_M: f64 = 1e-3;
+/// Longest look-ahead of a baseline planner (ORCA's time horizons, DWA's roll-out), s.
+pub const MAX_HORIZON_S: f64 = 60.0;
+/// Most samples per axis of DWA's window (the window is the square of this).
+pub const MAX_WINDOW_SAMPLES: u32 = 101;

@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 pub use crate::model::{
-    ControlParams, Fallback, LowSpeedModel, OnContact, OtherRobots, PathMode, PlannerParams, SensorParams, SimParams,
-    SpeedLimit,
+    ApfParams, ControlParams, DwaParams, Fallback, LowSpeedModel, OnContact, OrcaParams, OtherRobots, PathMode,
+    PlannerKind, PlannerParams, SensorParams, SimParams, SpeedLimit,
 };
 
 /// A whole scene: robots, obstacles and the settings of planner, sensor and controller.
@@ -87,6 +87,9 @@ pub struct RobotSpec {
     /// The controller's estimate of the friction; default: the true value.
     #[serde(default)]
     pub friction_estimate_nspm: Option<f64>,
+    /// This robot's planner (default: `[planner] kind`): mixed teams.
+    #[serde(default)]
+    pub planner: Option<PlannerKind>,
 }
 
 fn default_radius_m() -> f64 {

@@ -164,6 +164,7 @@ pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
     c.positive_at_most(key(&["planner", "static_range_m"]), p.static_range_m, MAX_RANGE_M, "m");
     c.non_negative_at_most(key(&["planner", "margin_m"]), p.margin_m, MAX_SIZE_M, "m");
     c.positive_at_most(key(&["sensor", "range_m"]), s.sensor.range_m, MAX_RANGE_M, "m");
+    check_baselines(&mut c, s);
     check_render(&mut c, s);
 
     if s.robots.is_empty() {
@@ -181,6 +182,31 @@ pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
     check_placement(&mut c, s, &shapes);
     c.problems.sort_by_key(|p| (p.line, p.column));
     c.problems
+}
+
+/// The baseline planners' settings (`[planner.orca]`, `[planner.dwa]`, `[planner.apf]`).
+fn check_baselines(c: &mut Checker<'_, '_>, s: &Scenario) {
+    let (o, d, a) = (&s.planner.orca, &s.planner.dwa, &s.planner.apf);
+    let at = |table: &str, field: &str| key(&["planner", table, field]);
+    c.positive_at_most(at("orca", "time_horizon_s"), o.time_horizon_s, MAX_HORIZON_S, "s");
+    c.positive_at_most(at("orca", "obstacle_time_horizon_s"), o.obstacle_time_horizon_s, MAX_HORIZON_S, "s");
+    if !(2..=MAX_WINDOW_SAMPLES).contains(&d.samples) {
+        c.report(
+            at("dwa", "samples"),
+            format!("{} samples per axis is out of range", d.samples),
+            format!("use 2 to {MAX_WINDOW_SAMPLES} (default 15)"),
+        );
+    }
+    c.positive_at_most(at("dwa", "horizon_s"), d.horizon_s, MAX_HORIZON_S, "s");
+    c.non_negative_at_most(at("dwa", "heading_gain"), d.heading_gain, MAX_GAIN, "");
+    c.non_negative_at_most(at("dwa", "clearance_gain"), d.clearance_gain, MAX_GAIN, "");
+    c.non_negative_at_most(at("dwa", "speed_gain"), d.speed_gain, MAX_GAIN, "");
+    c.positive_at_most(at("dwa", "clearance_cap_m"), d.clearance_cap_m, MAX_RANGE_M, "m");
+    c.non_negative_at_most(at("apf", "attractive_gain"), a.attractive_gain, MAX_GAIN, "1/s²");
+    c.positive_at_most(at("apf", "attractive_saturation_m"), a.attractive_saturation_m, MAX_RANGE_M, "m");
+    c.non_negative_at_most(at("apf", "repulsive_gain"), a.repulsive_gain, MAX_GAIN, "m³/s²");
+    c.positive_at_most(at("apf", "influence_m"), a.influence_m, MAX_RANGE_M, "m");
+    c.non_negative_at_most(at("apf", "damping_per_s"), a.damping_per_s, MAX_GAIN, "1/s");
 }
 
 /// Duration, period, control steps and their products (the run's length).

@@ -5,7 +5,7 @@ use super::contact::{earliest_contact, resolve, Contact, ObstacleBody, Other, Ro
 use super::metrics::{DecideTiming, Metrics, RobotMetrics};
 use super::state::{ObstacleInstance, RobotState};
 use crate::dynamics::{computed_torque, reference_at, tracking_control, PlantState, Reference};
-use crate::planner::{decide, Decision, DecisionSet};
+use crate::planner::{Decision, DecisionSet};
 use crate::scenario::Scenario;
 use crate::sensing::{perceive, ObstacleView, RobotView, SceneView, SpatialGrid};
 use crate::Vec2;
@@ -206,10 +206,11 @@ impl Simulation {
         let params = &self.scenario.planner;
         let sensor = &self.scenario.sensor;
         let (range, margin, occlusion) = (sensor.range_m, params.margin_m, sensor.occlusion);
+        let kinds: Vec<_> = self.robots.iter().map(|r| r.planner.unwrap_or(params.kind)).collect();
         let plan_one = |i: usize| {
             let perception = perceive(&scene, i, range, margin, occlusion);
             let started = Instant::now();
-            let d = decide(&perception, params);
+            let d = crate::baselines::plan(kinds[i], &perception, params);
             (d, started.elapsed().as_secs_f64() * 1e6)
         };
         // Each robot's plan depends only on the scene at the period's start, so large crowds are

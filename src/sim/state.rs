@@ -26,6 +26,8 @@ pub struct RobotState {
     pub state: PlantState,
     /// The desired acceleration of the current period (15).
     pub planned_accel: Vec2,
+    /// Its planner (`None`: the scene's `[planner] kind`).
+    pub planner: Option<crate::model::PlannerKind>,
 }
 
 impl RobotState {
@@ -46,6 +48,7 @@ impl RobotState {
             estimate,
             state: PlantState { position: Vec2::from_array(spec.start), velocity: Vec2::from_array(spec.velocity) },
             planned_accel: Vec2::ZERO,
+            planner: spec.planner,
         }
     }
 }
