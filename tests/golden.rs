@@ -148,6 +148,62 @@ fn decision_panel_alone() {
     check("decision_panel_alone", &decision_scene(&panel.record, &palette, 360, 360).expect("composes"));
 }
 
+/// A hand-made perception for the baseline panels: the robot at the origin at (0.4, 0.1) m/s
+/// going to (5, 0), another robot of radius 0.3 at (2.4, 0.45) coming at (-0.2, 0), a wall piece
+/// 0.9 m ahead from (0.9, -1) to (0.9, -0.4). Drawn from a planner's live decision on it: the
+/// panels' goldens change only when the panel or that planner does.
+fn baseline_perception() -> bdmp::model::Perception {
+    use bdmp::model::{PerceivedObstacle, Perception, SensedElement};
+    use bdmp::Vec2;
+    let piece = |name: &str, e: SensedElement, velocity: Vec2, is_robot: bool| PerceivedObstacle {
+        name: name.into(),
+        part: 0,
+        is_static: !is_robot,
+        is_robot,
+        velocity,
+        acceleration: Vec2::ZERO,
+        cone_center_rad: 0.0,
+        cone_half_width_rad: 0.5,
+        inside: false,
+        distance_m: e.distance(),
+        enlarge_m: 0.35,
+        elements: vec![e],
+    };
+    let other = SensedElement::Arc {
+        center: Vec2::new(2.4, 0.45),
+        radius_m: 0.3,
+        start_rad: 0.0,
+        span_rad: std::f64::consts::TAU,
+    };
+    let wall = SensedElement::Segment { a: Vec2::new(0.9, -1.0), b: Vec2::new(0.9, -0.4) };
+    Perception {
+        robot: "R1".into(),
+        time_s: 2.0,
+        position: Vec2::ZERO,
+        velocity: Vec2::new(0.4, 0.1),
+        goal: Vec2::new(5.0, 0.0),
+        max_speed_mps: 0.5,
+        max_accel_mps2: 0.5,
+        obstacles: vec![piece("R2", other, Vec2::new(-0.2, 0.0), true), piece("W", wall, Vec2::ZERO, false)],
+    }
+}
+
+/// Each baseline's own decision space in the decision panel: ORCA's half-planes and preferred
+/// velocity, DWA's window of scored and inadmissible samples, APF's forces.
+#[test]
+fn baseline_decision_panels() {
+    let params = bdmp::scenario::PlannerParams::default();
+    let perception = baseline_perception();
+    let palette = Palette::new(["W"], ["R1", "R2"], "R1");
+    for (case, d) in [
+        ("decision_panel_orca", bdmp::baselines::orca(&perception, &params)),
+        ("decision_panel_dwa", bdmp::baselines::dwa(&perception, &params)),
+        ("decision_panel_apf", bdmp::baselines::apf(&perception, &params)),
+    ] {
+        check(case, &decision_scene(&d.record, &palette, 360, 360).expect("composes"));
+    }
+}
+
 /// Pipelined rendering (a frame in flight while the next is prepared) gives the same images, in
 /// order, as one frame at a time.
 #[test]

@@ -2,7 +2,7 @@
 //! 4), drawn from its decision record, with axes `x = ΔVr·T1`, `y = Vr·Δθr·T1` in m/s.
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use crate::planner::{DecisionRecord, DecisionSet, ObstacleRecord};
+use crate::planner::{BaselineRecord, DecisionRecord, DecisionSet, ObstacleRecord};
 use crate::render::compose::{line_in_window, Layout, Palette};
 use crate::render::draw::{
     axes, clip_polygon_half_plane, Anchor, AxesSpec, HAlign, Item, MarkerKind, Panel, PixelRect, Rgba, Scene, Stroke,
@@ -304,6 +304,9 @@ pub fn decision_panel(
         };
         items.push(Item::Marker { pos: c.point, kind: MarkerKind::Dot, size_px: 5.0, color });
     }
+    if let Some(b) = &record.baseline {
+        baseline_items(record, b, font, &mut items);
+    }
     let dp = record.decision;
     items.push(Item::Arrow { from: [0.0, 0.0], to: dp, width_px: 1.0, head_px: 7.0, color: DP_COLOR });
     items.push(Item::Marker { pos: dp, kind: MarkerKind::Star, size_px: 1.5 * font, color: DP_COLOR });
@@ -319,14 +322,33 @@ pub fn decision_panel(
     let (x, y, w, _) = rect_px;
     panel.decorations.push(Item::Text {
         pos: TextPos::Px([x + w, y - 4.0 - 1.25 * font]),
-        text: format!(
-            "{} at t = {:.1} s: {} sensed, {} considered, DP from the {} set",
-            record.robot,
-            record.time_s,
-            record.obstacles.len(),
-            considered,
-            set_name(record.set)
-        ),
+        text: match &record.baseline {
+            None => format!(
+                "{} at t = {:.1} s: {} sensed, {} considered, DP from the {} set",
+                record.robot,
+                record.time_s,
+                record.obstacles.len(),
+                considered,
+                set_name(record.set)
+            ),
+            Some(BaselineRecord::Orca { half_planes, fallback, .. }) => format!(
+                "{} at t = {:.1} s: ORCA, {} half-planes{}",
+                record.robot,
+                record.time_s,
+                half_planes.len(),
+                if *fallback { ", no velocity outside them (fallback)" } else { "" }
+            ),
+            Some(BaselineRecord::Dwa { samples, .. }) => format!(
+                "{} at t = {:.1} s: DWA, {} of {} samples admissible",
+                record.robot,
+                record.time_s,
+                samples.iter().filter(|s| s.admissible).count(),
+                samples.len()
+            ),
+            Some(BaselineRecord::Apf { .. }) => {
+                format!("{} at t = {:.1} s: potential field", record.robot, record.time_s)
+            }
+        },
         size_px: font,
         color: INK,
         anchor: Anchor { h: HAlign::Right, v: VAlign::Bottom },
@@ -340,6 +362,71 @@ pub fn decision_panel(
     };
     axes(&panel, &spec)?.apply_to(&mut panel);
     Ok(panel)
+}
+
+/// A baseline planner's own decision space, in the panel's frame (the change of velocity
+/// `u - v` along and across the heading, m/s): ORCA's half-planes (the excluded side shaded),
+/// its preferred velocity; DWA's samples (admissible ones shaded by score from light to dark,
+/// inadmissible ones crossed); APF's pull (purple), push (orange) and total (blue), to scale.
+fn baseline_items(record: &DecisionRecord, baseline: &BaselineRecord, font: f32, items: &mut Vec<Item>) {
+    let (e, n) = (unit(record.heading_rad), unit(record.heading_rad + FRAC_PI_2));
+    let v = record.velocity;
+    let frame = |w: [f64; 2]| [w[0] * e[0] + w[1] * e[1], w[0] * n[0] + w[1] * n[1]];
+    let change = |u: [f64; 2]| frame([u[0] - v[0], u[1] - v[1]]);
+    match baseline {
+        BaselineRecord::Orca { half_planes, preferred, .. } => {
+            for h in half_planes {
+                let (p, d) = (change(h.point), frame(h.direction));
+                // Excluded: (x - p) x d > 0, i.e. N . x > N . p with N = (d.y, -d.x).
+                let normal = [-d[1], d[0]];
+                let offset = normal[0] * p[0] + normal[1] * p[1];
+                items.push(Item::HalfPlane { normal, offset, color: Rgba::new(200, 40, 40, 45) });
+            }
+            items.push(Item::Marker {
+                pos: change(*preferred),
+                kind: MarkerKind::Plus,
+                size_px: font,
+                color: GOAL_COLOR,
+            });
+        }
+        BaselineRecord::Dwa { samples, .. } => {
+            let scores: Vec<f64> = samples.iter().filter_map(|s| s.score).collect();
+            let (lo, hi) = scores.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            for s in samples {
+                let pos = change(s.velocity);
+                match s.score {
+                    Some(x) => {
+                        let t = if hi > lo { (x - lo) / (hi - lo) } else { 1.0 };
+                        // Pale green (worst) to saturated green (best).
+                        let pale = (200.0 * (1.0 - t)) as u8;
+                        let green = (230.0 - 80.0 * t) as u8;
+                        let color = Rgba::rgb(pale, green, pale);
+                        items.push(Item::Marker { pos, kind: MarkerKind::Dot, size_px: 4.0, color });
+                    }
+                    None => items.push(Item::Marker {
+                        pos,
+                        kind: MarkerKind::Cross,
+                        size_px: 4.0,
+                        color: Rgba::rgb(150, 150, 150),
+                    }),
+                }
+            }
+        }
+        BaselineRecord::Apf { attractive, repulsive, total, .. } => {
+            // The forces are accelerations, drawn to scale with each other: the largest reaches
+            // the constraint circle's edge.
+            let forces =
+                [(*attractive, GOAL_COLOR), (*repulsive, Rgba::rgb(200, 120, 0)), (*total, Rgba::rgb(30, 90, 200))];
+            let biggest = forces.iter().map(|(f, _)| f[0].hypot(f[1])).fold(0.0, f64::max);
+            if biggest > 0.0 {
+                let k = record.constraint_radius / biggest;
+                for (f, color) in forces {
+                    let to = frame([f[0] * k, f[1] * k]);
+                    items.push(Item::Arrow { from: [0.0, 0.0], to, width_px: 1.5, head_px: 7.0, color });
+                }
+            }
+        }
+    }
 }
 
 /// The decision panel alone (as the paper's Fig. 8b), `width_px` x `height_px`.
