@@ -8,6 +8,7 @@
 //! measures the outcome. None of these modules knows about rendering.
 
 pub mod baselines;
+pub mod bench;
 pub mod digest;
 pub mod dynamics;
 pub mod frame;

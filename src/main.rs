@@ -104,6 +104,31 @@ enum Command {
         #[arg(long, value_parser = backend_arg)]
         backend: Option<BackendChoice>,
     },
+    /// Compare planners on seeded case families: results.csv and summary.md (resumable:
+    /// cases already in DIR/results.csv are kept). `bdmp bench merge` joins shards,
+    /// `bdmp bench export FAMILY --seed S` writes one case as a scenario file.
+    #[command(args_conflicts_with_subcommands = true)]
+    Bench {
+        #[command(subcommand)]
+        action: Option<BenchAction>,
+        /// The suite file (e.g. scenarios/bench/default.toml).
+        suite: Option<PathBuf>,
+        /// Only these planners, comma-separated (bdmp,orca,dwa,apf).
+        #[arg(long, value_delimiter = ',', value_parser = planner_arg)]
+        planners: Option<Vec<bdmp::model::PlannerKind>>,
+        /// Seeds per family (overrides the suite's).
+        #[arg(long)]
+        seeds: Option<u64>,
+        /// Output folder.
+        #[arg(long, default_value = "out/bench")]
+        out: PathBuf,
+        /// Run only shard K of N (every N-th case, from the K-th), e.g. 2/4.
+        #[arg(long, value_parser = shard_arg)]
+        shard: Option<(u64, u64)>,
+        /// Cases run at once.
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+    },
     /// Validate scenario files and report every problem.
     Check {
         /// Scenario files.
@@ -126,6 +151,54 @@ enum Command {
         #[arg(long, value_name = "SECONDS")]
         period: Option<f64>,
     },
+}
+
+/// `bdmp bench merge` and `bdmp bench export`.
+#[derive(Subcommand)]
+enum BenchAction {
+    /// Merge the results of shards into one results.csv and summary.md.
+    Merge {
+        /// The shards' output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Write one case of a family as an ordinary scenario file.
+    Export {
+        /// The family (ring, head_on, stream, bottleneck, u_trap, field).
+        family: String,
+        /// The case's seed.
+        #[arg(long)]
+        seed: u64,
+        /// The scenario file (default: FAMILY_SEED.toml here).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// `--planners bdmp,orca,...`.
+fn planner_arg(text: &str) -> std::result::Result<bdmp::model::PlannerKind, String> {
+    use bdmp::model::PlannerKind;
+    match text.trim() {
+        "bdmp" => Ok(PlannerKind::Bdmp),
+        "orca" => Ok(PlannerKind::Orca),
+        "dwa" => Ok(PlannerKind::Dwa),
+        "apf" => Ok(PlannerKind::Apf),
+        other => Err(format!("unknown planner {other:?}; fix: use bdmp, orca, dwa or apf")),
+    }
+}
+
+/// `--shard K/N` with 1 <= K <= N.
+fn shard_arg(text: &str) -> std::result::Result<(u64, u64), String> {
+    let bad = || format!("bad --shard `{text}`; fix: give K/N with 1 <= K <= N, e.g. 2/4");
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n): (u64, u64) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
 }
 
 /// Picture options of `bdmp run`.
@@ -228,7 +301,7 @@ impl Command {
             Command::Run { no_render, .. } => !no_render,
             Command::Decide { png, .. } => png.is_some(),
             Command::Figures { no_render, .. } => !no_render,
-            Command::Check { .. } | Command::Video { .. } => false,
+            Command::Check { .. } | Command::Video { .. } | Command::Bench { .. } => false,
         }
     }
 }
@@ -275,6 +348,14 @@ fn run(cli: Cli) -> Result<()> {
             figures_command(&scenarios, &out, no_render, video, backend)
         }
         Command::Check { scenarios } => check_command(&scenarios),
+        Command::Bench { action, suite, planners, seeds, out, shard, jobs } => match action {
+            Some(BenchAction::Merge { dirs, out }) => bench_merge(&dirs, &out),
+            Some(BenchAction::Export { family, seed, out }) => bench_export(&family, seed, out),
+            None => {
+                let suite = suite.context("give a suite file, e.g. `bdmp bench scenarios/bench/default.toml`")?;
+                bench_command(&suite, planners, seeds, &out, shard, jobs, progress_style)
+            }
+        },
         Command::Video { frames_dir, output, fps, period } => {
             video_command(&frames_dir, &output, fps, period, progress_style)
         }
@@ -489,6 +570,125 @@ fn figures_command(
     if !failures.is_empty() {
         bail!("{} claims failed (see {})", failures.len(), report.summary_path.display());
     }
+    Ok(())
+}
+
+/// `bdmp bench SUITE`: every (case, planner) not yet in `out/results.csv`, then the results
+/// and the summary. Ctrl-C keeps the finished runs (a later call resumes).
+fn bench_command(
+    suite_path: &Path,
+    planners: Option<Vec<bdmp::model::PlannerKind>>,
+    seeds: Option<u64>,
+    out: &Path,
+    shard: Option<(u64, u64)>,
+    jobs: usize,
+    progress_style: ProgressStyle,
+) -> Result<()> {
+    let mut suite = bdmp::bench::read_suite(suite_path)?;
+    if let Some(p) = planners {
+        suite.planners = p;
+    }
+    if let Some(n) = seeds {
+        suite.seeds = n;
+    }
+    let existing = out.join("results.csv");
+    let mut rows = if existing.exists() { bdmp::bench::read_results(&existing)? } else { Vec::new() };
+    let todo: Vec<_> = bdmp::bench::cases(&suite, shard)
+        .into_iter()
+        .filter(|(f, s, p)| {
+            let name = format!("{p:?}").to_lowercase();
+            !rows.iter().any(|r| &r.family == f && r.seed == *s && r.planner == name)
+        })
+        .collect();
+    let kept = rows.len();
+    let mut progress = progress_style.start("bench", "runs", Some(todo.len() as u64));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::Mutex::new(Vec::new());
+    let failure = std::sync::Mutex::new(None);
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.clamp(1, 64) {
+            scope.spawn(|| loop {
+                if bdmp::interrupt::requested() {
+                    return;
+                }
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some((family, seed, planner)) = todo.get(i) else { return };
+                match bdmp::bench::run_case(family, *seed, *planner) {
+                    Ok(row) => done.lock().unwrap_or_else(|p| p.into_inner()).push(row),
+                    Err(e) => {
+                        *failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(format!("{family} seed {seed}: {e}"));
+                        bdmp::interrupt::request();
+                        return;
+                    }
+                }
+            });
+        }
+        let total = todo.len();
+        loop {
+            let n = done.lock().unwrap_or_else(|p| p.into_inner()).len();
+            progress.set_position(n as u64);
+            if n >= total || bdmp::interrupt::requested() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+    });
+    let new = done.into_inner().unwrap_or_else(|p| p.into_inner());
+    let finished = new.len();
+    rows.extend(new);
+    let interrupted = bdmp::interrupt::requested();
+    progress.finish(if interrupted { "stopped" } else { "done" });
+    let (results, summary) = bdmp::bench::write_outputs(out, &mut rows)?;
+    if let Some(why) = failure.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        bail!("a run failed: {why} ({} finished runs kept in {})", rows.len(), results.display());
+    }
+    if interrupted {
+        bail!(
+            "interrupted: {finished} of {} runs finished and kept in {} (run again to resume)",
+            todo.len(),
+            results.display()
+        );
+    }
+    say!(
+        "{} runs ({kept} already there, {finished} run now): wrote {} and {}",
+        rows.len(),
+        results.display(),
+        summary.display()
+    );
+    Ok(())
+}
+
+/// `bdmp bench merge`: the shards' rows, in canonical order.
+fn bench_merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
+    let mut rows = Vec::new();
+    for d in dirs {
+        rows.extend(bdmp::bench::read_results(&d.join("results.csv"))?);
+    }
+    let before = rows.len();
+    rows.sort_by(|a, b| (&a.family, a.seed, &a.planner).cmp(&(&b.family, b.seed, &b.planner)));
+    rows.dedup_by(|a, b| a.family == b.family && a.seed == b.seed && a.planner == b.planner);
+    if rows.len() != before {
+        bail!("the shards share {} runs; fix: merge the shards of one suite, each once", before - rows.len());
+    }
+    let (results, summary) = bdmp::bench::write_outputs(out, &mut rows)?;
+    say!(
+        "merged {} runs from {} folders: wrote {} and {}",
+        rows.len(),
+        dirs.len(),
+        results.display(),
+        summary.display()
+    );
+    Ok(())
+}
+
+/// `bdmp bench export`: one case as a scenario file.
+fn bench_export(family: &str, seed: u64, out: Option<PathBuf>) -> Result<()> {
+    let (text, redraws) = bdmp::bench::case_text(family, seed)
+        .with_context(|| format!("unknown family {family:?}; fix: use one of {:?}", bdmp::bench::FAMILIES))?;
+    let path = out.unwrap_or_else(|| PathBuf::from(format!("{family}_{seed}.toml")));
+    bdmp::output::write_atomic(&path, text.as_bytes())?;
+    let note = if redraws > 0 { format!(" ({redraws} unsolvable draws redrawn)") } else { String::new() };
+    say!("wrote {}{note}", path.display());
     Ok(())
 }
 

@@ -15,6 +15,7 @@ const LAYERS: &[&[&str]] = &[
     &["scenario"],
     &["sim"],
     &["output", "frame"],
+    &["bench"],
     &["progress"],
     &["video"],
     &["render"],

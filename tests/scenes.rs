@@ -84,7 +84,10 @@ fn scenario_files(dir: &Path, out: &mut Vec<PathBuf>) {
     entries.sort();
     for p in entries {
         if p.is_dir() {
-            scenario_files(&p, out);
+            // scenarios/bench holds bench suites, checked by `bdmp bench` (tests/bench_cli.rs).
+            if p.file_name().is_some_and(|n| n != "bench") {
+                scenario_files(&p, out);
+            }
         } else if p.extension().is_some_and(|e| e == "toml") {
             out.push(p);
         }
@@ -93,6 +96,8 @@ fn scenario_files(dir: &Path, out: &mut Vec<PathBuf>) {
 
 #[test]
 fn every_scenario_file_loads() {
+    let suite = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/bench/default.toml");
+    bdmp::bench::read_suite(&suite).unwrap_or_else(|e| panic!("the default bench suite reads: {e}"));
     let mut files = Vec::new();
     scenario_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios"), &mut files);
     assert!(files.len() >= 5, "the basic scenes are there: {files:?}");

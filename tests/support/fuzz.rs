@@ -46,7 +46,10 @@ pub(crate) fn corpus(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
         for e in entries.flatten() {
             let p = e.path();
             if p.is_dir() {
-                stack.push(p);
+                // scenarios/bench holds bench suites, not scenario files.
+                if p.file_name().is_some_and(|n| n != "bench") {
+                    stack.push(p);
+                }
             } else if p.extension().is_some_and(|x| x == "toml") {
                 if let Ok(bytes) = std::fs::read(&p) {
                     files.push((p, bytes));

@@ -1,0 +1,89 @@
+//! `bdmp bench`: a small suite run whole, then as three shards merged: the merged files are
+//! byte-identical to the unsharded run's; a second run resumes (nothing left to run); a case
+//! exports as a scenario file that `bdmp check` accepts.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bdmp(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_bdmp"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("bdmp runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("bdmp-bench-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+#[test]
+fn shards_merge_to_the_unsharded_results_and_runs_resume() {
+    let dir = temp_dir("shards");
+    let suite = dir.join("suite.toml");
+    std::fs::write(&suite, "families = [\"head_on\", \"field\"]\nseeds = 2\nplanners = [\"bdmp\", \"orca\"]\n")
+        .expect("suite");
+    let whole = dir.join("whole");
+    let out = bdmp(&["--quiet", "bench", s(&suite), "--out", s(&whole), "--jobs", "2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let results = std::fs::read_to_string(whole.join("results.csv")).expect("results");
+    assert_eq!(results.lines().count(), 1 + 8, "a header and 2 families x 2 seeds x 2 planners:\n{results}");
+    let mut shards = Vec::new();
+    for k in 1..=3 {
+        let d = dir.join(format!("shard{k}"));
+        let out = bdmp(&["--quiet", "bench", s(&suite), "--out", s(&d), "--shard", &format!("{k}/3")]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        shards.push(d);
+    }
+    let merged = dir.join("merged");
+    let mut args = vec!["--quiet", "bench", "merge"];
+    args.extend(shards.iter().map(|d| s(d)));
+    args.extend(["--out", s(&merged)]);
+    let out = bdmp(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["results.csv", "summary.md"] {
+        assert_eq!(
+            std::fs::read(merged.join(f)).expect("merged"),
+            std::fs::read(whole.join(f)).expect("whole"),
+            "{f}: merged shards equal the unsharded run byte for byte"
+        );
+    }
+    // Merging a shard twice is refused.
+    let out = bdmp(&["bench", "merge", s(&shards[0]), s(&shards[0]), "--out", s(&dir.join("twice"))]);
+    assert_eq!(out.status.code(), Some(1), "duplicate runs refused");
+    // Run again: everything is already there.
+    let out = bdmp(&["bench", s(&suite), "--out", s(&whole)]);
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("8 already there, 0 run now"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert_eq!(std::fs::read_to_string(whole.join("results.csv")).expect("results"), results, "unchanged");
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+#[test]
+fn a_case_exports_as_a_valid_scenario_and_bad_input_says_how_to_fix_it() {
+    let dir = temp_dir("export");
+    let file = dir.join("field_3.toml");
+    let out = bdmp(&["bench", "export", "field", "--seed", "3", "--out", s(&file)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = bdmp(&["check", s(&file)]);
+    assert!(out.status.success(), "the exported case is a valid scenario: {}", String::from_utf8_lossy(&out.stderr));
+    let out = bdmp(&["bench", "export", "maze", "--seed", "0"]);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("fix: use one of"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = bdmp(&["bench", "scenarios/bench/default.toml", "--shard", "5/4"]);
+    assert_eq!(out.status.code(), Some(2), "a bad shard is a usage error");
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
