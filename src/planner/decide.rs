@@ -660,16 +660,7 @@ mod tests {
     }
 
     fn free(velocity: Vec2, goal: Vec2) -> Perception {
-        Perception {
-            robot: "R1".into(),
-            time_s: 0.0,
-            position: Vec2::ZERO,
-            velocity,
-            goal,
-            max_speed_mps: 0.5,
-            max_accel_mps2: 0.5,
-            obstacles: Vec::new(),
-        }
+        crate::model::test_support::perception(velocity, goal, Vec::new())
     }
 
     #[test]
