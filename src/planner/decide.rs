@@ -107,111 +107,20 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
     let mut records = Vec::with_capacity(perception.obstacles.len());
     let mut considered_indices = Vec::with_capacity(perception.obstacles.len());
     let n_v = perp(e_v);
-    let to_frame = |w: Vec2| Vec2::new(w.dot(e_v), w.dot(n_v));
+    let frame = ObstacleFrame { v, heading, e_v, n_v, radius, virtual_velocity };
     for (index, o) in perception.obstacles.iter().enumerate() {
-        let vi_vec = relative_velocity(v, o.velocity);
-        let vi = vi_vec.length();
-        let gamma_i = if vi > ZERO_RELATIVE_SPEED_MPS { angle_of(vi_vec) } else { heading };
-        let alpha = relative_angle_alpha(gamma_i, heading);
-        let (gamma_plus, gamma_minus) = tangent_angles(o.cone_center_rad, o.cone_half_width_rad, gamma_i);
-        let e_vi = unit(gamma_i);
-        let li = c_distance(o, e_vi);
-        // Stopping is a matter of the robot's real motion: at rest the virtual velocity of
-        // Sec. 3.3 sets the frame and the goal terms, but a robot at rest can stop within no
-        // distance at all. So (31) and (35) take the actual relative speed (the same as `vi`
-        // whenever the robot moves); with the virtual one a robot braked to rest against a wall
-        // found every direction blocked and stayed there.
-        let stop_speed = relative_velocity(perception.velocity, o.velocity).length();
-        let li0 = stopping_distance(stop_speed, amax, o.acceleration.dot(e_vi));
-        // (41) redesigns the DLs of an obstacle on a collision course only (docs/METHOD.md section
-        // 4). Off a collision course li is infinite (Prop. 4) except when the robot's centre is
-        // already inside the enlargement (li = 0): redesigning there would send two tangent
-        // angles of the same sign to the same ±π and collapse the band, freeing the robot to
-        // turn straight back into the obstacle it is leaving.
-        let li_redesign = if on_collision_course(gamma_plus, gamma_minus) { li } else { f64::INFINITY };
-        let mut dl_plus =
-            redesigned_tangent_angle(dead_band(gamma_plus, params.dead_band_rad), li_redesign, li0, params.ks);
-        let mut dl_minus =
-            redesigned_tangent_angle(dead_band(gamma_minus, params.dead_band_rad), li_redesign, li0, params.ks);
-        // The relative speed the DLs are built with: Vi, or Vi / 2 for another robot avoided
-        // reciprocally (it takes the other half of the change). Not at rest: there Vi is built
-        // from the virtual velocity, which the robot does not have, and half of it moved the
-        // exact cone's apex to a point that backs the robot away (head_on: both backed off and
-        // then drove side by side for metres).
-        let reciprocal = o.is_robot && params.other_robots == OtherRobots::Reciprocal && !virtual_velocity;
-        let dl_speed = if reciprocal { 0.5 * vi } else { vi };
-        let use_cone = params.low_speed_model == LowSpeedModel::Cone && dl_speed < 2.0 * radius;
-        (dl_plus, dl_minus) = cut_to_facing_half_plane(gamma_plus, gamma_minus, dl_plus, dl_minus);
-        let band = DangerousBand::new(alpha, dl_speed, dl_plus, dl_minus);
-        // Ψ needs a distance to stop within. Off a collision course the ray misses (li = ∞);
-        // there the distance to the enlarged boundary is used instead, so that a decision that
-        // turns into the obstacle is only "safe" if stopping is still possible (the paper
-        // defines li on a collision course only).
-        let li_psi = if li.is_finite() { li } else { (o.distance_m - o.enlarge_m).max(0.0) };
-        let exact_bound = psi_bound(stop_speed, li_psi, amax, t1);
-        let slack_bound = psi_bound(stop_speed, li_psi + PSI_DISTANCE_SLACK_M, amax, t1);
-        let psi_direction = unit(alpha);
-        let brake_point = slack_bound.is_some_and(|b| b >= -radius).then(|| -psi_direction * radius);
-        let bound = exact_bound.or(brake_point.map(|_| f64::NEG_INFINITY));
-        let considered = !o.is_static || o.distance_m < params.static_range_m;
-        if considered && on_collision_course(gamma_plus, gamma_minus) {
-            let actual = relative_velocity(perception.velocity, o.velocity);
-            threats += actual;
-            if urgent.is_none_or(|u| li - li0 < u.0) {
-                urgent = Some((li - li0, actual));
+        let terms = obstacle_terms(o, perception, params, &frame);
+        if let Some(actual) = terms.threat {
+            threats += actual.1;
+            if urgent.is_none_or(|u| actual.0 < u.0) {
+                urgent = Some(actual);
             }
         }
-        // Another robot avoided reciprocally: its Ψ must also be passively safe (MutualStop).
-        let mutual = if o.is_robot && params.other_robots == OtherRobots::Reciprocal {
-            o.elements.iter().find_map(|e| match *e {
-                SensedElement::Arc { center, radius_m, .. } => Some(MutualStop {
-                    center: to_frame(center),
-                    keep_m: o.enlarge_m + radius_m,
-                    velocity_now: to_frame(perception.velocity),
-                    planning_velocity: to_frame(v),
-                    other_velocity: to_frame(o.velocity),
-                    max_accel_mps2: amax,
-                    period_s: t1,
-                }),
-                SensedElement::Segment { .. } => None,
-            })
-        } else {
-            None
-        };
-        if considered {
+        if let Some(c) = terms.constraint {
             considered_indices.push(index);
-            constraints.push(ObstacleConstraint {
-                band,
-                cone: use_cone.then(|| ExactCone::new(alpha, dl_speed, dl_plus, dl_minus)),
-                safe: bound.map(|b| SafePart { direction: psi_direction, bound: b, brake_point }),
-                mutual,
-            });
+            constraints.push(c);
         }
-        let finite = |x: f64| x.is_finite().then_some(x);
-        records.push(ObstacleRecord {
-            name: o.name.clone(),
-            part: o.part,
-            is_static: o.is_static,
-            considered,
-            distance_m: o.distance_m,
-            relative_speed_mps: vi,
-            dl_speed_mps: dl_speed,
-            alpha_rad: alpha,
-            gamma_plus_rad: gamma_plus,
-            gamma_minus_rad: gamma_minus,
-            on_collision_course: on_collision_course(gamma_plus, gamma_minus),
-            c_distance_m: finite(li),
-            stop_distance_m: finite(li0),
-            dl_gamma_plus_rad: dl_plus,
-            dl_gamma_minus_rad: dl_minus,
-            normal: band.normal.to_array(),
-            offset_plus: band.hi,
-            offset_minus: band.lo,
-            psi_direction: bound.map(|_| psi_direction.to_array()),
-            psi_bound: bound.map(|b| b.clamp(-f64::MAX, f64::MAX)),
-            model: if use_cone { "cone" } else { "band" },
-            mutual_coast_clearance_m: mutual.map(|m| m.least_distance(Vec2::ZERO) - m.keep_m),
-        });
+        records.push(terms.record);
     }
 
     // Braking: the chosen rule's point (the clearance fallback starts from full braking along v,
@@ -234,6 +143,136 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
         goal,
         obstacle_records: records,
     }
+}
+
+/// The decision frame an obstacle's terms are built in.
+struct ObstacleFrame {
+    v: Vec2,
+    heading: f64,
+    e_v: Vec2,
+    n_v: Vec2,
+    radius: f64,
+    virtual_velocity: bool,
+}
+
+/// One perceived piece's part of the decision-making space.
+struct ObstacleTerms {
+    /// Its constraint, if it is considered.
+    constraint: Option<ObstacleConstraint>,
+    /// Its record.
+    record: ObstacleRecord,
+    /// On a collision course and considered: the slack `li - li0` and the actual relative
+    /// velocity (the braking fallback's threats).
+    threat: Option<(f64, Vec2)>,
+}
+
+/// The band or cone (28), (39)-(40), its safe part Ψ (35) and the mutual-braking test of one
+/// perceived piece, and its record (docs/METHOD.md sections 1-6b).
+fn obstacle_terms(
+    o: &PerceivedObstacle,
+    perception: &Perception,
+    params: &PlannerParams,
+    f: &ObstacleFrame,
+) -> ObstacleTerms {
+    let (v, heading, e_v, n_v, radius, virtual_velocity) = (f.v, f.heading, f.e_v, f.n_v, f.radius, f.virtual_velocity);
+    let (t1, amax) = (params.period_s, perception.max_accel_mps2);
+    let to_frame = |w: Vec2| Vec2::new(w.dot(e_v), w.dot(n_v));
+    let vi_vec = relative_velocity(v, o.velocity);
+    let vi = vi_vec.length();
+    let gamma_i = if vi > ZERO_RELATIVE_SPEED_MPS { angle_of(vi_vec) } else { heading };
+    let alpha = relative_angle_alpha(gamma_i, heading);
+    let (gamma_plus, gamma_minus) = tangent_angles(o.cone_center_rad, o.cone_half_width_rad, gamma_i);
+    let e_vi = unit(gamma_i);
+    let li = c_distance(o, e_vi);
+    // Stopping is a matter of the robot's real motion: at rest the virtual velocity of
+    // Sec. 3.3 sets the frame and the goal terms, but a robot at rest can stop within no
+    // distance at all. So (31) and (35) take the actual relative speed (the same as `vi`
+    // whenever the robot moves); with the virtual one a robot braked to rest against a wall
+    // found every direction blocked and stayed there.
+    let stop_speed = relative_velocity(perception.velocity, o.velocity).length();
+    let li0 = stopping_distance(stop_speed, amax, o.acceleration.dot(e_vi));
+    // (41) redesigns the DLs of an obstacle on a collision course only (docs/METHOD.md section
+    // 4). Off a collision course li is infinite (Prop. 4) except when the robot's centre is
+    // already inside the enlargement (li = 0): redesigning there would send two tangent
+    // angles of the same sign to the same ±π and collapse the band, freeing the robot to
+    // turn straight back into the obstacle it is leaving.
+    let li_redesign = if on_collision_course(gamma_plus, gamma_minus) { li } else { f64::INFINITY };
+    let mut dl_plus =
+        redesigned_tangent_angle(dead_band(gamma_plus, params.dead_band_rad), li_redesign, li0, params.ks);
+    let mut dl_minus =
+        redesigned_tangent_angle(dead_band(gamma_minus, params.dead_band_rad), li_redesign, li0, params.ks);
+    // The relative speed the DLs are built with: Vi, or Vi / 2 for another robot avoided
+    // reciprocally (it takes the other half of the change). Not at rest: there Vi is built
+    // from the virtual velocity, which the robot does not have, and half of it moved the
+    // exact cone's apex to a point that backs the robot away (head_on: both backed off and
+    // then drove side by side for metres).
+    let reciprocal = o.is_robot && params.other_robots == OtherRobots::Reciprocal && !virtual_velocity;
+    let dl_speed = if reciprocal { 0.5 * vi } else { vi };
+    let use_cone = params.low_speed_model == LowSpeedModel::Cone && dl_speed < 2.0 * radius;
+    (dl_plus, dl_minus) = cut_to_facing_half_plane(gamma_plus, gamma_minus, dl_plus, dl_minus);
+    let band = DangerousBand::new(alpha, dl_speed, dl_plus, dl_minus);
+    // Ψ needs a distance to stop within. Off a collision course the ray misses (li = ∞);
+    // there the distance to the enlarged boundary is used instead, so that a decision that
+    // turns into the obstacle is only "safe" if stopping is still possible (the paper
+    // defines li on a collision course only).
+    let li_psi = if li.is_finite() { li } else { (o.distance_m - o.enlarge_m).max(0.0) };
+    let exact_bound = psi_bound(stop_speed, li_psi, amax, t1);
+    let slack_bound = psi_bound(stop_speed, li_psi + PSI_DISTANCE_SLACK_M, amax, t1);
+    let psi_direction = unit(alpha);
+    let brake_point = slack_bound.is_some_and(|b| b >= -radius).then(|| -psi_direction * radius);
+    let bound = exact_bound.or(brake_point.map(|_| f64::NEG_INFINITY));
+    let considered = !o.is_static || o.distance_m < params.static_range_m;
+    let threat = (considered && on_collision_course(gamma_plus, gamma_minus))
+        .then(|| (li - li0, relative_velocity(perception.velocity, o.velocity)));
+    // Another robot avoided reciprocally: its Ψ must also be passively safe (MutualStop).
+    let mutual = if o.is_robot && params.other_robots == OtherRobots::Reciprocal {
+        o.elements.iter().find_map(|e| match *e {
+            SensedElement::Arc { center, radius_m, .. } => Some(MutualStop {
+                center: to_frame(center),
+                keep_m: o.enlarge_m + radius_m,
+                velocity_now: to_frame(perception.velocity),
+                planning_velocity: to_frame(v),
+                other_velocity: to_frame(o.velocity),
+                max_accel_mps2: amax,
+                period_s: t1,
+            }),
+            SensedElement::Segment { .. } => None,
+        })
+    } else {
+        None
+    };
+    let constraint = considered.then(|| ObstacleConstraint {
+        band,
+        cone: use_cone.then(|| ExactCone::new(alpha, dl_speed, dl_plus, dl_minus)),
+        safe: bound.map(|b| SafePart { direction: psi_direction, bound: b, brake_point }),
+        mutual,
+    });
+    let finite = |x: f64| x.is_finite().then_some(x);
+    let record = ObstacleRecord {
+        name: o.name.clone(),
+        part: o.part,
+        is_static: o.is_static,
+        considered,
+        distance_m: o.distance_m,
+        relative_speed_mps: vi,
+        dl_speed_mps: dl_speed,
+        alpha_rad: alpha,
+        gamma_plus_rad: gamma_plus,
+        gamma_minus_rad: gamma_minus,
+        on_collision_course: on_collision_course(gamma_plus, gamma_minus),
+        c_distance_m: finite(li),
+        stop_distance_m: finite(li0),
+        dl_gamma_plus_rad: dl_plus,
+        dl_gamma_minus_rad: dl_minus,
+        normal: band.normal.to_array(),
+        offset_plus: band.hi,
+        offset_minus: band.lo,
+        psi_direction: bound.map(|_| psi_direction.to_array()),
+        psi_bound: bound.map(|b| b.clamp(-f64::MAX, f64::MAX)),
+        model: if use_cone { "cone" } else { "band" },
+        mutual_coast_clearance_m: mutual.map(|m| m.least_distance(Vec2::ZERO) - m.keep_m),
+    };
+    ObstacleTerms { constraint, record, threat }
 }
 
 /// BDMP (44)-(50): builds the decision-making space from the perception and picks the optimal

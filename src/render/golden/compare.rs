@@ -28,6 +28,13 @@ use crate::render::golden::{GoldenFailure, Mismatch};
 use crate::render::gpu::AdapterSummary;
 use crate::render::output::RgbaImage;
 
+/// Unchanged pixels in a diff image: the expected image's brightness faded to light grey,
+/// `DIFF_GREY_BASE + brightness / DIFF_GREY_DIVISOR` (200 to 251), so that the changed pixels
+/// stand out in colour while the picture stays readable.
+const DIFF_GREY_BASE: u8 = 200;
+/// See [`DIFF_GREY_BASE`].
+const DIFF_GREY_DIVISOR: u16 = 5;
+
 /// Software adapters: a pixel "differs" when a channel differs by more than this (GL llvmpipe
 /// rounds some edge pixels 1 away from Vulkan lavapipe).
 pub const MAX_CHANNEL_DELTA: u8 = 1;
@@ -137,7 +144,8 @@ fn compare_exactish(
         } else if delta > 0 {
             diff.extend_from_slice(&[255, 160, 255, 255]);
         } else {
-            let grey = 200 + ((u16::from(e[0]) + u16::from(e[1]) + u16::from(e[2])) / 3 / 5) as u8;
+            let grey =
+                DIFF_GREY_BASE + ((u16::from(e[0]) + u16::from(e[1]) + u16::from(e[2])) / 3 / DIFF_GREY_DIVISOR) as u8;
             diff.extend_from_slice(&[grey, grey, grey, 255]);
         }
     }

@@ -210,6 +210,27 @@ fn create_globals(
     (globals, globals_layout, globals_bind_group, layout)
 }
 
+/// Copies the resolved image into `readback` (rows padded to 256 bytes).
+fn copy_to_readback(encoder: &mut wgpu::CommandEncoder, targets: &Targets, readback: &wgpu::Buffer) {
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture: &targets.resolved,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: readback,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(targets.padded_row_bytes),
+                rows_per_image: Some(targets.height_px),
+            },
+        },
+        wgpu::Extent3d { width: targets.width_px, height: targets.height_px, depth_or_array_layers: 1 },
+    );
+}
+
 impl Renderer {
     /// Open an adapter for `choice` (see [`BackendChoice`]; `WGPU_BACKEND` overrides `Auto`)
     /// and build the pipelines.
@@ -425,7 +446,9 @@ impl Renderer {
 
     /// Lower, upload, record the pass and the copy into a read-back buffer, submit, start
     /// mapping; does not wait.
-    fn submit(&mut self, scene: &Scene) -> Result<Pending, RenderError> {
+    /// Makes the targets fit the scene, lowers it (with the cached layer where it serves) and
+    /// uploads its vertices, uniforms and text; times it.
+    fn prepare(&mut self, scene: &Scene) -> Result<(Lowered, LayerUse), RenderError> {
         let start = Instant::now();
         let (width_px, height_px) = (scene.width_px, scene.height_px);
         if self.targets.as_ref().is_none_or(|t| t.width_px != width_px || t.height_px != height_px) {
@@ -451,7 +474,12 @@ impl Renderer {
         self.timings.prepare_s = start.elapsed().as_secs_f64();
         self.timings.layer_reused = u32::from(matches!(layer, LayerUse::Reuse));
         self.timings.layer_drawn = u32::from(matches!(layer, LayerUse::Redraw(..)));
+        Ok((lowered, layer))
+    }
 
+    fn submit(&mut self, scene: &Scene) -> Result<Pending, RenderError> {
+        let (width_px, height_px) = (scene.width_px, scene.height_px);
+        let (lowered, layer) = self.prepare(scene)?;
         let Some(readback) = self.targets.as_mut().map(|t| t.readback.take(&self.device)) else {
             return Err(self.gpu_error("allocating targets", "no render target"));
         };
@@ -498,23 +526,7 @@ impl Renderer {
             pass.set_scissor_rect(0, 0, width_px, height_px);
             self.text.render(&mut pass, &self.globals_bind_group);
         }
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &targets.resolved,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(targets.padded_row_bytes),
-                    rows_per_image: Some(targets.height_px),
-                },
-            },
-            wgpu::Extent3d { width: targets.width_px, height: targets.height_px, depth_or_array_layers: 1 },
-        );
+        copy_to_readback(&mut encoder, targets, &readback);
         let submission = self.queue.submit(Some(encoder.finish()));
         let (sender, receiver) = std::sync::mpsc::channel();
         readback.slice(..).map_async(wgpu::MapMode::Read, move |result| {
