@@ -1,6 +1,8 @@
 //! Criterion benchmark of a crowd of N robots on a circle swapping sides (N = 10, 100, 1000):
 //! the time of one planning period (sensing, planning, tracking at the control rate, and
-//! collision metrics) for all N robots. Divide by N for the time per robot per period.
+//! collision metrics) for all N robots. Divide by N for the time per robot per period. The
+//! group `crowd_period_planner` runs the same crowd of 100 with each planner in the same run, so
+//! BDMP's cost can be read against ORCA's (dodgy_2d) without another machine.
 #![allow(missing_docs)] // criterion_group! generates undocumented functions
 
 use bdmp::scenario::{parse_str, Scenario};
@@ -32,6 +34,25 @@ pub fn crowd(n: usize) -> Scenario {
     }
 }
 
+/// The time of `iters` periods from the start, where every robot accelerates and meets its
+/// neighbours; a fresh crowd every 200 periods.
+fn time_periods(s: &Scenario, iters: u64) -> Duration {
+    let mut total = Duration::ZERO;
+    let mut sim = Simulation::new(s);
+    let mut done = 0;
+    for _ in 0..iters {
+        if done == 200 {
+            sim = Simulation::new(s);
+            done = 0;
+        }
+        let t = Instant::now();
+        std::hint::black_box(sim.step_period().expect("finite crowd"));
+        total += t.elapsed();
+        done += 1;
+    }
+    total
+}
+
 fn bench_crowd(c: &mut Criterion) {
     let mut group = c.benchmark_group("crowd_period");
     group.sample_size(10);
@@ -39,28 +60,29 @@ fn bench_crowd(c: &mut Criterion) {
         let scenario = crowd(n);
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &scenario, |b, s| {
-            b.iter_custom(|iters| {
-                // Periods from the start, where every robot accelerates and meets its
-                // neighbours; a fresh crowd every 200 periods.
-                let mut total = Duration::ZERO;
-                let mut sim = Simulation::new(s);
-                let mut done = 0;
-                for _ in 0..iters {
-                    if done == 200 {
-                        sim = Simulation::new(s);
-                        done = 0;
-                    }
-                    let t = Instant::now();
-                    std::hint::black_box(sim.step_period().expect("finite crowd"));
-                    total += t.elapsed();
-                    done += 1;
-                }
-                total
-            })
+            b.iter_custom(|iters| time_periods(s, iters))
         });
     }
     group.finish();
 }
 
-criterion_group!(benches, bench_crowd);
+fn bench_planners(c: &mut Criterion) {
+    use bdmp::model::PlannerKind;
+    let mut group = c.benchmark_group("crowd_period_planner");
+    group.sample_size(10);
+    let n = 100;
+    for (name, kind) in
+        [("bdmp", PlannerKind::Bdmp), ("orca", PlannerKind::Orca), ("dwa", PlannerKind::Dwa), ("apf", PlannerKind::Apf)]
+    {
+        let mut scenario = crowd(n);
+        scenario.planner.kind = kind;
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::new(name, n), &scenario, |b, s| {
+            b.iter_custom(|iters| time_periods(s, iters))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_crowd, bench_planners);
 criterion_main!(benches);

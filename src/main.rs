@@ -128,6 +128,9 @@ enum Command {
         /// Cases run at once.
         #[arg(long, default_value_t = 1)]
         jobs: usize,
+        /// Data only: no plots (success.png, times.png), no graphics adapter needed.
+        #[arg(long)]
+        no_render: bool,
     },
     /// Validate scenario files and report every problem.
     Check {
@@ -164,6 +167,9 @@ enum BenchAction {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
+        /// Data only: no plots.
+        #[arg(long)]
+        no_render: bool,
     },
     /// Write one case of a family as an ordinary scenario file.
     Export {
@@ -301,6 +307,8 @@ impl Command {
             Command::Run { no_render, .. } => !no_render,
             Command::Decide { png, .. } => png.is_some(),
             Command::Figures { no_render, .. } => !no_render,
+            Command::Bench { action: Some(BenchAction::Merge { no_render, .. }), .. } => !no_render,
+            Command::Bench { action: None, no_render, .. } => !no_render,
             Command::Check { .. } | Command::Video { .. } | Command::Bench { .. } => false,
         }
     }
@@ -348,12 +356,13 @@ fn run(cli: Cli) -> Result<()> {
             figures_command(&scenarios, &out, no_render, video, backend)
         }
         Command::Check { scenarios } => check_command(&scenarios),
-        Command::Bench { action, suite, planners, seeds, out, shard, jobs } => match action {
-            Some(BenchAction::Merge { dirs, out }) => bench_merge(&dirs, &out),
+        Command::Bench { action, suite, planners, seeds, out, shard, jobs, no_render } => match action {
+            Some(BenchAction::Merge { dirs, out, no_render }) => bench_merge(&dirs, &out, no_render),
             Some(BenchAction::Export { family, seed, out }) => bench_export(&family, seed, out),
             None => {
                 let suite = suite.context("give a suite file, e.g. `bdmp bench scenarios/bench/default.toml`")?;
-                bench_command(&suite, planners, seeds, &out, shard, jobs, progress_style)
+                let run = BenchRun { planners, seeds, shard, jobs, no_render };
+                bench_command(&suite, run, &out, progress_style)
             }
         },
         Command::Video { frames_dir, output, fps, period } => {
@@ -575,15 +584,30 @@ fn figures_command(
 
 /// `bdmp bench SUITE`: every (case, planner) not yet in `out/results.csv`, then the results
 /// and the summary. Ctrl-C keeps the finished runs (a later call resumes).
-fn bench_command(
-    suite_path: &Path,
+/// The options of `bdmp bench SUITE`.
+struct BenchRun {
     planners: Option<Vec<bdmp::model::PlannerKind>>,
     seeds: Option<u64>,
-    out: &Path,
     shard: Option<(u64, u64)>,
     jobs: usize,
-    progress_style: ProgressStyle,
-) -> Result<()> {
+    no_render: bool,
+}
+
+/// Writes `success.png` and `times.png` of `rows` into `dir`.
+fn bench_plots(dir: &Path, rows: &[bdmp::bench::Row]) -> Result<()> {
+    let mut renderer = open_renderer(None)?;
+    for (name, scene) in [
+        ("success.png", bdmp::render::compose::success_scene(rows, 1200, 500)?),
+        ("times.png", bdmp::render::compose::times_scene(rows, 1200, 500)?),
+    ] {
+        let image = renderer.render(&scene)?;
+        write_png_atomic(&dir.join(name), &image, png::Compression::High)?;
+    }
+    Ok(())
+}
+
+fn bench_command(suite_path: &Path, run: BenchRun, out: &Path, progress_style: ProgressStyle) -> Result<()> {
+    let BenchRun { planners, seeds, shard, jobs, no_render } = run;
     let mut suite = bdmp::bench::read_suite(suite_path)?;
     if let Some(p) = planners {
         suite.planners = p;
@@ -649,6 +673,9 @@ fn bench_command(
             results.display()
         );
     }
+    if !no_render {
+        bench_plots(out, &rows)?;
+    }
     say!(
         "{} runs ({kept} already there, {finished} run now): wrote {} and {}",
         rows.len(),
@@ -659,7 +686,7 @@ fn bench_command(
 }
 
 /// `bdmp bench merge`: the shards' rows, in canonical order.
-fn bench_merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
+fn bench_merge(dirs: &[PathBuf], out: &Path, no_render: bool) -> Result<()> {
     let mut rows = Vec::new();
     for d in dirs {
         rows.extend(bdmp::bench::read_results(&d.join("results.csv"))?);
@@ -671,6 +698,9 @@ fn bench_merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
         bail!("the shards share {} runs; fix: merge the shards of one suite, each once", before - rows.len());
     }
     let (results, summary) = bdmp::bench::write_outputs(out, &mut rows)?;
+    if !no_render {
+        bench_plots(out, &rows)?;
+    }
     say!(
         "merged {} runs from {} folders: wrote {} and {}",
         rows.len(),

@@ -31,19 +31,19 @@ fn shards_merge_to_the_unsharded_results_and_runs_resume() {
     std::fs::write(&suite, "families = [\"head_on\", \"field\"]\nseeds = 2\nplanners = [\"bdmp\", \"orca\"]\n")
         .expect("suite");
     let whole = dir.join("whole");
-    let out = bdmp(&["--quiet", "bench", s(&suite), "--out", s(&whole), "--jobs", "2"]);
+    let out = bdmp(&["--quiet", "bench", s(&suite), "--out", s(&whole), "--jobs", "2", "--no-render"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let results = std::fs::read_to_string(whole.join("results.csv")).expect("results");
     assert_eq!(results.lines().count(), 1 + 8, "a header and 2 families x 2 seeds x 2 planners:\n{results}");
     let mut shards = Vec::new();
     for k in 1..=3 {
         let d = dir.join(format!("shard{k}"));
-        let out = bdmp(&["--quiet", "bench", s(&suite), "--out", s(&d), "--shard", &format!("{k}/3")]);
+        let out = bdmp(&["--quiet", "bench", s(&suite), "--out", s(&d), "--shard", &format!("{k}/3"), "--no-render"]);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         shards.push(d);
     }
     let merged = dir.join("merged");
-    let mut args = vec!["--quiet", "bench", "merge"];
+    let mut args = vec!["--quiet", "bench", "merge", "--no-render"];
     args.extend(shards.iter().map(|d| s(d)));
     args.extend(["--out", s(&merged)]);
     let out = bdmp(&args);
@@ -56,10 +56,10 @@ fn shards_merge_to_the_unsharded_results_and_runs_resume() {
         );
     }
     // Merging a shard twice is refused.
-    let out = bdmp(&["bench", "merge", s(&shards[0]), s(&shards[0]), "--out", s(&dir.join("twice"))]);
+    let out = bdmp(&["bench", "merge", "--no-render", s(&shards[0]), s(&shards[0]), "--out", s(&dir.join("twice"))]);
     assert_eq!(out.status.code(), Some(1), "duplicate runs refused");
     // Run again: everything is already there.
-    let out = bdmp(&["bench", s(&suite), "--out", s(&whole)]);
+    let out = bdmp(&["bench", s(&suite), "--out", s(&whole), "--no-render"]);
     assert!(
         String::from_utf8_lossy(&out.stdout).contains("8 already there, 0 run now"),
         "{}",
@@ -85,5 +85,29 @@ fn a_case_exports_as_a_valid_scenario_and_bad_input_says_how_to_fix_it() {
     );
     let out = bdmp(&["bench", "scenarios/bench/default.toml", "--shard", "5/4"]);
     assert_eq!(out.status.code(), Some(2), "a bad shard is a usage error");
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+#[test]
+fn the_plots_of_a_merge_equal_those_of_the_run() {
+    let dir = temp_dir("plots");
+    let suite = dir.join("suite.toml");
+    std::fs::write(&suite, "families = [\"head_on\"]\nseeds = 2\nplanners = [\"bdmp\", \"apf\"]\n").expect("suite");
+    let whole = dir.join("whole");
+    let out = bdmp(&["--quiet", "bench", s(&suite), "--out", s(&whole)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    for (k, d) in [(1, &a), (2, &b)] {
+        let out = bdmp(&["--quiet", "bench", s(&suite), "--out", s(d), "--shard", &format!("{k}/2"), "--no-render"]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let merged = dir.join("merged");
+    let out = bdmp(&["--quiet", "bench", "merge", s(&a), s(&b), "--out", s(&merged)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["success.png", "times.png"] {
+        let png = std::fs::read(whole.join(f)).expect("a plot");
+        assert!(png.starts_with(b"\x89PNG") && png.len() > 1000, "{f} is a PNG");
+        assert_eq!(std::fs::read(merged.join(f)).expect("merged plot"), png, "{f}: the merge draws the same plot");
+    }
     std::fs::remove_dir_all(&dir).expect("clean up");
 }

@@ -5,7 +5,7 @@ use std::f64::consts::TAU;
 use std::fmt::Write as _;
 
 /// The families, in report order.
-pub const FAMILIES: &[&str] = &["ring", "head_on", "stream", "bottleneck", "u_trap", "field"];
+pub const FAMILIES: &[&str] = &["ring", "head_on", "stream", "bottleneck", "u_trap", "field", "blocks"];
 
 /// SplitMix64, seeded per case.
 #[derive(Debug, Clone)]
@@ -172,6 +172,32 @@ pub fn case_text(family: &str, seed: u64) -> Option<(String, u32)> {
                 if redraws > 1000 {
                     return None;
                 }
+            }
+        }
+        "blocks" => {
+            // Four groups of 2 x 2 robots cross between four square blocks to the mirror point
+            // (RVO2's Blocks, scaled to these robots); the blocks' size and the groups' places
+            // vary with the seed.
+            let half = rng.uniform(1.2, 1.8);
+            let block = rng.uniform(3.0, 4.5);
+            header(&mut out, &name, &format!("four groups of four cross between four {block:.2} m blocks"), 150.0);
+            let mut k = 0;
+            for (sx, sy) in [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)] {
+                let corner = [
+                    sx * (half + block + 1.0 + rng.uniform(0.0, 0.5)),
+                    sy * (half + block + 1.0 + rng.uniform(0.0, 0.5)),
+                ];
+                for (dx, dy) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
+                    k += 1;
+                    let p = [corner[0] + sx * dx * 1.2, corner[1] + sy * dy * 1.2];
+                    robot(&mut out, &format!("R{k}"), p, [-p[0], -p[1]]);
+                }
+            }
+            for (n, (sx, sy)) in [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)].into_iter().enumerate() {
+                let (a, b) = (half, half + block);
+                let (x0, x1) = if sx > 0.0 { (a, b) } else { (-b, -a) };
+                let (y0, y1) = if sy > 0.0 { (a, b) } else { (-b, -a) };
+                polygon(&mut out, &format!("B{}", n + 1), &[[x0, y0], [x1, y0], [x1, y1], [x0, y1]]);
             }
         }
         _ => return None,

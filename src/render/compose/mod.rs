@@ -1,5 +1,6 @@
 //! Composing plain run data ([`crate::frame`]) into renderer [`crate::render::draw::Scene`]s:
 //! the two-panel frame, the decision panel alone and the paper-style figure.
+mod bench_plots;
 mod decision_panel;
 mod figure;
 mod frame_scene;
@@ -9,6 +10,7 @@ mod paper_plots;
 mod window_line;
 mod world_panel;
 
+pub use bench_plots::{success_scene, times_scene};
 pub use decision_panel::{decision_panel, decision_scene, decision_window};
 pub use figure::figure_scene;
 pub use frame_scene::frame_scene;

@@ -10,7 +10,7 @@ pub struct AxesSpec {
     pub x_label: String,
     /// Label above the y axis (top-left, horizontal), e.g. `v [m/s]`.
     pub y_label: String,
-    /// At most this many ticks along x.
+    /// At most this many ticks along x (0: none, for an axis of categories).
     pub max_ticks_x: usize,
     /// At most this many ticks along y.
     pub max_ticks_y: usize,
@@ -92,7 +92,8 @@ pub fn axes(panel: &Panel, spec: &AxesSpec) -> Result<AxesItems, RenderError> {
     let mut items = Vec::new();
     let mut grid_items = Vec::new();
     let x_step = nice_step(x0, x1, spec.max_ticks_x).unwrap_or(1.0);
-    for x in nice_ticks(x0, x1, spec.max_ticks_x) {
+    let x_ticks = if spec.max_ticks_x == 0 { Vec::new() } else { nice_ticks(x0, x1, spec.max_ticks_x) };
+    for x in x_ticks {
         let px = snap_px(map.map([x, y0])[0]);
         if let Some(grid) = spec.grid {
             grid_items.push(line([px, bottom], [px, top], grid));
