@@ -620,8 +620,7 @@ fn bench_command(suite_path: &Path, run: BenchRun, out: &Path, progress_style: P
     let todo: Vec<_> = bdmp::bench::cases(&suite, shard)
         .into_iter()
         .filter(|(f, s, p)| {
-            let name = format!("{p:?}").to_lowercase();
-            !rows.iter().any(|r| &r.family == f && r.seed == *s && r.planner == name)
+            !rows.iter().any(|r| &r.family == f && r.seed == *s && r.planner == bdmp::bench::planner_name(*p))
         })
         .collect();
     let kept = rows.len();

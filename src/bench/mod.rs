@@ -133,7 +133,8 @@ impl Row {
     }
 }
 
-fn planner_name(k: PlannerKind) -> &'static str {
+/// The planner's name in `results.csv` (as in the scenario file).
+pub fn planner_name(k: PlannerKind) -> &'static str {
     match k {
         PlannerKind::Bdmp => "bdmp",
         PlannerKind::Orca => "orca",

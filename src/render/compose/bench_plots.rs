@@ -56,6 +56,25 @@ fn labels(panel: &mut Panel, families: &[&str], planners: &[(&str, Rgba)], layou
     }
 }
 
+/// Axes (no x ticks: the x axis holds categories) with `y_label`, and the scene of `panel`.
+fn finish(
+    mut panel: Panel,
+    y_label: &str,
+    layout: &Layout,
+    (width_px, height_px): (u32, u32),
+) -> Result<Scene, RenderError> {
+    let spec = AxesSpec {
+        x_label: String::new(),
+        y_label: y_label.to_string(),
+        font_px: layout.font_px,
+        max_ticks_x: 0,
+        grid: Some(Rgba::rgb(225, 225, 225)),
+        ..AxesSpec::default()
+    };
+    axes(&panel, &spec)?.apply_to(&mut panel);
+    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
+}
+
 /// Success rate per family and planner: a bar each, with its Wilson 95 % interval.
 pub fn success_scene(rows: &[Row], width_px: u32, height_px: u32) -> Result<Scene, RenderError> {
     let layout = Layout::for_height(height_px);
@@ -77,16 +96,7 @@ pub fn success_scene(rows: &[Row], width_px: u32, height_px: u32) -> Result<Scen
         }
     }
     labels(&mut panel, &families, &planners, &layout, 1.13);
-    let spec = AxesSpec {
-        x_label: String::new(),
-        y_label: "success rate (bars: Wilson 95 %)".to_string(),
-        font_px: layout.font_px,
-        max_ticks_x: 0,
-        grid: Some(Rgba::rgb(225, 225, 225)),
-        ..AxesSpec::default()
-    };
-    axes(&panel, &spec)?.apply_to(&mut panel);
-    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
+    finish(panel, "success rate (bars: Wilson 95 %)", &layout, (width_px, height_px))
 }
 
 /// The quartiles of sorted `v` (`v` not empty).
@@ -130,16 +140,7 @@ pub fn times_scene(rows: &[Row], width_px: u32, height_px: u32) -> Result<Scene,
         }
     }
     labels(&mut panel, &families, &planners, &layout, 0.98 * top);
-    let spec = AxesSpec {
-        x_label: String::new(),
-        y_label: "time to goal of the successful runs [s]".to_string(),
-        font_px: layout.font_px,
-        max_ticks_x: 0,
-        grid: Some(Rgba::rgb(225, 225, 225)),
-        ..AxesSpec::default()
-    };
-    axes(&panel, &spec)?.apply_to(&mut panel);
-    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
+    finish(panel, "time to goal of the successful runs [s]", &layout, (width_px, height_px))
 }
 
 #[cfg(test)]
