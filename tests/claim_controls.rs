@@ -4,7 +4,7 @@
 //! `src/paper/thresholds.rs`, each with its reason.
 
 use bdmp::paper::{common_claims, figure_claim, run_scene, ClaimResult, FigureClaim, SceneRun, FIG12_GATES};
-use bdmp::scenario::{load_file, Scenario};
+use bdmp::scenario::{load_file, GuardMode, Scenario, SpeedDemand};
 use std::path::Path;
 
 fn scenario(file: &str) -> Scenario {
@@ -146,8 +146,13 @@ fn different_routes_fails_when_both_robots_take_the_same_one() {
 #[test]
 fn pairs_keep_clearance_fails_in_a_crowd_with_contacts() {
     passes(&figure_claim("fig11", &run(&scenario("paper/fig11_multi_robot.toml")), &FigureClaim::PairsKeepClearance));
-    // A ring of 16 robots 1.5 diameters apart, where robots touch (issue 10's open part).
-    let crowd = run(&scenario("crowd/ring_16_s1p5.toml"));
+    // A ring of 16 robots 1.5 diameters apart planned by the paper's sets alone (no guard, the
+    // earlier speed demand, no passing on the right), where robots touch.
+    let mut s = scenario("crowd/ring_16_s1p5.toml");
+    s.planner.guard = GuardMode::None;
+    s.planner.speed_demand = SpeedDemand::Distance;
+    s.planner.pass_right_rad = 0.0;
+    let crowd = run(&s);
     assert!(crowd.metrics.robots.iter().any(|r| r.contact.is_some()), "the crowd has a contact");
     fails(&figure_claim("control", &crowd, &FigureClaim::PairsKeepClearance));
 }

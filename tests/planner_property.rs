@@ -5,8 +5,8 @@
 //! Vmax; `paper`: the cap (29b)), at speeds up to a little more than one period above Vmax.
 
 use bdmp::geometry::unit;
-use bdmp::planner::{decide, decision_space, DecisionSet, PerceivedObstacle, Perception};
-use bdmp::scenario::{LowSpeedModel, PlannerParams, SpeedLimit};
+use bdmp::planner::{decide, decision_space, DecisionSet, Guard, PerceivedObstacle, Perception};
+use bdmp::scenario::{GuardMode, LowSpeedModel, PlannerParams, SpeedLimit};
 use bdmp::sensing::{clip_to_range, tangent_cones};
 use bdmp::world::Shape;
 use bdmp::Vec2;
@@ -158,9 +158,41 @@ proptest! {
             let params = PlannerParams {
                 low_speed_model: if band_model { LowSpeedModel::Band } else { LowSpeedModel::Cone },
                 speed_limit,
+                guard: GuardMode::None,
                 ..PlannerParams::default()
             };
             check(&p, &params)?;
+            check_guard(&p, &PlannerParams { guard: GuardMode::Passive, ..params })?;
         }
     }
+}
+
+/// With the guard: the change of velocity the decision asks for is admitted by the guard, an
+/// `avoid` or `safe` decision lies in its set, and |a| <= amax.
+fn check_guard(p: &Perception, params: &PlannerParams) -> Result<(), TestCaseError> {
+    let d = decide(p, params);
+    prop_assert!(d.acceleration.is_finite());
+    // The paper's cap above Vmax (see `check`) is the one known way past amax.
+    let paper_emergency_above_vmax = params.speed_limit == SpeedLimit::Paper
+        && d.set == DecisionSet::Emergency
+        && p.velocity.length() > p.max_speed_mps;
+    if !paper_emergency_above_vmax {
+        prop_assert!(d.acceleration.length() <= 0.5 * (1.0 + 1e-9), "|a| {}", d.acceleration.length());
+    }
+    if let Some(first) = p.obstacles.first() {
+        let guard = Guard::new(p, first.enlarge_m - params.margin_m, params.guard_gap_m, params.period_s);
+        prop_assert!(guard.allows(d.acceleration * params.period_s), "the guard admits its own choice ({:?})", d.set);
+    }
+    let space = decision_space(p, params);
+    let x = Vec2::from_array(d.record.decision);
+    match d.set {
+        DecisionSet::Avoid if d.record.rest_start.is_none() => {
+            prop_assert!(space.constraints.iter().all(|c| c.allows_avoid(x)), "avoid decision clear of all bands")
+        }
+        DecisionSet::Safe if d.record.rest_start.is_none() => {
+            prop_assert!(space.constraints.iter().all(|c| c.allows_safe(x)), "safe decision within Ψ")
+        }
+        _ => {}
+    }
+    Ok(())
 }

@@ -5,7 +5,7 @@
 // The claims' tolerance on |v| and |a| (src/paper/thresholds.rs gives its reason).
 use bdmp::output::{run_to_files, RunOptions};
 use bdmp::paper::LIMIT_TOLERANCE;
-use bdmp::scenario::{load_file, Scenario, SpeedLimit};
+use bdmp::scenario::{load_file, GuardMode, Scenario, SpeedDemand, SpeedLimit};
 use bdmp::sim::{Metrics, Simulation};
 use std::path::{Path, PathBuf};
 
@@ -137,22 +137,30 @@ fn runs_are_bit_identical() {
 /// (README choice 5: the first period starts at `w = v + p`, clamped to `T1 amax`, which rounds
 /// differently; the two robots' paths no longer mirror each other to the last bit): R1 at its
 /// goal at 15.6 s, R2 at 16.3 s, passing on their right (R1 down to y = -0.297 m), clearance
-/// 0.052 m, no emergency.
+/// 0.052 m, no emergency. Re-pinned for the passive-safety guard, the heading speed demand and
+/// passing on the right (README choices 16-18): both robots at their goals at 15.4 s, mirror
+/// images again (R1 down to y = -0.412 m, R2 up to +0.412 m: each passes on its right),
+/// clearance 0.051 m, no emergency.
 #[test]
 fn numeric_golden_head_on() {
     let d = digest_of("head_on");
     assert_eq!(d, HEAD_ON_DIGEST, "trajectory digest changed: {d:#018x}");
 }
 
-const HEAD_ON_DIGEST: u64 = 0xe3fa_c420_52ca_7c81;
+const HEAD_ON_DIGEST: u64 = 0xf124_33f6_d467_75d4;
 
 /// `planner.speed_limit = "paper"` is the planner as it was before the exact speed disc, bit for
 /// bit, but for the start rule at rest (README choice 5), which came after it: pinned with both
-/// (it was 0x5546_798e_69a0_840e before the start rule).
+/// (it was 0x5546_798e_69a0_840e before the start rule). The guard, the heading speed demand
+/// and passing on the right came later still and are turned off here: the digest is the one
+/// pinned before them.
 #[test]
 fn numeric_golden_head_on_paper_speed_cap() {
     let mut s = scenario("head_on");
     s.planner.speed_limit = SpeedLimit::Paper;
+    s.planner.guard = GuardMode::None;
+    s.planner.speed_demand = SpeedDemand::Distance;
+    s.planner.pass_right_rad = 0.0;
     let d = digest_of_scenario("head_on_paper", &s);
     assert_eq!(d, 0xa296_3900_9789_10f3, "trajectory digest changed: {d:#018x}");
 }

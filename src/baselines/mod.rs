@@ -85,6 +85,7 @@ pub(crate) fn record(
         virtual_velocity: false,
         rest_start: None,
         fallback_clearance_m: None,
+        guard: None,
         constraint_radius: params.period_s * perception.max_accel_mps2,
         speed_limit: params.speed_limit,
         speed_limit_mps: perception.max_speed_mps,

@@ -8,8 +8,8 @@ mod perception;
 
 pub use element::{Extent, SensedElement};
 pub use params::{
-    ApfParams, ControlParams, DwaParams, Fallback, LowSpeedModel, OnContact, OrcaParams, OtherRobots, PathMode,
-    PlannerKind, PlannerParams, SensorParams, SimParams, SpeedLimit,
+    ApfParams, ControlParams, DwaParams, Fallback, GuardMode, LowSpeedModel, OnContact, OrcaParams, OtherRobots,
+    PathMode, PlannerKind, PlannerParams, SensorParams, SimParams, SpeedDemand, SpeedLimit,
 };
 pub use perception::{PerceivedObstacle, Perception};
 

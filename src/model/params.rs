@@ -50,6 +50,33 @@ pub enum Fallback {
     Clearance,
 }
 
+/// Whether decisions must keep the robot's braking contingency clear (`planner::Guard`,
+/// docs/METHOD.md section 6c).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum GuardMode {
+    /// A decision must leave the robot able to brake to rest clear of every static obstacle and
+    /// of every other robot braking too: each pair of robots splits the gap between their
+    /// braking segments in halves (default).
+    #[default]
+    Passive,
+    /// The paper to the letter: the sets `Ū_avoid`, `Ū_safe` and the fallback only.
+    None,
+}
+
+/// The speed the goal terms ask for (docs/METHOD.md section 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SpeedDemand {
+    /// With another robot in sight, `min(Vmax, |G - R|)` while the goal is within ±90° of the
+    /// velocity, falling to zero at ±120° (default): a robot whose goal is behind it stops and
+    /// starts again towards it. With no robot in sight, as `distance`.
+    #[default]
+    Heading,
+    /// `min(Vmax, |G - R|)` whatever the heading (the project's earlier demand).
+    Distance,
+}
+
 /// How the speed limit `|v| <= Vmax` enters Ωfea (docs/METHOD.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
@@ -182,6 +209,19 @@ pub struct PlannerParams {
     pub fallback: Fallback,
     /// How the speed limit enters Ωfea.
     pub speed_limit: SpeedLimit,
+    /// The speed the goal terms ask for.
+    pub speed_demand: SpeedDemand,
+    /// With another robot in the way to the goal (its cone holds the goal direction), the goal
+    /// direction the goal terms use is turned right: by this angle at rest, rad, less in
+    /// proportion to the speed (none at Vmax). 0: off.
+    pub pass_right_rad: f64,
+    /// Closer to the goal than this, the turn to the right fades out in proportion to the
+    /// distance, m (0: it does not).
+    pub pass_right_near_goal_m: f64,
+    /// The passive-safety guard.
+    pub guard: GuardMode,
+    /// The true gap the guard keeps between two robots' bodies, and to static obstacles.
+    pub guard_gap_m: f64,
     /// The planner of every robot that does not name its own.
     pub kind: PlannerKind,
     /// ORCA's settings.
@@ -206,6 +246,11 @@ impl Default for PlannerParams {
             other_robots: OtherRobots::Reciprocal,
             fallback: Fallback::Braking,
             speed_limit: SpeedLimit::Exact,
+            speed_demand: SpeedDemand::Heading,
+            pass_right_rad: 0.8,
+            pass_right_near_goal_m: 2.0,
+            guard: GuardMode::Passive,
+            guard_gap_m: 0.01,
             kind: PlannerKind::Bdmp,
             orca: OrcaParams::default(),
             dwa: DwaParams::default(),

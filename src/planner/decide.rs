@@ -6,18 +6,19 @@ use super::constraint::{constraint_circle_radius, FeasibleSet};
 use super::dead_band::dead_band;
 use super::decision_line::DangerousBand;
 use super::fallback::{fallback_point, predicted_clearances, Hazard, Manoeuvre};
+use super::guard::Guard;
 use super::mutual_stop::MutualStop;
 use super::objective::{goal_guidance, GoalTerms, Objective};
 use super::obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
 use super::psi_bound::psi_bound;
-use super::record::{CandidateRecord, DecisionRecord, GoalRecord, ObstacleRecord, WeightsRecord};
+use super::record::{CandidateRecord, DecisionRecord, GoalRecord, GuardRecord, ObstacleRecord, WeightsRecord};
 use super::redesigned_angle::redesigned_tangent_angle;
 use super::relative_motion::{relative_angle_alpha, relative_velocity};
-use super::solver::{solve, DecisionSet};
+use super::solver::{better, solve, DecisionSet};
 use super::stopping_distance::stopping_distance;
 use super::tangent_angles::tangent_angles;
 use crate::geometry::{angle_of, perp, unit};
-use crate::model::{Fallback, LowSpeedModel, OtherRobots, PlannerParams};
+use crate::model::{Fallback, GuardMode, LowSpeedModel, OtherRobots, PlannerParams, SpeedDemand};
 use crate::model::{PerceivedObstacle, Perception};
 use crate::sensing::SensedElement;
 use crate::Vec2;
@@ -84,7 +85,7 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
     let t1 = params.period_s;
     let amax = perception.max_accel_mps2;
     let radius = constraint_circle_radius(t1, amax);
-    let to_goal = perception.goal - perception.position;
+    let to_goal = pass_right(perception.goal - perception.position, perception, params);
     let actual_speed = perception.velocity.length();
     let virtual_velocity = actual_speed < VIRTUAL_SPEED_THRESHOLD_MPS;
     let v = if virtual_velocity { to_goal.normalize_or(Vec2::X) * radius } else { perception.velocity };
@@ -92,7 +93,11 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
     let heading = angle_of(v);
     let e_v = unit(heading);
 
-    let goal = goal_guidance(to_goal, v, perception.max_speed_mps, radius);
+    // The heading demand answers locks between robots (SpeedDemand::Heading); with no other
+    // robot in sight the robot keeps the distance demand, and its momentum round obstacles.
+    let demand =
+        if perception.obstacles.iter().any(|o| o.is_robot) { params.speed_demand } else { SpeedDemand::Distance };
+    let goal = goal_guidance(to_goal, v, perception.max_speed_mps, radius, demand);
     let objective = Objective::new(params.k1, params.k2, &goal);
     // The speed limit in the decision frame of the planning velocity (the virtual one at rest,
     // as for the paper's cap): centre `(-Vr, 0)` of the exact disc, or `Vmax - Vr` of (29b).
@@ -296,14 +301,20 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let heading = angle_of(v);
     let e_v = unit(heading);
     let n_v = perp(e_v);
-    let solution = solve(&objective, &omega, &constraints, emergency);
+    let mut solution = solve(&objective, &omega, &constraints, emergency);
     let frame = DecisionFrame { v, e_v, n_v, radius };
     let mut choice = Choice { point: solution.point, cost: solution.cost, set: solution.set };
+    let guard = guard_for(perception, params);
+    let mut guard_record = guard.as_ref().map(|g| {
+        let view =
+            GuardView { guard: g, frame: &frame, virtual_velocity, objective: &objective, constraints: &constraints };
+        view.filter(&mut solution.candidates, &mut choice)
+    });
     // The clearance fallback, and what it predicts for its point: the clearances of the braking
     // manoeuvre (the braking rule does not compute them: on 32 obstacles in range they cost
     // about 30 µs, ten times the rest of `decide`).
     let mut fallback_clearance = None;
-    if solution.set == DecisionSet::Emergency && params.fallback == Fallback::Clearance {
+    if choice.set == DecisionSet::Emergency && params.fallback == Fallback::Clearance {
         let hazards: Vec<Hazard<'_>> = considered
             .iter()
             .zip(&constraints)
@@ -318,6 +329,19 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         };
         let extra: Vec<Vec2> = solution.candidates.iter().map(|c| c.0).collect();
         choice.point = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
+        if let (Some(g), Some(r)) = (&guard, guard_record.as_mut()) {
+            let view = GuardView {
+                guard: g,
+                frame: &frame,
+                virtual_velocity,
+                objective: &objective,
+                constraints: &constraints,
+            };
+            if !g.allows(view.change_of(choice.point)) {
+                choice.point = view.braking_point();
+                r.braked = true;
+            }
+        }
         choice.cost = objective.eval(choice.point);
         let (fixed, moving) = predicted_clearances(choice.point, &hazards, &manoeuvre, params.margin_m);
         fallback_clearance = Some([fixed, moving]);
@@ -325,7 +349,16 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let mut rest_start = None;
     let acceleration = if virtual_velocity {
         let rest = RestContext { perception, records: &records, objective: &objective, frame: &frame };
-        let (w, how) = rest.start(&solution.candidates, params.margin_m, &mut choice);
+        let (mut w, mut how) = rest.start(&solution.candidates, params.margin_m, &mut choice);
+        if let (Some(g), Some(r)) = (&guard, guard_record.as_mut()) {
+            if !g.allows(w) {
+                w = Vec2::ZERO;
+                choice.point = Vec2::new(-speed, 0.0);
+                choice.cost = objective.eval(choice.point);
+                how = Some("held");
+                r.changed = true;
+            }
+        }
         rest_start = how;
         w / t1
     } else {
@@ -342,6 +375,7 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         virtual_velocity,
         rest_start,
         fallback_clearance_m: fallback_clearance,
+        guard: guard_record,
         constraint_radius: radius,
         speed_limit: params.speed_limit,
         speed_limit_mps: perception.max_speed_mps,
@@ -363,6 +397,162 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         baseline: None,
     };
     Decision { acceleration, set, record }
+}
+
+/// The goal direction the goal terms use: `to_goal` turned right when another robot is in the
+/// way to the goal (its tangent cone holds the goal direction), else `to_goal`. The angle is
+/// `pass_right_rad` at rest and falls linearly to 0 at Vmax, and to 0 at the goal from
+/// `pass_right_near_goal_m` away.
+///
+/// Two robots that meet head-on, or a ring of robots converging on its centre, are symmetric,
+/// and symmetric robots make symmetric choices: they stop face to face, or jam at the centre
+/// for good (circle_8: eight robots at rest shoulder to shoulder, 5 cm apart, from 8 s to the
+/// end). Each turning right of the one in its way breaks the symmetry the same way for all,
+/// as people keep right, and a jam turns into a roundabout. Jams are slow, so the turn is
+/// largest at rest; at speed the bands already choose a side (the tie rule turns right), and a
+/// fixed turn there changed ordinary crossings (fig11's four robots zig-zagged). Near the goal
+/// the robot in the way is often one at its own goal beside it, and turning round it kept
+/// robots circling their goals (ring_8_s1p5).
+fn pass_right(to_goal: Vec2, perception: &Perception, params: &PlannerParams) -> Vec2 {
+    let distance = to_goal.length();
+    if params.pass_right_rad == 0.0 || distance == 0.0 {
+        return to_goal;
+    }
+    let g = angle_of(to_goal);
+    let in_the_way = perception
+        .obstacles
+        .iter()
+        .any(|o| o.is_robot && crate::geometry::wrap_angle(g - o.cone_center_rad).abs() < o.cone_half_width_rad);
+    if !in_the_way {
+        return to_goal;
+    }
+    let slow = (1.0 - perception.velocity.length() / perception.max_speed_mps).max(0.0);
+    let far =
+        if params.pass_right_near_goal_m > 0.0 { (distance / params.pass_right_near_goal_m).min(1.0) } else { 1.0 };
+    let (s, c) = (-params.pass_right_rad * slow * far).sin_cos();
+    Vec2::new(c * to_goal.x - s * to_goal.y, s * to_goal.x + c * to_goal.y)
+}
+
+/// The passive-safety guard of this step (`None`: `planner.guard = "none"`, or nothing sensed).
+fn guard_for(perception: &Perception, params: &PlannerParams) -> Option<Guard> {
+    if params.guard != GuardMode::Passive {
+        return None;
+    }
+    // The body radius: every perceived piece is enlarged by it plus the margin.
+    let radius = perception.obstacles.first()?.enlarge_m - params.margin_m;
+    Some(Guard::new(perception, radius, params.guard_gap_m, params.period_s))
+}
+
+/// Boundary points the guard adds per step at most: on the segment from braking to each of the
+/// best candidates it ruled out, in order of set and J.
+const GUARD_REFINED_CANDIDATES: usize = 6;
+/// Bisection steps for a guard boundary point (2⁻¹⁶ of the way: under 1 µm/s at T1 amax 0.05).
+const GUARD_BISECTION_STEPS: u32 = 16;
+
+/// The guard applied to one step's candidates.
+struct GuardView<'a> {
+    guard: &'a Guard,
+    frame: &'a DecisionFrame,
+    virtual_velocity: bool,
+    objective: &'a Objective,
+    constraints: &'a [ObstacleConstraint],
+}
+
+impl GuardView<'_> {
+    /// The change of velocity (world) that decision `q` asks for.
+    fn change_of(&self, q: Vec2) -> Vec2 {
+        if self.virtual_velocity {
+            self.frame.start_velocity(q)
+        } else {
+            self.frame.e_v * q.x + self.frame.n_v * q.y
+        }
+    }
+
+    /// The planner's braking as a decision point: full braking along v (at rest: stay).
+    fn braking_point(&self) -> Vec2 {
+        if self.virtual_velocity {
+            Vec2::new(-self.frame.v.length(), 0.0)
+        } else {
+            self.frame.in_frame(self.guard.braking_change())
+        }
+    }
+
+    /// The set `p` belongs to by the paper's constraints.
+    fn class(&self, p: Vec2) -> Option<DecisionSet> {
+        if self.constraints.iter().all(|c| c.allows_avoid(p)) {
+            Some(DecisionSet::Avoid)
+        } else if self.constraints.iter().all(|c| c.allows_safe(p)) {
+            Some(DecisionSet::Safe)
+        } else {
+            None
+        }
+    }
+
+    /// Rules out the candidates the guard does not admit, adds points on its boundary between
+    /// braking and the best of those, and re-picks the choice: the least J of `Ū_avoid`, then of
+    /// `Ū_safe`, among the admitted; else braking. The braking point is always admitted
+    /// (`planner::guard`), so the choice always is.
+    fn filter(&self, candidates: &mut Vec<(Vec2, Option<DecisionSet>)>, choice: &mut Choice) -> GuardRecord {
+        let rank = |s: DecisionSet| if s == DecisionSet::Avoid { 0 } else { 1 };
+        let mut removed: Vec<(usize, f64, Vec2)> = Vec::new();
+        for c in candidates.iter_mut() {
+            if let Some(set) = c.1 {
+                if !self.guard.allows(self.change_of(c.0)) {
+                    removed.push((rank(set), self.objective.eval(c.0), c.0));
+                    c.1 = None;
+                }
+            }
+        }
+        let record_removed = removed.len();
+        removed.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.y.total_cmp(&b.2.y)));
+        let brake = self.braking_point();
+        let mut added = 0;
+        for &(_, _, q) in removed.iter().take(GUARD_REFINED_CANDIDATES) {
+            let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+            for _ in 0..GUARD_BISECTION_STEPS {
+                let mid = 0.5 * (lo + hi);
+                if self.guard.allows(self.change_of(brake + (q - brake) * mid)) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let p = brake + (q - brake) * lo;
+            if lo > 0.0 {
+                if let Some(set) = self.class(p) {
+                    candidates.push((p, Some(set)));
+                    added += 1;
+                }
+            }
+        }
+        let mut best: [Option<(f64, Vec2)>; 2] = [None, None];
+        for &(p, set) in candidates.iter() {
+            let Some(set) = set else { continue };
+            let slot = &mut best[rank(set)];
+            let j = self.objective.eval(p);
+            if slot.is_none_or(|b| better((j, p), b)) {
+                *slot = Some((j, p));
+            }
+        }
+        let before = (choice.point, choice.set);
+        let mut braked = false;
+        *choice = match best {
+            [Some((cost, point)), _] => Choice { point, cost, set: DecisionSet::Avoid },
+            [None, Some((cost, point))] => Choice { point, cost, set: DecisionSet::Safe },
+            [None, None] => {
+                // The paper's emergency point where the guard admits it, else braking.
+                let point = if before.1 == DecisionSet::Emergency && self.guard.allows(self.change_of(before.0)) {
+                    before.0
+                } else {
+                    braked = true;
+                    brake
+                };
+                Choice { point, cost: self.objective.eval(point), set: DecisionSet::Emergency }
+            }
+        };
+        let lines = self.guard.lines.iter().map(|l| [l.normal.x, l.normal.y, l.bound]).collect();
+        GuardRecord { lines, removed: record_removed, added, changed: (choice.point, choice.set) != before, braked }
+    }
 }
 
 /// The redesigned angles `γ̄±` (41) cut to the half-plane facing the obstacle, relative to the
@@ -541,6 +731,15 @@ impl RestContext<'_> {
                 choice.cost = objective.eval(choice.point);
                 return (back, Some("backs off"));
             }
+            // Backing from it approaches something else close (a robot wedged between two
+            // neighbours, 8 robots jammed shoulder to shoulder at a ring's centre): back away
+            // from all that is close at once, along the opposite of the sum of their directions.
+            let back = -close.iter().copied().sum::<Vec2>().normalize_or_zero() * radius;
+            if back != Vec2::ZERO && !approaches(back) {
+                choice.point = frame.in_frame(back - frame.v);
+                choice.cost = objective.eval(choice.point);
+                return (back, Some("backs off"));
+            }
         }
         (Vec2::ZERO, how)
     }
@@ -665,7 +864,9 @@ mod tests {
         let robots =
             [("F", Vec2::new(0.75, 0.0), Vec2::new(-0.4, 0.0)), ("B", Vec2::new(-0.75, 0.0), Vec2::new(0.5, 0.0))];
         let p = scene(Vec2::new(0.2, 0.0), &walls, &robots);
-        let params = PlannerParams { fallback: Fallback::Clearance, ..PlannerParams::default() };
+        // The fallback itself, without the guard (which would brake here instead).
+        let params =
+            PlannerParams { fallback: Fallback::Clearance, guard: GuardMode::None, ..PlannerParams::default() };
         let space = decision_space(&p, &params);
         let d = decide(&p, &params);
         assert_eq!(d.set, DecisionSet::Emergency);

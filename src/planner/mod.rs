@@ -9,6 +9,7 @@ mod dead_band;
 mod decide;
 mod decision_line;
 mod fallback;
+mod guard;
 mod mutual_stop;
 mod objective;
 mod obstacle_constraint;
@@ -32,13 +33,14 @@ pub use decide::{
 };
 pub use decision_line::{decision_line, normal_point, DangerousBand, DecisionLine};
 pub use fallback::{fallback_point, predicted_clearances, Hazard, Manoeuvre};
+pub use guard::{braking_distance, Guard, GuardLine};
 pub use mutual_stop::MutualStop;
 pub use objective::{goal_guidance, objective_eq47, GoalTerms, Objective};
 pub use obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
 pub use psi_bound::psi_bound;
 pub use record::{
-    BaselineRecord, CandidateRecord, DecisionRecord, GoalRecord, HalfPlaneRecord, ObstacleRecord, RecordWord,
-    WeightsRecord, WindowSample,
+    BaselineRecord, CandidateRecord, DecisionRecord, GoalRecord, GuardRecord, HalfPlaneRecord, ObstacleRecord,
+    RecordWord, WeightsRecord, WindowSample,
 };
 pub use redesigned_angle::redesigned_tangent_angle;
 pub use relative_motion::{relative_angle_alpha, relative_velocity};

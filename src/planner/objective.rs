@@ -1,12 +1,14 @@
 //! Goal guidance (9)-(10) and the evaluation function (47)-(50), with the GG speed demand.
 
 use crate::geometry::{angle_of, wrap_angle};
+use crate::model::SpeedDemand;
 use crate::Vec2;
 
 /// The goal terms (9)-(10), (42) and the project's speed demand.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GoalTerms {
-    /// `Vd = min(Vmax, |G - R|)` (10).
+    /// `Vd = min(Vmax, |G - R|)` (10); with `speed_demand = "heading"` times [`heading_factor`]
+    /// (zero with the goal more than 120° off the velocity).
     pub desired_speed_mps: f64,
     /// `γd`: angle from v to the goal direction (9).
     pub gamma_d_rad: f64,
@@ -16,12 +18,34 @@ pub struct GoalTerms {
     pub xg: f64,
 }
 
+/// The share of the desired speed kept for a goal at `γd` from the velocity
+/// (`planner.speed_demand = "heading"`): 1 while the goal is within ±90°, falling as
+/// `1 + 2 cos γd` to 0 at ±120°, and 0 beyond. A robot whose goal is behind it brakes to rest
+/// and starts again towards the goal (at rest the virtual velocity points at it): an
+/// omni-directional robot need not keep its speed to turn. Kept at Vmax, a robot carried away
+/// from its goal travelled on: two robots side by side, each wanting to turn towards the
+/// other, went 90 m at Vmax away from both goals (blocks_4x9); and slowing down only part of
+/// the way left robots creeping backwards at a speed where the demand and the speed balance.
+pub(super) fn heading_factor(gamma_d_rad: f64) -> f64 {
+    (1.0 + 2.0 * gamma_d_rad.cos()).clamp(0.0, 1.0)
+}
+
 /// GG-dynamics (9)-(10) as used by BDMP: the goal as a special obstacle with `V = Vr`, `α = 0`.
-pub fn goal_guidance(to_goal: Vec2, velocity: Vec2, max_speed_mps: f64, constraint_radius: f64) -> GoalTerms {
+pub fn goal_guidance(
+    to_goal: Vec2,
+    velocity: Vec2,
+    max_speed_mps: f64,
+    constraint_radius: f64,
+    demand: SpeedDemand,
+) -> GoalTerms {
     let speed = velocity.length();
-    let desired_speed_mps = max_speed_mps.min(to_goal.length());
     let gamma_d_rad =
         if to_goal.length_squared() > 0.0 { wrap_angle(angle_of(to_goal) - angle_of(velocity)) } else { 0.0 };
+    let share = match demand {
+        SpeedDemand::Heading => heading_factor(gamma_d_rad),
+        SpeedDemand::Distance => 1.0,
+    };
+    let desired_speed_mps = max_speed_mps.min(to_goal.length()) * share;
     let xg = (desired_speed_mps - speed).clamp(-constraint_radius, constraint_radius);
     GoalTerms { desired_speed_mps, gamma_d_rad, gamma0: speed * gamma_d_rad, xg }
 }
@@ -78,9 +102,29 @@ mod tests {
     }
 
     #[test]
+    fn the_goal_behind_asks_for_rest() {
+        // Moving east at 0.3 with the goal 10 m due west: Vd 0, so xg is full braking; at 100°
+        // off, 1 + 2 cos 100° = 0.653 of Vmax; within 90° all of it; the paper's demand ignores
+        // the heading.
+        let behind = goal_guidance(Vec2::new(-10.0, 0.0), Vec2::new(0.3, 0.0), 0.5, 0.05, SpeedDemand::Heading);
+        assert_eq!((behind.desired_speed_mps, behind.xg), (0.0, -0.05));
+        let side =
+            goal_guidance(unit_at(100f64.to_radians()) * 10.0, Vec2::new(0.3, 0.0), 0.5, 0.05, SpeedDemand::Heading);
+        assert!((side.desired_speed_mps - 0.5 * (1.0 + 2.0 * 100f64.to_radians().cos())).abs() < 1e-12);
+        let ahead = goal_guidance(unit_at(1.5) * 10.0, Vec2::new(0.3, 0.0), 0.5, 0.05, SpeedDemand::Heading);
+        assert_eq!(ahead.desired_speed_mps, 0.5);
+        let paper = goal_guidance(Vec2::new(-10.0, 0.0), Vec2::new(0.3, 0.0), 0.5, 0.05, SpeedDemand::Distance);
+        assert_eq!((paper.desired_speed_mps, paper.xg), (0.5, 0.05));
+    }
+
+    fn unit_at(a: f64) -> Vec2 {
+        Vec2::new(a.cos(), a.sin())
+    }
+
+    #[test]
     fn goal_terms_hand_worked() {
         // Moving east at 0.3, goal north-east far away: γd = π/4, γ0 = 0.3 π/4, xg = 0.05.
-        let g = goal_guidance(Vec2::new(10.0, 10.0), Vec2::new(0.3, 0.0), 0.5, 0.05);
+        let g = goal_guidance(Vec2::new(10.0, 10.0), Vec2::new(0.3, 0.0), 0.5, 0.05, SpeedDemand::Heading);
         assert!((g.gamma_d_rad - std::f64::consts::FRAC_PI_4).abs() < 1e-15, "γd");
         assert!((g.gamma0 - 0.3 * std::f64::consts::FRAC_PI_4).abs() < 1e-15, "γ0");
         assert!((g.xg - 0.05).abs() < 1e-15 && g.desired_speed_mps == 0.5, "speed demand clamped");

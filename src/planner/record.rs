@@ -81,6 +81,23 @@ pub struct ObstacleRecord {
     pub mutual_coast_clearance_m: Option<f64>,
 }
 
+/// What the passive-safety guard did at one step (`planner::Guard`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GuardRecord {
+    /// One line per other robot in sight, `[nx, ny, bound]`: the robot's centre must keep
+    /// `n · x <= bound` relative to where it is now (world axes, metres) over the period and its
+    /// braking segment.
+    pub lines: Vec<[f64; 3]>,
+    /// Candidates of `Ū_avoid` or `Ū_safe` that the guard ruled out.
+    pub removed: usize,
+    /// Points added on the guard's boundary (between braking and a removed candidate).
+    pub added: usize,
+    /// The guard changed the decision from what the paper's sets chose.
+    pub changed: bool,
+    /// Nothing but braking was admissible: the robot brakes (`set` is `emergency`).
+    pub braked: bool,
+}
+
 /// One enumerated candidate inside Ωfea.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CandidateRecord {
@@ -118,6 +135,9 @@ pub struct DecisionRecord {
     /// manoeuvre predicts for the chosen point: `[to static obstacles, capped at 0; to moving
     /// obstacles and robots, capped at the margin]` (`planner::fallback`); `null` otherwise.
     pub fallback_clearance_m: Option<[f64; 2]>,
+    /// The passive-safety guard (`planner.guard = "passive"`); absent without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guard: Option<GuardRecord>,
     /// T1 amax, the constraint circle's radius (29a).
     pub constraint_radius: f64,
     /// How the speed limit entered Ωfea: `exact` (the disc `(Vr + x)² + y² <= Vmax²`) or

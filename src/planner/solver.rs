@@ -85,7 +85,7 @@ fn line_circle_crossings(line: &DecisionLine, radius: f64, out: &mut Vec<Vec2>) 
 }
 
 /// `a` beats `b`: lower J, or equal J within a relative 1e-9 and smaller y (turn right).
-fn better(a: (f64, Vec2), b: (f64, Vec2)) -> bool {
+pub(super) fn better(a: (f64, Vec2), b: (f64, Vec2)) -> bool {
     let tol = 1e-9 * a.0.abs().max(b.0.abs()) + 1e-18;
     if (a.0 - b.0).abs() <= tol {
         a.1.y < b.1.y

@@ -11,7 +11,7 @@ mod validate;
 pub use error::{Problem, ScenarioError};
 pub use load::{load_file, parse_bytes, parse_str};
 pub use model::{
-    ApfParams, ControlParams, DwaParams, Fallback, LowSpeedModel, ObstacleSpec, OnContact, OrcaParams, OtherRobots,
-    PathMode, PathSpec, PlannerKind, PlannerParams, RenderSpec, RobotSpec, Scenario, SensorParams, ShapeSpec,
-    SimParams, SpeedLimit,
+    ApfParams, ControlParams, DwaParams, Fallback, GuardMode, LowSpeedModel, ObstacleSpec, OnContact, OrcaParams,
+    OtherRobots, PathMode, PathSpec, PlannerKind, PlannerParams, RenderSpec, RobotSpec, Scenario, SensorParams,
+    ShapeSpec, SimParams, SpeedDemand, SpeedLimit,
 };

@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 pub use crate::model::{
-    ApfParams, ControlParams, DwaParams, Fallback, LowSpeedModel, OnContact, OrcaParams, OtherRobots, PathMode,
-    PlannerKind, PlannerParams, SensorParams, SimParams, SpeedLimit,
+    ApfParams, ControlParams, DwaParams, Fallback, GuardMode, LowSpeedModel, OnContact, OrcaParams, OtherRobots,
+    PathMode, PlannerKind, PlannerParams, SensorParams, SimParams, SpeedDemand, SpeedLimit,
 };
 
 /// A whole scene: robots, obstacles and the settings of planner, sensor and controller.

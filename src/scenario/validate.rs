@@ -163,6 +163,9 @@ pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
     }
     c.positive_at_most(key(&["planner", "static_range_m"]), p.static_range_m, MAX_RANGE_M, "m");
     c.non_negative_at_most(key(&["planner", "margin_m"]), p.margin_m, MAX_SIZE_M, "m");
+    c.non_negative_at_most(key(&["planner", "guard_gap_m"]), p.guard_gap_m, MAX_SIZE_M, "m");
+    c.non_negative_at_most(key(&["planner", "pass_right_rad"]), p.pass_right_rad, std::f64::consts::FRAC_PI_2, "rad");
+    c.non_negative_at_most(key(&["planner", "pass_right_near_goal_m"]), p.pass_right_near_goal_m, MAX_SIZE_M, "m");
     c.positive_at_most(key(&["sensor", "range_m"]), s.sensor.range_m, MAX_RANGE_M, "m");
     check_baselines(&mut c, s);
     check_render(&mut c, s);
