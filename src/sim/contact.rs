@@ -11,8 +11,11 @@
 //!   go on.
 //!
 //! A moving obstacle follows its path whatever it meets: a robot it runs into (moving, halted or
-//! sliding) is pushed out of it along the contact normal, a passive body. Contacts between two
-//! moving obstacles are not the robots' business and are not resolved.
+//! sliding) is pushed out of it along the contact normal, a passive body, and a halted robot
+//! pushed into another halted robot or a static obstacle is pushed out of that in turn. Only a
+//! robot pinned by a mover against a static obstacle or a chain ending at one can be left
+//! overlapping: the mover does not yield. Contacts between two moving obstacles are not the
+//! robots' business and are not resolved.
 
 use crate::model::OnContact;
 use crate::world::Shape;
@@ -144,10 +147,8 @@ pub(super) fn earliest_contact(
         let r = &robots[i];
         for &k in near_obstacles {
             let o = &obstacles[k];
-            // A halted robot is met only by what moves.
-            if r.halted && o.is_static {
-                continue;
-            }
+            // A halted robot is met only by what moves, unless something pushed it into a
+            // static obstacle (a mover, or another pushed robot): then it is pushed out again.
             if obstacle_gap(r, o, 1.0).0 < 0.0 {
                 offer(ContactEvent {
                     robot: i,
@@ -158,7 +159,7 @@ pub(super) fn earliest_contact(
         }
         for &j in near_robots {
             let q = &robots[j];
-            if j <= i && near.get(j).is_some_and(|n| n.1.contains(&i)) || (r.halted && q.halted) {
+            if j <= i && near.get(j).is_some_and(|n| n.1.contains(&i)) {
                 continue;
             }
             if robot_gap(r, q, 1.0).0 < 0.0 {
@@ -220,6 +221,15 @@ pub(super) fn resolve(
                     if !body.halted {
                         robots[idx] = RobotBody { from: p, to: p, velocity: Vec2::ZERO, halted: true, ..body };
                     }
+                }
+                // Two halted robots still overlapping (one was pushed into the other by a mover):
+                // both are passive bodies, pushed apart equally.
+                let (a, b) = (robots[i], robots[j]);
+                let (gap, n) = robot_gap(&a, &b, 1.0);
+                if gap < 0.0 {
+                    let push = n * (0.5 * (-gap + CONTACT_GAP_M));
+                    robots[i] = RobotBody { from: a.to + push, to: a.to + push, ..a };
+                    robots[j] = RobotBody { from: b.to - push, to: b.to - push, ..b };
                 }
             } else {
                 let (gap, n) = robot_gap(&a, &b, 1.0);
@@ -325,6 +335,29 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn halted_robots_pushed_into_each_other_or_a_wall_are_pushed_apart() {
+        // A halted robot left 4 mm inside another halted one (a mover pushed it there): apart.
+        let halted = |at: Vec2| RobotBody { from: at, to: at, velocity: Vec2::ZERO, radius_m: 0.3, halted: true };
+        let mut robots = [halted(Vec2::ZERO), halted(Vec2::new(0.596, 0.0))];
+        let near = vec![(vec![], vec![1]), (vec![], vec![0])];
+        let names = |_: Other| "R".to_string();
+        let e = earliest_contact(&robots, &[], &near).expect("the overlap is found");
+        resolve(e, &mut robots, &[], OnContact::Stop, &names, |s| s);
+        let gap = (robots[1].to - robots[0].to).length() - 0.6;
+        assert!((0.0..1e-6).contains(&gap), "apart: {gap}");
+        assert!(robots[0].to.x < 0.0 && robots[1].to.x > 0.596, "equally: {robots:?}");
+        // A halted robot 4 mm inside a wall: pushed out of it.
+        let wall = Shape::Polyline(vec![Vec2::new(0.0, -5.0), Vec2::new(0.0, 5.0)]);
+        let obstacles =
+            [ObstacleBody { shape: &wall, from: Vec2::ZERO, to: Vec2::ZERO, velocity: Vec2::ZERO, is_static: true }];
+        let mut robots = [halted(Vec2::new(-0.296, 0.0))];
+        let near = vec![(vec![0], vec![])];
+        let e = earliest_contact(&robots, &obstacles, &near).expect("the overlap is found");
+        resolve(e, &mut robots, &obstacles, OnContact::Stop, &names, |s| s);
+        assert!(earliest_contact(&robots, &obstacles, &near).is_none(), "out of the wall: {:?}", robots[0]);
     }
 
     #[test]
