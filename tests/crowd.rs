@@ -1,6 +1,5 @@
 //! Crowd scenes (`scenarios/crowd/`) and contacts: the simulator never lets a body into another
-//! (`[sim] on_contact`), and BDMP gets every robot of these scenes to its goal without one
-//! (one scene's finding stated in its test).
+//! (`[sim] on_contact`), and BDMP gets every robot of these scenes to its goal without one.
 
 use bdmp::scenario::{load_file, parse_str, Scenario};
 use bdmp::sim::{Metrics, Simulation};
@@ -39,7 +38,7 @@ fn assert_safe_and_arrived(name: &str) {
     assert!(m.sim_time_s < s.duration_s, "{name}: every robot at its goal before the end");
 }
 
-/// One test per crowd scene that must end clean and complete.
+/// One test per crowd scene: each must end clean and complete.
 macro_rules! crowd_scenes {
     ($($test:ident: $name:literal;)*) => {
         $(
@@ -65,32 +64,10 @@ crowd_scenes! {
     ring_of_64_at_2_diameters: "ring_64_s2";
     ring_of_64_at_3_diameters: "ring_64_s3";
     four_groups_of_9_between_four_blocks: "blocks_4x9";
+    four_groups_of_16_between_four_blocks: "blocks_4x16";
     ten_robots_through_a_gap_of_3_diameters: "bottleneck_gap3";
     ten_robots_through_a_gap_of_5_diameters: "bottleneck_gap5";
     a_robot_crosses_a_stream_of_five_movers: "stream_crossing";
-}
-
-/// The finding of `blocks_4x16` (README, "Crowd scenes"): no contact and no robot halted, and
-/// 63 of the 64 robots at their goals. R54's goal lies inside the 4 x 4 formation of its group,
-/// whose other robots are parked at their goals 1.5 m apart by then: R54 runs round the
-/// formation's edge at up to Vmax, 0.35 m beside one parked robot after another, with its goal
-/// to its left (γd 1.5-1.9 rad) and the turn into each gap blocked by the robot beside it, for
-/// the last 100 s. If this test fails because R54 arrives, the finding is gone: make the scene
-/// one of `crowd_scenes!` and update the README.
-#[test]
-fn four_groups_of_16_between_four_blocks_all_but_one_arrive() {
-    let s = crowd("blocks_4x16");
-    let (m, sim) = run(&s);
-    let mut missing = Vec::new();
-    for (i, r) in m.robots.iter().enumerate() {
-        assert!(r.contact.is_none(), "{}: touched {:?}", r.name, r.contact);
-        assert!(!sim.is_halted(i), "{} halted", r.name);
-        assert!(r.min_clearance_m.is_none_or(|c| c > 0.0), "{} clearance {:?}", r.name, r.min_clearance_m);
-        if !r.reached_goal {
-            missing.push(r.name.as_str());
-        }
-    }
-    assert_eq!(missing, ["R54"], "the robots not at their goals after {} s", m.sim_time_s);
 }
 
 #[test]

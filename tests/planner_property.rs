@@ -121,7 +121,11 @@ fn check(p: &Perception, params: &PlannerParams) -> Result<(), TestCaseError> {
             }
         }
     }
-    let tol = 1e-12;
+    // The tie rule (README choice 10) treats J within a relative 1e-9 as equal and takes the
+    // smaller y, so the choice may exceed the least J by that much (a case proptest found: J
+    // 1.1e-11 above a candidate with a larger y, no obstacles, the paper's cap, |v| a hair
+    // below Vmax).
+    let tol = 1e-12 + 1e-9 * j.abs();
     if best_avoid.is_finite() {
         prop_assert_eq!(d.set, DecisionSet::Avoid, "grid found an avoid point with J {}", best_avoid);
     }

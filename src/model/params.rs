@@ -40,13 +40,13 @@ pub enum OtherRobots {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Fallback {
-    /// Full braking of the sum of the relative velocities of the threats on a collision course
-    /// (default): blind to static obstacles beside them.
-    #[default]
+    /// Full braking of the sum of the relative velocities of the threats on a collision course:
+    /// blind to static obstacles beside them.
     Braking,
     /// The point of Ωfea whose braking manoeuvre keeps the most clearance: first to static
     /// obstacles (never closer to one within the margin), then to moving ones and robots, then
-    /// the least J (`planner::fallback`).
+    /// the least J (`planner::fallback`; default).
+    #[default]
     Clearance,
 }
 
@@ -244,7 +244,7 @@ impl Default for PlannerParams {
             margin_m: 0.05,
             low_speed_model: LowSpeedModel::Cone,
             other_robots: OtherRobots::Reciprocal,
-            fallback: Fallback::Braking,
+            fallback: Fallback::Clearance,
             speed_limit: SpeedLimit::Exact,
             speed_demand: SpeedDemand::Heading,
             pass_right_rad: 0.8,

@@ -845,13 +845,22 @@ mod tests {
         let robots =
             [("A", Vec2::new(0.2, 0.75), Vec2::new(0.0, -0.5)), ("B", Vec2::new(-0.5, 0.72), Vec2::new(0.1, -0.5))];
         let p = scene(Vec2::new(0.3, 0.0), &wall, &robots);
-        let d = decide(&p, &PlannerParams { fallback: Fallback::Clearance, ..PlannerParams::default() });
-        assert_eq!(d.set, DecisionSet::Emergency, "squeezed: no avoid or safe point");
-        // Not one micrometre per second towards the wall (-y), now or after the period.
-        assert!(change(&d).y >= -1e-12, "towards the wall: {:?}", change(&d));
+        // The defaults (the clearance fallback, under the guard), and the fallback alone.
+        for params in [
+            PlannerParams::default(),
+            PlannerParams { fallback: Fallback::Clearance, guard: GuardMode::None, ..PlannerParams::default() },
+        ] {
+            let d = decide(&p, &params);
+            assert_eq!(d.set, DecisionSet::Emergency, "squeezed: no avoid or safe point");
+            // Not one micrometre per second towards the wall (-y), now or after the period.
+            assert!(change(&d).y >= -1e-12, "towards the wall: {:?}", change(&d));
+        }
         // The braking fallback brakes against the sum of the robots' relative velocities: into
         // the wall.
-        let old = decide(&p, &PlannerParams::default());
+        let old = decide(
+            &p,
+            &PlannerParams { fallback: Fallback::Braking, guard: GuardMode::None, ..PlannerParams::default() },
+        );
         assert_eq!(old.set, DecisionSet::Emergency);
         assert!(change(&old).y < -0.01, "braking sends it at the wall: {:?}", change(&old));
     }
