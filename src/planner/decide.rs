@@ -305,11 +305,14 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let frame = DecisionFrame { v, e_v, n_v, radius };
     let mut choice = Choice { point: solution.point, cost: solution.cost, set: solution.set };
     let guard = guard_for(perception, params);
-    let mut guard_record = guard.as_ref().map(|g| {
-        let view =
-            GuardView { guard: g, frame: &frame, virtual_velocity, objective: &objective, constraints: &constraints };
-        view.filter(&mut solution.candidates, &mut choice)
+    let guard_view = guard.as_ref().map(|g| GuardView {
+        guard: g,
+        frame: &frame,
+        virtual_velocity,
+        objective: &objective,
+        constraints: &constraints,
     });
+    let mut guard_record = guard_view.as_ref().map(|view| view.filter(&mut solution.candidates, &mut choice));
     // The clearance fallback, and what it predicts for its point: the clearances of the braking
     // manoeuvre (the braking rule does not compute them: on 32 obstacles in range they cost
     // about 30 µs, ten times the rest of `decide`).
@@ -329,15 +332,8 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         };
         let extra: Vec<Vec2> = solution.candidates.iter().map(|c| c.0).collect();
         choice.point = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
-        if let (Some(g), Some(r)) = (&guard, guard_record.as_mut()) {
-            let view = GuardView {
-                guard: g,
-                frame: &frame,
-                virtual_velocity,
-                objective: &objective,
-                constraints: &constraints,
-            };
-            if !g.allows(view.change_of(choice.point)) {
+        if let (Some(view), Some(r)) = (&guard_view, guard_record.as_mut()) {
+            if !view.guard.allows(view.change_of(choice.point)) {
                 choice.point = view.braking_point();
                 r.braked = true;
             }
@@ -350,8 +346,8 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let acceleration = if virtual_velocity {
         let rest = RestContext { perception, records: &records, objective: &objective, frame: &frame };
         let (mut w, mut how) = rest.start(&solution.candidates, params.margin_m, &mut choice);
-        if let (Some(g), Some(r)) = (&guard, guard_record.as_mut()) {
-            if !g.allows(w) {
+        if let (Some(view), Some(r)) = (&guard_view, guard_record.as_mut()) {
+            if !view.guard.allows(w) {
                 w = Vec2::ZERO;
                 choice.point = Vec2::new(-speed, 0.0);
                 choice.cost = objective.eval(choice.point);

@@ -134,6 +134,10 @@ fn candidates(omega: &FeasibleSet, braking: Vec2, extra: &[Vec2]) -> Vec<Vec2> {
         }
     }
     out.retain(|p| p.is_finite() && omega.contains(*p));
+    // The solver proposes many points twice (a crossing of two lines is also an end of each);
+    // a repeat can never beat its first occurrence, so only the first is evaluated.
+    let mut seen = std::collections::HashSet::with_capacity(out.len());
+    out.retain(|p| seen.insert((p.x.to_bits(), p.y.to_bits())));
     out
 }
 

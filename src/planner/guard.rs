@@ -122,6 +122,9 @@ impl GuardLine {
 struct GuardStatic {
     element: SensedElement,
     required_m: f64,
+    /// Farther from the robot than any admissible decision can take it (see
+    /// [`Guard::allows`]): it cannot be violated and is not tested.
+    out_of_reach: bool,
 }
 
 /// The guard of one robot at one planning step.
@@ -130,6 +133,10 @@ pub struct Guard {
     velocity: Vec2,
     max_accel_mps2: f64,
     period_s: f64,
+    /// The largest change of velocity the reach bound holds for: `2 T1 amax` (every decision
+    /// lies in the constraint circle of radius `T1 amax`; twice that leaves room for the paper
+    /// cap's emergency point above Vmax).
+    reach_change: f64,
     /// One line per other robot in sight.
     pub lines: Vec<GuardLine>,
     statics: Vec<GuardStatic>,
@@ -152,6 +159,11 @@ impl Guard {
         let velocity = perception.velocity;
         let amax = perception.max_accel_mps2;
         let own_end = braking_reach(velocity, amax, period_s);
+        // How far from its centre the robot's period path and new braking segment can reach
+        // for any change of velocity up to `reach_change`.
+        let reach_change = 2.0 * amax * period_s;
+        let speed = velocity.length();
+        let reach = period_s * (speed + 0.5 * reach_change) + braking_distance(speed + reach_change, amax, period_s);
         let mut lines: Vec<GuardLine> = Vec::new();
         let mut seen: Vec<&str> = Vec::new();
         let mut statics = Vec::new();
@@ -176,11 +188,13 @@ impl Guard {
             } else if is_fixed(o) {
                 for e in &o.elements {
                     let now = segment_element_distance(Vec2::ZERO, own_end, e);
-                    statics.push(GuardStatic { element: e.clone(), required_m: (radius_m + gap_m).min(now) });
+                    let required_m = (radius_m + gap_m).min(now);
+                    let out_of_reach = e.distance() > reach + required_m + 1e-6;
+                    statics.push(GuardStatic { element: e.clone(), required_m, out_of_reach });
                 }
             }
         }
-        Guard { velocity, max_accel_mps2: amax, period_s, lines, statics }
+        Guard { velocity, max_accel_mps2: amax, period_s, reach_change, lines, statics }
     }
 
     /// The planner's braking decision, world frame: `-min(T1 amax, |v|) e(v)`. Always admissible.
@@ -220,7 +234,11 @@ impl Guard {
         }
         // The period path as two chords (0.2 mm off the parabola at most at the paper's
         // settings: |change| T1 / 32) and the new braking segment.
+        let within_reach = change.length() <= self.reach_change;
         self.statics.iter().all(|s| {
+            if within_reach && s.out_of_reach {
+                return true;
+            }
             let need = s.required_m - GUARD_EPS_M;
             segment_element_distance(Vec2::ZERO, mid, &s.element) >= need
                 && segment_element_distance(mid, end, &s.element) >= need
