@@ -638,6 +638,7 @@ fn bench_command(suite_path: &Path, run: BenchRun, out: &Path, progress_style: P
                 let Some((family, seed, planner)) = todo.get(i) else { return };
                 match bdmp::bench::run_case(family, *seed, *planner) {
                     Ok(row) => done.lock().unwrap_or_else(|p| p.into_inner()).push(row),
+                    Err(bdmp::bench::BenchError::Interrupted) => return,
                     Err(e) => {
                         *failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(format!("{family} seed {seed}: {e}"));
                         bdmp::interrupt::request();

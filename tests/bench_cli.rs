@@ -111,3 +111,68 @@ fn the_plots_of_a_merge_equal_those_of_the_run() {
     }
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+/// Ctrl-C in the middle of a bench: the runs that finished are written (exit 130, no temporary
+/// file), and running again resumes to files byte-identical to an uninterrupted run's.
+#[test]
+fn an_interrupted_bench_keeps_its_finished_runs_and_resumes() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let dir = temp_dir("interrupt");
+    let suite = dir.join("suite.toml");
+    // Rings of eight: each run takes a fraction of a second, long enough to see one finish.
+    std::fs::write(&suite, "families = [\"ring\"]\nseeds = 10\nplanners = [\"bdmp\"]\n").expect("suite");
+    let out = dir.join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_bdmp"))
+        .args(["bench", s(&suite), "--out", s(&out), "--no-render"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    // Progress lines come at every tenth of the runs.
+    let mut stderr = BufReader::new(child.stderr.take().expect("stderr"));
+    let mut seen = String::new();
+    loop {
+        let mut line = String::new();
+        assert!(stderr.read_line(&mut line).expect("read") > 0, "the bench ended before a run finished: {seen}");
+        seen.push_str(&line);
+        // "bench: K/10 runs (..%)": interrupt as soon as some but not all have finished.
+        let done = line.strip_prefix("bench: ").and_then(|r| r.split('/').next()).and_then(|k| k.parse::<u32>().ok());
+        if done.is_some_and(|k| (1..10).contains(&k)) {
+            break;
+        }
+    }
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill");
+    assert!(status.success());
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut stderr, &mut rest).expect("read");
+    let code = child.wait().expect("wait").code();
+    assert_eq!(code, Some(130), "exit 130: {seen}{rest}");
+    let kept: usize = rest
+        .split("interrupted: ")
+        .nth(2)
+        .and_then(|m| m.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("says how many runs it kept: {rest}"));
+    assert!((1..10).contains(&kept), "{rest}");
+    let results = std::fs::read_to_string(out.join("results.csv")).expect("results.csv written");
+    assert_eq!(results.lines().count(), 1 + kept, "a header and the {kept} finished runs:\n{results}");
+    let mut names: Vec<String> =
+        std::fs::read_dir(&out).expect("out").map(|e| e.expect("entry").file_name().to_string_lossy().into()).collect();
+    names.sort();
+    assert_eq!(names, ["results.csv", "summary.md"], "no temporary file left");
+    let again = bdmp(&["--quiet", "bench", s(&suite), "--out", s(&out), "--no-render"]);
+    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    let whole = dir.join("whole");
+    let fresh = bdmp(&["--quiet", "bench", s(&suite), "--out", s(&whole), "--no-render"]);
+    assert!(fresh.status.success(), "{}", String::from_utf8_lossy(&fresh.stderr));
+    for f in ["results.csv", "summary.md"] {
+        assert_eq!(
+            std::fs::read(out.join(f)).expect("resumed"),
+            std::fs::read(whole.join(f)).expect("whole"),
+            "{f}: resumed = uninterrupted"
+        );
+    }
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}

@@ -48,6 +48,9 @@ pub enum BenchError {
     /// An output could not be written.
     #[error(transparent)]
     Output(#[from] crate::output::OutputError),
+    /// Ctrl-C or SIGTERM came during the run; it was abandoned (no row).
+    #[error("interrupted")]
+    Interrupted,
 }
 
 /// One run's outcome: a row of `results.csv`.
@@ -153,6 +156,11 @@ pub fn run_case(family: &str, seed: u64, planner: PlannerKind) -> Result<Row, Be
     s.planner.kind = planner;
     let mut sim = Simulation::new(&s);
     while !sim.is_done() {
+        // A case takes up to seconds: checked every period, so that Ctrl-C leaves time to
+        // write the finished rows before the deadline of `interrupt`.
+        if crate::interrupt::requested() {
+            return Err(BenchError::Interrupted);
+        }
         sim.step_period()?;
     }
     let m = sim.metrics();
