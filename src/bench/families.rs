@@ -1,7 +1,7 @@
 //! Seeded case families: each case is generated deterministically from (family, seed) as the
 //! text of an ordinary scenario file, so any case can be exported, re-run, inspected and drawn.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 use std::fmt::Write as _;
 
 /// The families, in report order.
@@ -145,26 +145,44 @@ pub fn case_text(family: &str, seed: u64) -> Option<(String, u32)> {
             polygon(&mut out, "U3", &lower.map(place));
         }
         "field" => {
-            // Discs of radius 0.2 to 0.5 m scattered over an 8 x 6 m field; the start on the
-            // left, the goal on the right. Redrawn until an inflated-grid search finds a way.
+            // Discs of radius 0.2 to 0.5 m and rotated boxes and triangles about as large,
+            // scattered over an 8 x 6 m field; the start on the left, the goal on the right.
+            // Redrawn until an inflated-grid search finds a way.
             loop {
                 let mut text = String::new();
-                header(&mut text, &name, "one robot across a random field of discs", 90.0);
+                header(&mut text, &name, "one robot across a random field of discs and polygons", 90.0);
                 robot(&mut text, "R1", [0.0, 0.0], [8.0, 0.0]);
-                let mut discs = Vec::new();
+                let mut pieces = Vec::new();
                 let count = 8 + (rng.next_u64() % 7) as usize;
-                while discs.len() < count {
+                while pieces.len() < count {
                     let c = [rng.uniform(1.0, 7.0), rng.uniform(-3.0, 3.0)];
-                    let r = rng.uniform(0.2, 0.5);
-                    let clear = |p: [f64; 2]| ((c[0] - p[0]).hypot(c[1] - p[1])) > r + 0.5;
-                    if clear([0.0, 0.0]) && clear([8.0, 0.0]) {
-                        discs.push((c, r));
+                    let piece = match rng.next_u64() % 3 {
+                        0 => Piece::Disc(c, rng.uniform(0.2, 0.5)),
+                        kind => {
+                            let (hw, hh, a) = (rng.uniform(0.15, 0.5), rng.uniform(0.1, 0.35), rng.uniform(0.0, PI));
+                            let corners: Vec<[f64; 2]> = if kind == 1 {
+                                vec![[-hw, -hh], [hw, -hh], [hw, hh], [-hw, hh]]
+                            } else {
+                                vec![[-hw, -hh], [hw, -hh], [0.0, hh]]
+                            };
+                            let placed = corners.iter().map(|&q| {
+                                let r = rotate(q, a);
+                                [c[0] + r[0], c[1] + r[1]]
+                            });
+                            Piece::Polygon(placed.collect())
+                        }
+                    };
+                    if piece.clearance([0.0, 0.0]) > 0.5 && piece.clearance([8.0, 0.0]) > 0.5 {
+                        pieces.push(piece);
                     }
                 }
-                for (k, (c, r)) in discs.iter().enumerate() {
-                    disc(&mut text, &format!("D{}", k + 1), *c, *r, None);
+                for (k, piece) in pieces.iter().enumerate() {
+                    match piece {
+                        Piece::Disc(c, r) => disc(&mut text, &format!("D{}", k + 1), *c, *r, None),
+                        Piece::Polygon(points) => polygon(&mut text, &format!("P{}", k + 1), points),
+                    }
                 }
-                if solvable(&discs, [0.0, 0.0], [8.0, 0.0], 0.35) {
+                if solvable(&pieces, [0.0, 0.0], [8.0, 0.0], 0.35) {
                     out = text;
                     break;
                 }
@@ -205,14 +223,52 @@ pub fn case_text(family: &str, seed: u64) -> Option<(String, u32)> {
     Some((out, redraws))
 }
 
-/// Whether a path for a disc of radius `inflate` joins `start` and `goal` among `discs`: a
-/// breadth-first search on a 0.1 m grid over [-1, 9] x [-4, 4] with the discs inflated.
-fn solvable(discs: &[([f64; 2], f64)], start: [f64; 2], goal: [f64; 2], inflate: f64) -> bool {
+/// An obstacle of the `field` family.
+#[derive(Debug, Clone, PartialEq)]
+enum Piece {
+    /// Centre and radius.
+    Disc([f64; 2], f64),
+    /// A convex polygon's corners, anticlockwise or clockwise.
+    Polygon(Vec<[f64; 2]>),
+}
+
+impl Piece {
+    /// Distance from `p` to the piece (0 inside it).
+    fn clearance(&self, p: [f64; 2]) -> f64 {
+        match self {
+            Piece::Disc(c, r) => ((p[0] - c[0]).hypot(p[1] - c[1]) - r).max(0.0),
+            Piece::Polygon(points) => {
+                let n = points.len();
+                let mut inside = false;
+                let mut d = f64::INFINITY;
+                for k in 0..n {
+                    let (a, b) = (points[k], points[(k + 1) % n]);
+                    if (a[1] > p[1]) != (b[1] > p[1]) && p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]) {
+                        inside = !inside;
+                    }
+                    let (ab, ap) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+                    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+                    let t = if len2 > 0.0 { ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                    d = d.min((ap[0] - t * ab[0]).hypot(ap[1] - t * ab[1]));
+                }
+                if inside {
+                    0.0
+                } else {
+                    d
+                }
+            }
+        }
+    }
+}
+
+/// Whether a path for a disc of radius `inflate` joins `start` and `goal` among `pieces`: a
+/// breadth-first search on a 0.1 m grid over [-1, 9] x [-4, 4] with the pieces inflated.
+fn solvable(pieces: &[Piece], start: [f64; 2], goal: [f64; 2], inflate: f64) -> bool {
     let cell = 0.1;
     let (x0, y0, nx, ny) = (-1.0, -4.0, 100usize, 80usize);
     let free = |i: usize, j: usize| {
         let p = [x0 + (i as f64 + 0.5) * cell, y0 + (j as f64 + 0.5) * cell];
-        discs.iter().all(|(c, r)| (p[0] - c[0]).hypot(p[1] - c[1]) > r + inflate)
+        pieces.iter().all(|piece| piece.clearance(p) > inflate)
     };
     let index = |p: [f64; 2]| (((p[0] - x0) / cell) as usize, ((p[1] - y0) / cell) as usize);
     let (s, g) = (index(start), index(goal));
@@ -255,8 +311,27 @@ mod tests {
 
     #[test]
     fn the_solvability_search_sees_a_closed_wall() {
-        let wall: Vec<([f64; 2], f64)> = (0..17).map(|k| ([4.0, -4.0 + 0.5 * k as f64], 0.4)).collect();
+        let wall: Vec<Piece> = (0..17).map(|k| Piece::Disc([4.0, -4.0 + 0.5 * k as f64], 0.4)).collect();
         assert!(!solvable(&wall, [0.0, 0.0], [8.0, 0.0], 0.35), "a wall of discs across the field blocks it");
         assert!(solvable(&wall[..8], [0.0, 0.0], [8.0, 0.0], 0.35), "half a wall leaves a way");
+        // A box from y = -4 to 4 across the field, 0.2 m thick: closed; with a 1 m gap: open.
+        let bar = |y0: f64, y1: f64| Piece::Polygon(vec![[3.9, y0], [4.1, y0], [4.1, y1], [3.9, y1]]);
+        assert!(!solvable(&[bar(-4.5, 4.5)], [0.0, 0.0], [8.0, 0.0], 0.35), "a long box blocks it");
+        assert!(solvable(&[bar(-4.5, -0.5), bar(0.5, 4.5)], [0.0, 0.0], [8.0, 0.0], 0.35), "a 1 m gap leaves a way");
+        assert!(!solvable(&[bar(-4.5, -0.3), bar(0.3, 4.5)], [0.0, 0.0], [8.0, 0.0], 0.35), "0.6 m < 0.7 m");
+    }
+
+    #[test]
+    fn polygon_clearance_is_zero_inside_and_the_distance_outside() {
+        let tri = Piece::Polygon(vec![[0.0, 0.0], [2.0, 0.0], [0.0, 2.0]]);
+        assert_eq!(tri.clearance([0.5, 0.5]), 0.0);
+        assert!((tri.clearance([1.0, -1.0]) - 1.0).abs() < 1e-12);
+        assert!((tri.clearance([2.0, 2.0]) - 2f64.sqrt()).abs() < 1e-12, "to the hypotenuse");
+    }
+
+    #[test]
+    fn field_cases_have_discs_and_polygons() {
+        let texts: String = (0..8).map(|seed| case_text("field", seed).expect("field").0).collect();
+        assert!(texts.contains("circle = ") && texts.contains("polygon = "), "both kinds over 8 seeds");
     }
 }
