@@ -617,6 +617,7 @@ fn bench_command(suite_path: &Path, run: BenchRun, out: &Path, progress_style: P
     }
     let existing = out.join("results.csv");
     let mut rows = if existing.exists() { bdmp::bench::read_results(&existing)? } else { Vec::new() };
+    bdmp::bench::read_timings(out, &mut rows)?;
     let todo: Vec<_> = bdmp::bench::cases(&suite, shard)
         .into_iter()
         .filter(|(f, s, p)| {
@@ -689,7 +690,9 @@ fn bench_command(suite_path: &Path, run: BenchRun, out: &Path, progress_style: P
 fn bench_merge(dirs: &[PathBuf], out: &Path, no_render: bool) -> Result<()> {
     let mut rows = Vec::new();
     for d in dirs {
-        rows.extend(bdmp::bench::read_results(&d.join("results.csv"))?);
+        let mut shard = bdmp::bench::read_results(&d.join("results.csv"))?;
+        bdmp::bench::read_timings(d, &mut shard)?;
+        rows.extend(shard);
     }
     let before = rows.len();
     rows.sort_by(|a, b| (&a.family, a.seed, &a.planner).cmp(&(&b.family, b.seed, &b.planner)));

@@ -55,6 +55,15 @@ fn shards_merge_to_the_unsharded_results_and_runs_resume() {
             "{f}: merged shards equal the unsharded run byte for byte"
         );
     }
+    // The decide times (machine-dependent, so apart from results.csv): one row per run, in the
+    // same canonical order, in the run and in the merge.
+    let keys = |d: &Path| -> Vec<String> {
+        let t = std::fs::read_to_string(d.join("timings.csv")).expect("timings.csv");
+        assert!(t.starts_with("family,seed,planner,decide_median_us,decide_p99_us\n"), "{t}");
+        t.lines().skip(1).map(|l| l.splitn(4, ',').take(3).collect::<Vec<_>>().join(",")).collect()
+    };
+    assert_eq!(keys(&whole).len(), 8, "a time per run");
+    assert_eq!(keys(&merged), keys(&whole), "the merge keeps every shard's times");
     // Merging a shard twice is refused.
     let out = bdmp(&["bench", "merge", "--no-render", s(&shards[0]), s(&shards[0]), "--out", s(&dir.join("twice"))]);
     assert_eq!(out.status.code(), Some(1), "duplicate runs refused");
@@ -66,6 +75,7 @@ fn shards_merge_to_the_unsharded_results_and_runs_resume() {
         String::from_utf8_lossy(&out.stdout)
     );
     assert_eq!(std::fs::read_to_string(whole.join("results.csv")).expect("results"), results, "unchanged");
+    assert_eq!(keys(&whole).len(), 8, "a resumed run keeps the times of the runs it kept");
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
 
@@ -161,7 +171,7 @@ fn an_interrupted_bench_keeps_its_finished_runs_and_resumes() {
     let mut names: Vec<String> =
         std::fs::read_dir(&out).expect("out").map(|e| e.expect("entry").file_name().to_string_lossy().into()).collect();
     names.sort();
-    assert_eq!(names, ["results.csv", "summary.md"], "no temporary file left");
+    assert_eq!(names, ["results.csv", "summary.md", "timings.csv"], "no temporary file left");
     let again = bdmp(&["--quiet", "bench", s(&suite), "--out", s(&out), "--no-render"]);
     assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
     let whole = dir.join("whole");

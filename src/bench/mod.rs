@@ -80,7 +80,15 @@ pub struct Row {
     pub mean_jerk_mps3: f64,
     /// Emergency steps, all robots.
     pub emergency_steps: u32,
+    /// The wall time of one planning step, median and 99th percentile over the run's steps, µs
+    /// (`timings.csv`, not `results.csv`: it depends on the machine, and the results of shards
+    /// must merge to files byte-identical to one run's). `None` for a row read back from a
+    /// `results.csv` without its `timings.csv` row.
+    pub decide_us: Option<(f64, f64)>,
 }
+
+/// The `timings.csv` header.
+pub const TIMINGS_HEADER: &str = "family,seed,planner,decide_median_us,decide_p99_us";
 
 /// The `results.csv` header.
 pub const HEADER: &str = "family,seed,planner,success,contact,timeout,time_to_goal_s,path_m,path_ratio,min_clearance_m,mean_jerk_mps3,emergency_steps";
@@ -132,6 +140,7 @@ impl Row {
             min_clearance_m: num(f[9])?,
             mean_jerk_mps3: num(f[10])?,
             emergency_steps: f[11].parse().map_err(|_| bad())?,
+            decide_us: None,
         })
     }
 }
@@ -189,6 +198,7 @@ pub fn run_case(family: &str, seed: u64, planner: PlannerKind) -> Result<Row, Be
         min_clearance_m: m.robots.iter().filter_map(|r| r.min_clearance_m).fold(f64::INFINITY, f64::min).min(1e3),
         mean_jerk_mps3: m.robots.iter().map(|r| r.mean_abs_jerk_mps3).sum::<f64>() / n,
         emergency_steps: m.robots.iter().map(|r| r.emergency_steps).sum(),
+        decide_us: Some((m.decide_time_us.median, m.decide_time_us.p99)),
     })
 }
 
@@ -313,7 +323,51 @@ pub fn summary_md(rows: &[Row]) -> String {
     out
 }
 
-/// Writes `results.csv` and `summary.md` of `rows` into `dir`.
+/// `timings.csv`: the decide times of the rows that have them, in canonical order (call after
+/// [`results_csv`], which sorts the rows).
+pub fn timings_csv(rows: &[Row]) -> String {
+    let mut out = String::from(TIMINGS_HEADER);
+    out.push('\n');
+    for r in rows {
+        if let Some((median, p99)) = r.decide_us {
+            let _ = writeln!(out, "{},{},{},{median:.3},{p99:.3}", r.family, r.seed, r.planner);
+        }
+    }
+    out
+}
+
+/// Attaches the decide times of `dir/timings.csv` (if there is one) to the matching rows.
+pub fn read_timings(dir: &Path, rows: &mut [Row]) -> Result<(), BenchError> {
+    let path = dir.join("timings.csv");
+    let Ok(text) = std::fs::read_to_string(&path) else { return Ok(()) };
+    let mut lines = text.lines();
+    let bad = |what: String| BenchError::Input { what, fix: "use timings.csv files written by `bdmp bench`".into() };
+    if lines.next() != Some(TIMINGS_HEADER) {
+        return Err(bad(format!("{} does not start with the timings header", path.display())));
+    }
+    for (i, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let parsed = match f.as_slice() {
+            [family, seed, planner, median, p99] => seed
+                .parse::<u64>()
+                .ok()
+                .zip(median.parse::<f64>().ok())
+                .zip(p99.parse::<f64>().ok())
+                .map(|((seed, median), p99)| (*family, seed, *planner, median, p99)),
+            _ => None,
+        };
+        let Some((family, seed, planner, median, p99)) = parsed else {
+            return Err(bad(format!("{}:{}: `{line}` is not a timings row", path.display(), i + 2)));
+        };
+        for r in rows.iter_mut().filter(|r| r.family == family && r.seed == seed && r.planner == planner) {
+            r.decide_us = Some((median, p99));
+        }
+    }
+    Ok(())
+}
+
+/// Writes `results.csv`, `summary.md` and `timings.csv` of `rows` into `dir`; returns the
+/// first two.
 pub fn write_outputs(dir: &Path, rows: &mut [Row]) -> Result<(PathBuf, PathBuf), BenchError> {
     std::fs::create_dir_all(dir)
         .map_err(|source| crate::output::OutputError::CreateDir { path: dir.to_path_buf(), source })?;
@@ -324,6 +378,7 @@ pub fn write_outputs(dir: &Path, rows: &mut [Row]) -> Result<(PathBuf, PathBuf),
     let (results, summary) = (dir.join("results.csv"), dir.join("summary.md"));
     crate::output::write_atomic(&results, csv.as_bytes())?;
     crate::output::write_atomic(&summary, summary_md(&written).as_bytes())?;
+    crate::output::write_atomic(&dir.join("timings.csv"), timings_csv(rows).as_bytes())?;
     Ok((results, summary))
 }
 
@@ -391,7 +446,24 @@ mod tests {
             min_clearance_m: 0.05,
             mean_jerk_mps3: 0.5,
             emergency_steps: 0,
+            decide_us: None,
         };
         assert_eq!(Row::parse(&row.csv(), "test").expect("parses"), row, "a row reads back");
+    }
+
+    #[test]
+    fn timings_read_back_onto_their_rows() {
+        let dir = std::env::temp_dir().join(format!("bdmp-timings-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let mut rows = vec![run_case("head_on", 0, PlannerKind::Bdmp).expect("runs")];
+        let (median, p99) = rows[0].decide_us.expect("a run has its decide times");
+        assert!(median > 0.0 && p99 >= median, "{median} {p99}");
+        write_outputs(&dir, &mut rows).expect("written");
+        let mut back = read_results(&dir.join("results.csv")).expect("results");
+        assert_eq!(back[0].decide_us, None, "results.csv has no times");
+        read_timings(&dir, &mut back).expect("timings");
+        let t = back[0].decide_us.expect("attached");
+        assert!((t.0 - median).abs() < 1e-3 && (t.1 - p99).abs() < 1e-3, "{t:?}");
+        std::fs::remove_dir_all(&dir).expect("clean up");
     }
 }
