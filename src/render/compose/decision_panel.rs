@@ -305,7 +305,7 @@ pub fn decision_panel(
         items.push(Item::Marker { pos: c.point, kind: MarkerKind::Dot, size_px: 5.0, color });
     }
     if let Some(b) = &record.baseline {
-        baseline_items(record, b, font, &mut items);
+        baseline_items(record, b, font, visible, &mut items);
     }
     let dp = record.decision;
     items.push(Item::Arrow { from: [0.0, 0.0], to: dp, width_px: 1.0, head_px: 7.0, color: DP_COLOR });
@@ -364,17 +364,47 @@ pub fn decision_panel(
     Ok(panel)
 }
 
+/// ORCA's own (unclamped) velocity in its panel.
+const ORCA_OWN_COLOR: Rgba = Rgba::rgb(200, 40, 40);
+
+/// The part of segment `[a, b]` inside the rectangle `(x0, x1, y0, y1)` (Liang-Barsky), if any.
+fn clip_segment(a: [f64; 2], b: [f64; 2], (x0, x1, y0, y1): (f64, f64, f64, f64)) -> Option<([f64; 2], [f64; 2])> {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for (p, q) in [(-d[0], a[0] - x0), (d[0], x1 - a[0]), (-d[1], a[1] - y0), (d[1], y1 - a[1])] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    (t0 <= t1).then(|| ([a[0] + t0 * d[0], a[1] + t0 * d[1]], [a[0] + t1 * d[0], a[1] + t1 * d[1]]))
+}
+
 /// A baseline planner's own decision space, in the panel's frame (the change of velocity
 /// `u - v` along and across the heading, m/s): ORCA's half-planes (the excluded side shaded),
 /// its preferred velocity; DWA's samples (admissible ones shaded by score from light to dark,
 /// inadmissible ones crossed); APF's pull (purple), push (orange) and total (blue), to scale.
-fn baseline_items(record: &DecisionRecord, baseline: &BaselineRecord, font: f32, items: &mut Vec<Item>) {
+fn baseline_items(
+    record: &DecisionRecord,
+    baseline: &BaselineRecord,
+    font: f32,
+    visible: (f64, f64, f64, f64),
+    items: &mut Vec<Item>,
+) {
     let (e, n) = (unit(record.heading_rad), unit(record.heading_rad + FRAC_PI_2));
     let v = record.velocity;
     let frame = |w: [f64; 2]| [w[0] * e[0] + w[1] * e[1], w[0] * n[0] + w[1] * n[1]];
     let change = |u: [f64; 2]| frame([u[0] - v[0], u[1] - v[1]]);
     match baseline {
-        BaselineRecord::Orca { half_planes, preferred, .. } => {
+        BaselineRecord::Orca { half_planes, preferred, chosen, .. } => {
             for h in half_planes {
                 let (p, d) = (change(h.point), frame(h.direction));
                 // Excluded: (x - p) x d > 0, i.e. N . x > N . p with N = (d.y, -d.x).
@@ -388,6 +418,30 @@ fn baseline_items(record: &DecisionRecord, baseline: &BaselineRecord, font: f32,
                 size_px: font,
                 color: GOAL_COLOR,
             });
+            // ORCA's own velocity, where the amax clamp moved the DP off it: a dashed line from
+            // the DP towards it (cut at the panel's edge) and a cross on it if it is in view.
+            let own = change(*chosen);
+            let dp = record.decision;
+            if (own[0] - dp[0]).hypot(own[1] - dp[1]) > 1e-9 * record.constraint_radius.max(1e-12) {
+                if let Some((a, b)) = clip_segment(dp, own, visible) {
+                    items.push(Item::Line {
+                        points: vec![a, b],
+                        width_px: 1.5,
+                        color: ORCA_OWN_COLOR,
+                        dash: Some([4.0, 3.0]),
+                        closed: false,
+                    });
+                }
+                let (x0, x1, y0, y1) = visible;
+                if (x0..=x1).contains(&own[0]) && (y0..=y1).contains(&own[1]) {
+                    items.push(Item::Marker {
+                        pos: own,
+                        kind: MarkerKind::Cross,
+                        size_px: font,
+                        color: ORCA_OWN_COLOR,
+                    });
+                }
+            }
         }
         BaselineRecord::Dwa { samples, .. } => {
             let scores: Vec<f64> = samples.iter().filter_map(|s| s.score).collect();
@@ -440,4 +494,18 @@ pub fn decision_scene(
     let rect = layout.plot_rect((0.0, 0.0, width_px as f32, height_px as f32));
     let panel = decision_panel(record, palette, &layout, rect)?;
     Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::clip_segment;
+
+    #[test]
+    fn a_segment_is_cut_at_the_panel_edge() {
+        let view = (-1.0, 1.0, -1.0, 1.0);
+        assert_eq!(clip_segment([0.0, 0.0], [0.5, 0.5], view), Some(([0.0, 0.0], [0.5, 0.5])), "inside: whole");
+        assert_eq!(clip_segment([0.0, 0.0], [3.0, 0.0], view), Some(([0.0, 0.0], [1.0, 0.0])), "cut at x = 1");
+        assert_eq!(clip_segment([2.0, 2.0], [3.0, 0.0], view), None, "outside: nothing");
+        assert_eq!(clip_segment([-2.0, 0.5], [2.0, 0.5], view), Some(([-1.0, 0.5], [1.0, 0.5])), "cut at both ends");
+    }
 }
