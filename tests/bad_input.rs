@@ -332,3 +332,16 @@ fn output_folder_stays_under_out() {
     assert_eq!(left, vec![std::ffi::OsString::from("escape.toml")], "nothing written beside the scenario");
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+#[test]
+fn guard_and_goal_settings_out_of_range() {
+    one(&format!("{ROBOT}[planner]\nguard = \"maybe\"\n"), "planner.guard", 7, "unknown variant");
+    one(&format!("{ROBOT}[planner]\nguard_gap_m = -0.01\n"), "planner.guard_gap_m", 7, "");
+    one(&format!("{ROBOT}[planner]\nspeed_demand = \"fast\"\n"), "planner.speed_demand", 7, "unknown variant");
+    one(&format!("{ROBOT}[planner]\npass_right_rad = 2.0\n"), "planner.pass_right_rad", 7, "");
+    one(&format!("{ROBOT}[planner]\npass_right_near_goal_m = -1.0\n"), "planner.pass_right_near_goal_m", 7, "");
+    for ok in ["guard = \"none\"", "speed_demand = \"distance\"", "pass_right_rad = 0.0", "guard_gap_m = 0.0"] {
+        let src = format!("{ROBOT}[planner]\n{ok}\n");
+        assert!(parse_str(&src, Path::new("t.toml")).is_ok(), "{ok} is accepted");
+    }
+}
