@@ -105,19 +105,53 @@ pub fn predicted_clearances(p: Vec2, hazards: &[Hazard<'_>], m: &Manoeuvre, marg
     let mut fixed = 0.0_f64;
     let mut moving = margin_m;
     for h in hazards {
-        let o = h.obstacle;
-        if let Some(mutual) = h.mutual {
-            moving = moving.min(mutual.least_distance(p) - mutual.keep_m);
+        let c = hazard_clearance(p, h, m);
+        if h.mutual.is_none() && h.obstacle.is_static {
+            fixed = fixed.min(c);
         } else {
-            let least = m.path(p, o.velocity).iter().map(|&q| distance_to(o, q)).fold(f64::INFINITY, f64::min);
-            if o.is_static {
-                fixed = fixed.min(least - o.enlarge_m);
-            } else {
-                moving = moving.min(least - o.enlarge_m);
-            }
+            moving = moving.min(c);
         }
     }
     (fixed, moving)
+}
+
+/// One hazard's least clearance along the manoeuvre of `p` (another robot: by mutual braking).
+fn hazard_clearance(p: Vec2, h: &Hazard<'_>, m: &Manoeuvre) -> f64 {
+    let o = h.obstacle;
+    match h.mutual {
+        Some(mutual) => mutual.least_distance(p) - mutual.keep_m,
+        None => m.path(p, o.velocity).iter().map(|&q| distance_to(o, q)).fold(f64::INFINITY, f64::min) - o.enlarge_m,
+    }
+}
+
+/// [`predicted_clearances`] compared in steps (`(floor(static / STATIC_STEP_M), floor(moving /
+/// MOVING_STEP_M))`), or `None` as soon as they are certain to rank below `best`: the static
+/// part first, then the moving one, each a running minimum that only falls. Skipping such a
+/// point never changes the choice of [`fallback_point`], which only takes a point that ranks
+/// above the best so far.
+fn stepped_clearances_unless_below(
+    p: Vec2,
+    hazards: &[Hazard<'_>],
+    m: &Manoeuvre,
+    margin_m: f64,
+    best: Option<(f64, f64)>,
+) -> Option<(f64, f64)> {
+    let mut fixed = 0.0_f64;
+    for h in hazards.iter().filter(|h| h.mutual.is_none() && h.obstacle.is_static) {
+        fixed = fixed.min(hazard_clearance(p, h, m));
+        if best.is_some_and(|(bf, _)| (fixed / STATIC_STEP_M).floor() < bf) {
+            return None;
+        }
+    }
+    let fixed = (fixed / STATIC_STEP_M).floor();
+    let mut moving = margin_m;
+    for h in hazards.iter().filter(|h| h.mutual.is_some() || !h.obstacle.is_static) {
+        moving = moving.min(hazard_clearance(p, h, m));
+        if best.is_some_and(|(bf, bm)| fixed == bf && (moving / MOVING_STEP_M).floor() < bm) {
+            return None;
+        }
+    }
+    Some((fixed, (moving / MOVING_STEP_M).floor()))
 }
 
 /// The candidate points: `extra` (the solver's candidates inside Ωfea), full braking, and the
@@ -153,10 +187,11 @@ pub fn fallback_point(
     extra: &[Vec2],
 ) -> Vec2 {
     let mut best: Option<(f64, f64, f64, Vec2)> = None;
-    let step = MOVING_STEP_M;
     for p in candidates(omega, braking, extra) {
-        let (fixed, moving) = predicted_clearances(p, hazards, manoeuvre, margin_m);
-        let (fixed, moving) = ((fixed / STATIC_STEP_M).floor(), (moving / step).floor());
+        let bound = best.map(|b| (b.0, b.1));
+        let Some((fixed, moving)) = stepped_clearances_unless_below(p, hazards, manoeuvre, margin_m, bound) else {
+            continue;
+        };
         let j = objective.eval(p);
         let better = match best {
             None => true,
