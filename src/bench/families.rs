@@ -1,6 +1,8 @@
 //! Seeded case families: each case is generated deterministically from (family, seed) as the
 //! text of an ordinary scenario file, so any case can be exported, re-run, inspected and drawn.
 
+use crate::world::Shape;
+use crate::Vec2;
 use std::f64::consts::{PI, TAU};
 use std::fmt::Write as _;
 
@@ -233,31 +235,16 @@ enum Piece {
 }
 
 impl Piece {
-    /// Distance from `p` to the piece (0 inside it).
+    /// Distance from `p` to the piece (0 inside it), by the world's own shapes.
     fn clearance(&self, p: [f64; 2]) -> f64 {
-        match self {
-            Piece::Disc(c, r) => ((p[0] - c[0]).hypot(p[1] - c[1]) - r).max(0.0),
+        let p = Vec2::from_array(p);
+        let d = match self {
+            Piece::Disc(c, r) => Shape::Circle { radius_m: *r }.signed_distance(Vec2::from_array(*c), p),
             Piece::Polygon(points) => {
-                let n = points.len();
-                let mut inside = false;
-                let mut d = f64::INFINITY;
-                for k in 0..n {
-                    let (a, b) = (points[k], points[(k + 1) % n]);
-                    if (a[1] > p[1]) != (b[1] > p[1]) && p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]) {
-                        inside = !inside;
-                    }
-                    let (ab, ap) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
-                    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
-                    let t = if len2 > 0.0 { ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
-                    d = d.min((ap[0] - t * ab[0]).hypot(ap[1] - t * ab[1]));
-                }
-                if inside {
-                    0.0
-                } else {
-                    d
-                }
+                Shape::Polygon(points.iter().map(|&q| Vec2::from_array(q)).collect()).signed_distance(Vec2::ZERO, p)
             }
-        }
+        };
+        d.max(0.0)
     }
 }
 

@@ -721,20 +721,16 @@ impl RestContext<'_> {
             .min_by(|a, b| a.0.distance_m.total_cmp(&b.0.distance_m))
             .and_then(|(o, _)| nearest_direction(o));
         if let Some(u) = blocking {
-            let back = -u * radius;
-            if !approaches(back) {
-                choice.point = frame.in_frame(back - frame.v);
-                choice.cost = objective.eval(choice.point);
-                return (back, Some("backs off"));
-            }
-            // Backing from it approaches something else close (a robot wedged between two
-            // neighbours, 8 robots jammed shoulder to shoulder at a ring's centre): back away
-            // from all that is close at once, along the opposite of the sum of their directions.
-            let back = -close.iter().copied().sum::<Vec2>().normalize_or_zero() * radius;
-            if back != Vec2::ZERO && !approaches(back) {
-                choice.point = frame.in_frame(back - frame.v);
-                choice.cost = objective.eval(choice.point);
-                return (back, Some("backs off"));
+            // Away from it; where that approaches something else close (a robot wedged between
+            // two neighbours, 8 robots jammed shoulder to shoulder at a ring's centre), away from
+            // all that is close at once, opposite to the sum of their directions.
+            let away_from_all = -close.iter().copied().sum::<Vec2>().normalize_or_zero();
+            for back in [-u * radius, away_from_all * radius] {
+                if back != Vec2::ZERO && !approaches(back) {
+                    choice.point = frame.in_frame(back - frame.v);
+                    choice.cost = objective.eval(choice.point);
+                    return (back, Some("backs off"));
+                }
             }
         }
         (Vec2::ZERO, how)

@@ -142,11 +142,6 @@ pub struct Guard {
     statics: Vec<GuardStatic>,
 }
 
-/// Whether a perceived piece is another robot that plans (and brakes) as this one does.
-fn is_planning_robot(o: &PerceivedObstacle) -> bool {
-    o.is_robot
-}
-
 /// Whether a perceived piece never moves for the guard: static obstacles, and halted robots
 /// (perceived as discs that are neither static obstacles nor robots, at rest).
 fn is_fixed(o: &PerceivedObstacle) -> bool {
@@ -168,7 +163,8 @@ impl Guard {
         let mut seen: Vec<&str> = Vec::new();
         let mut statics = Vec::new();
         for o in &perception.obstacles {
-            if is_planning_robot(o) {
+            // Another robot that plans (and brakes) as this one does.
+            if o.is_robot {
                 if seen.contains(&o.name.as_str()) {
                     continue;
                 }
