@@ -5,33 +5,15 @@
 //! BDMP's cost can be read against ORCA's (dodgy_2d) without another machine.
 #![allow(missing_docs)] // criterion_group! generates undocumented functions
 
-use bdmp::scenario::{parse_str, Scenario};
+use bdmp::bench::ring_crowd;
+use bdmp::scenario::Scenario;
 use bdmp::sim::Simulation;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use std::fmt::Write as _;
-use std::path::Path;
 use std::time::{Duration, Instant};
 
-/// N robots evenly on a circle (0.9 m apart along it), each heading for the opposite point.
+/// The ring crowd of `n` robots ([`bdmp::bench::ring_crowd`]).
 pub fn crowd(n: usize) -> Scenario {
-    let radius = (0.9 * n as f64 / std::f64::consts::TAU).max(3.0);
-    let mut src = String::from("name = \"crowd\"\nduration_s = 10000.0\n");
-    for i in 0..n {
-        let a = i as f64 * std::f64::consts::TAU / n as f64;
-        let (s, c) = a.sin_cos();
-        let _ = write!(
-            src,
-            "[[robots]]\nname = \"R{i}\"\nstart = [{}, {}]\ngoal = [{}, {}]\n",
-            radius * c,
-            radius * s,
-            -radius * c,
-            -radius * s
-        );
-    }
-    match parse_str(&src, Path::new("crowd.toml")) {
-        Ok(s) => s,
-        Err(e) => panic!("{e}"),
-    }
+    ring_crowd(n)
 }
 
 /// The time of `iters` periods from the start, where every robot accelerates and meets its

@@ -3,8 +3,10 @@
 //! rates with Wilson 95 % intervals. Shards (`--shard K/N`) run every N-th case; `merge`
 //! joins them into files byte-identical to an unsharded run's.
 
+mod crowd;
 mod families;
 
+pub use crowd::ring_crowd;
 pub use families::{case_text, Rng, FAMILIES};
 
 use crate::model::PlannerKind;
