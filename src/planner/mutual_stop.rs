@@ -44,20 +44,47 @@ fn segment_distance(c: Vec2, a: Vec2, b: Vec2) -> f64 {
     (a + ab * t - c).length()
 }
 
-/// Position after braking from velocity `v` at `a` for `t` seconds (to rest, then still).
-fn braked(v: Vec2, a: f64, t: f64) -> Vec2 {
-    let speed = v.length();
-    if speed <= 0.0 {
-        return Vec2::ZERO;
-    }
-    let t = t.min(speed / a);
-    v * t - v / speed * (0.5 * a * t * t)
+/// Braking from velocity `v` at `a`: its speed, direction and stopping time, computed once
+/// for all the samples (the same operations, in the same order, as per sample).
+#[derive(Clone, Copy)]
+struct Braking {
+    v: Vec2,
+    speed: f64,
+    direction: Vec2,
+    stop_s: f64,
+    a: f64,
 }
+
+impl Braking {
+    fn new(v: Vec2, a: f64) -> Self {
+        let speed = v.length();
+        Braking { v, speed, direction: v / speed, stop_s: speed / a, a }
+    }
+
+    /// Position after braking for `t` seconds (to rest, then still).
+    fn at(&self, t: f64) -> Vec2 {
+        if self.speed <= 0.0 {
+            return Vec2::ZERO;
+        }
+        let t = t.min(self.stop_s);
+        self.v * t - self.direction * (0.5 * self.a * t * t)
+    }
+}
+
+/// Margin (m) by which the quick bound of [`MutualStop::allows`] must clear `keep_m` before it
+/// decides alone: far above the rounding of the sampled path (about 1e-15 m at these sizes).
+const BOUND_MARGIN_M: f64 = 1e-9;
 
 impl MutualStop {
     /// The least distance between the centres along the manoeuvre: decision `p` for one period,
     /// then both robots brake to rest.
     pub fn least_distance(&self, p: Vec2) -> f64 {
+        self.least_distance_above(p, f64::NEG_INFINITY)
+    }
+
+    /// [`MutualStop::least_distance`], except that once it is certain to be below `floor` (a
+    /// segment of the path comes closer) it returns that segment's distance at once.
+    fn least_distance_above(&self, p: Vec2, floor: f64) -> f64 {
         let t1 = self.period_s;
         let a = self.max_accel_mps2;
         let after = self.planning_velocity + p;
@@ -69,22 +96,46 @@ impl MutualStop {
         let mid = (self.velocity_now * 0.75 + after * 0.25) * (0.5 * t1) - self.other_velocity * (0.5 * t1);
         for point in [mid, own_period - other_period] {
             least = least.min(segment_distance(self.center, last, point));
+            if least < floor {
+                return least;
+            }
             last = point;
         }
         let start = last;
+        let (own, other) = (Braking::new(after, a), Braking::new(self.other_velocity, a));
         let duration = (after.length().max(self.other_velocity.length())) / a;
         for k in 1..=BRAKING_SAMPLES {
             let t = duration * k as f64 / BRAKING_SAMPLES as f64;
-            let point = start + braked(after, a, t) - braked(self.other_velocity, a, t);
+            let point = start + own.at(t) - other.at(t);
             least = least.min(segment_distance(self.center, last, point));
+            if least < floor {
+                return least;
+            }
             last = point;
         }
         least
     }
 
-    /// Whether decision `p` is passively safe against this robot.
+    /// Whether decision `p` is passively safe against this robot: `least_distance(p) >= keep_m`.
+    ///
+    /// Quick acceptance first: every sampled point of the braking phase lies within
+    /// `|start| + (|after|² + |v_other|²) / 2a` of the origin (each robot's braking displacement
+    /// is at most its stopping distance), and the period's two points are known, so no segment
+    /// comes closer to the other's centre than `|c|` less the largest of those radii. Where that
+    /// clears `keep_m` by [`BOUND_MARGIN_M`], the sampled test cannot fail; otherwise it runs,
+    /// and stops at the first segment closer than `keep_m`. The answer is the full test's.
     pub fn allows(&self, p: Vec2) -> bool {
-        self.least_distance(p) >= self.keep_m
+        let t1 = self.period_s;
+        let a = self.max_accel_mps2;
+        let after = self.planning_velocity + p;
+        let mid = (self.velocity_now * 0.75 + after * 0.25) * (0.5 * t1) - self.other_velocity * (0.5 * t1);
+        let start = (self.velocity_now + after) * (0.5 * t1) - self.other_velocity * t1;
+        let braking = (after.length_squared() + self.other_velocity.length_squared()) / (2.0 * a);
+        let reach = mid.length().max(start.length() + braking);
+        if self.center.length() - reach >= self.keep_m + BOUND_MARGIN_M {
+            return true;
+        }
+        self.least_distance_above(p, self.keep_m) >= self.keep_m
     }
 }
 
