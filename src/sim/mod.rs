@@ -3,6 +3,7 @@
 
 mod contact;
 mod metrics;
+mod pool;
 mod simulation;
 mod state;
 

@@ -82,6 +82,10 @@ pub struct Simulation {
     struck: Vec<bool>,
     /// Set once a state stopped being finite; every later step returns it.
     fault: Option<SimError>,
+    /// Threads that plan a period (1: the calling thread only).
+    threads: usize,
+    /// The planning threads, started with the first crowd period that uses them.
+    pool: Option<super::pool::Pool>,
 }
 
 const ROBOT_ID_BASE: u64 = 1 << 40;
@@ -105,10 +109,26 @@ impl Simulation {
             decide_us: Vec::new(),
             grid_cell_m: scenario.sensor.range_m.max(2.0 * max_radius),
             fault: None,
+            threads: std::thread::available_parallelism().map_or(1, |n| n.get()).min(8),
+            pool: None,
         };
         let states = sim.obstacle_states(0.0);
         sim.measure(0.0, &states, None, None);
         sim
+    }
+
+    /// Plans each period on `threads` threads (at least 1; the default is the machine's
+    /// available parallelism, at most 8). The trajectories do not depend on it.
+    pub fn set_threads(&mut self, threads: usize) {
+        self.threads = threads.max(1);
+        if self.pool.as_ref().is_some_and(|p| p.threads() != self.threads) {
+            self.pool = None;
+        }
+    }
+
+    /// The threads that plan a period.
+    pub fn threads(&self) -> usize {
+        self.threads
     }
 
     /// The scenario being run.
@@ -214,22 +234,12 @@ impl Simulation {
             (d, started.elapsed().as_secs_f64() * 1e6)
         };
         // Each robot's plan depends only on the scene at the period's start, so large crowds are
-        // planned on several threads; the results are gathered in scene order, bit-identical to
-        // a single thread.
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
+        // planned by a persistent pool of threads; the results are gathered in scene order,
+        // bit-identical to a single thread (`super::pool`).
         let count = robots.len();
-        let results: Vec<(Decision, f64)> = if count >= PARALLEL_MIN_ROBOTS && threads > 1 {
-            let chunk = count.div_ceil(threads);
-            std::thread::scope(|s| {
-                let handles: Vec<_> = (0..count)
-                    .step_by(chunk)
-                    .map(|start| {
-                        let plan_one = &plan_one;
-                        s.spawn(move || (start..(start + chunk).min(count)).map(plan_one).collect::<Vec<_>>())
-                    })
-                    .collect();
-                handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
-            })
+        let results: Vec<(Decision, f64)> = if count >= PARALLEL_MIN_ROBOTS && self.threads > 1 {
+            let pool = self.pool.get_or_insert_with(|| super::pool::Pool::new(self.threads));
+            super::pool::map_in_order(pool, count, &plan_one)
         } else {
             (0..count).map(plan_one).collect()
         };

@@ -1,0 +1,226 @@
+//! A persistent pool of planning threads.
+//!
+//! A crowd's period is planned by the calling thread and `threads - 1` workers that live as
+//! long as the simulation (no thread is started per period). Work is shared, not split: the
+//! robots are cut into chunks of [`CHUNK`] and every thread takes the next chunk from an atomic
+//! counter until none is left. A thread that the machine holds up (a busy core) takes fewer
+//! chunks, so the period waits at most for the chunk that thread holds, not for a fixed half of
+//! the crowd. Results are put back in scene order by chunk index, so the trajectories are
+//! bit-identical for every thread count: a robot's plan depends only on the scene at the
+//! period's start, never on which thread computed it or when.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError};
+use std::thread::JoinHandle;
+
+/// Robots per chunk: small enough that a held-up thread delays the period by little, large
+/// enough that taking a chunk costs nothing next to planning it (about 30 µs).
+pub(crate) const CHUNK: usize = 16;
+
+/// The job of one period: a borrowed closure, lent to the workers only while
+/// [`Pool::run`] waits for them.
+#[derive(Clone, Copy)]
+struct Job(*const (dyn Fn() + Sync));
+
+// SAFETY: the closure is `Sync`, and `Pool::run` does not return (so the borrow it erased
+// does not end) before every worker has finished calling it.
+unsafe impl Send for Job {}
+
+struct State {
+    job: Option<Job>,
+    /// Bumped for every job, so a worker runs each job once.
+    generation: u64,
+    /// Workers still running the current job.
+    running: usize,
+    /// The first panic of a worker in the current job.
+    panic: Option<Box<dyn std::any::Any + Send>>,
+    shutdown: bool,
+}
+
+struct Shared {
+    state: Mutex<State>,
+    start: Condvar,
+    done: Condvar,
+}
+
+impl Shared {
+    fn lock(&self) -> MutexGuard<'_, State> {
+        // A worker's panic is caught outside the lock, so the lock is never poisoned by one.
+        self.state.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+}
+
+/// Worker threads that run a closure together with the calling thread.
+pub(crate) struct Pool {
+    shared: Arc<Shared>,
+    workers: Vec<JoinHandle<()>>,
+}
+
+impl std::fmt::Debug for Pool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Pool").field("threads", &self.threads()).finish()
+    }
+}
+
+impl Pool {
+    /// A pool of `threads` threads in all: the caller and `threads - 1` workers.
+    pub(crate) fn new(threads: usize) -> Self {
+        let shared = Arc::new(Shared {
+            state: Mutex::new(State { job: None, generation: 0, running: 0, panic: None, shutdown: false }),
+            start: Condvar::new(),
+            done: Condvar::new(),
+        });
+        let workers = (1..threads.max(1))
+            .map(|k| {
+                let shared = Arc::clone(&shared);
+                std::thread::Builder::new()
+                    .name(format!("bdmp-plan-{k}"))
+                    .spawn(move || worker(&shared))
+                    .unwrap_or_else(|e| panic!("cannot start a planning thread: {e}"))
+            })
+            .collect();
+        Pool { shared, workers }
+    }
+
+    /// Threads in all, the caller's included.
+    pub(crate) fn threads(&self) -> usize {
+        self.workers.len() + 1
+    }
+
+    /// Calls `job` on every thread of the pool at once (the caller's too) and returns when all
+    /// calls have returned. A panic in any of them is raised here.
+    pub(crate) fn run(&self, job: &(dyn Fn() + Sync)) {
+        if self.workers.is_empty() {
+            job();
+            return;
+        }
+        // SAFETY: only the lifetime is erased; the borrow outlives every use, because this
+        // function waits below until `running` is 0 (each worker decrements it after its call).
+        let erased: &'static (dyn Fn() + Sync) = unsafe { std::mem::transmute(job) };
+        {
+            let mut s = self.shared.lock();
+            s.job = Some(Job(erased));
+            s.generation += 1;
+            s.running = self.workers.len();
+            self.shared.start.notify_all();
+        }
+        let own = std::panic::catch_unwind(std::panic::AssertUnwindSafe(job));
+        let mut s = self.shared.lock();
+        while s.running > 0 {
+            s = self.shared.done.wait(s).unwrap_or_else(PoisonError::into_inner);
+        }
+        s.job = None;
+        let worker_panic = s.panic.take();
+        drop(s);
+        if let Err(p) = own {
+            std::panic::resume_unwind(p);
+        }
+        if let Some(p) = worker_panic {
+            std::panic::resume_unwind(p);
+        }
+    }
+}
+
+fn worker(shared: &Shared) {
+    let mut seen = 0;
+    loop {
+        let job = {
+            let mut s = shared.lock();
+            while !s.shutdown && s.generation == seen {
+                s = shared.start.wait(s).unwrap_or_else(PoisonError::into_inner);
+            }
+            if s.shutdown {
+                return;
+            }
+            seen = s.generation;
+            s.job
+        };
+        let result = job.map(|Job(f)| {
+            // SAFETY: `Pool::run` keeps the closure alive until this call returns (see `Job`).
+            let f = unsafe { &*f };
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
+        });
+        let mut s = shared.lock();
+        if let Some(Err(p)) = result {
+            s.panic.get_or_insert(p);
+        }
+        s.running -= 1;
+        if s.running == 0 {
+            shared.done.notify_all();
+        }
+    }
+}
+
+impl Drop for Pool {
+    fn drop(&mut self) {
+        self.shared.lock().shutdown = true;
+        self.shared.start.notify_all();
+        for w in self.workers.drain(..) {
+            let _ = w.join();
+        }
+    }
+}
+
+/// `f(0..count)` in order, computed by the pool's threads in chunks of [`CHUNK`] taken in
+/// turn; the results are in index order whatever thread computed them.
+pub(crate) fn map_in_order<T: Send>(pool: &Pool, count: usize, f: &(dyn Fn(usize) -> T + Sync)) -> Vec<T> {
+    let next = AtomicUsize::new(0);
+    let parts: Mutex<Vec<(usize, Vec<T>)>> = Mutex::new(Vec::new());
+    let job = || loop {
+        let chunk = next.fetch_add(1, Ordering::Relaxed);
+        let start = chunk * CHUNK;
+        if start >= count {
+            break;
+        }
+        let part: Vec<T> = (start..(start + CHUNK).min(count)).map(f).collect();
+        parts.lock().unwrap_or_else(PoisonError::into_inner).push((chunk, part));
+    };
+    pool.run(&job);
+    let mut parts = parts.into_inner().unwrap_or_else(PoisonError::into_inner);
+    parts.sort_unstable_by_key(|p| p.0);
+    parts.into_iter().flat_map(|p| p.1).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn results_come_back_in_order_for_any_thread_count() {
+        for threads in [1, 2, 3, 5] {
+            let pool = Pool::new(threads);
+            for count in [0, 1, CHUNK - 1, CHUNK, 10 * CHUNK + 3] {
+                let out = map_in_order(&pool, count, &|i| i * i);
+                assert_eq!(out, (0..count).map(|i| i * i).collect::<Vec<_>>(), "{threads} threads, {count}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_workers_take_part() {
+        let pool = Pool::new(2);
+        let ids = map_in_order(&pool, 400 * CHUNK, &|_| {
+            std::thread::sleep(std::time::Duration::from_micros(20));
+            std::thread::current().id()
+        });
+        let caller = std::thread::current().id();
+        assert!(ids.iter().any(|&id| id != caller), "a worker planned some chunks");
+    }
+
+    #[test]
+    fn a_panic_in_a_worker_reaches_the_caller_and_the_pool_goes_on() {
+        let pool = Pool::new(2);
+        let caller = std::thread::current().id();
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            map_in_order(&pool, 64 * CHUNK, &|i| {
+                std::thread::sleep(std::time::Duration::from_micros(50));
+                if std::thread::current().id() != caller {
+                    panic!("worker fails on {i}");
+                }
+                i
+            })
+        }));
+        assert!(r.is_err(), "the panic is raised in the caller");
+        assert_eq!(map_in_order(&pool, 5, &|i| i + 1), vec![1, 2, 3, 4, 5], "still usable");
+    }
+}
