@@ -5,6 +5,7 @@
 
 use bdmp::bench::ring_crowd;
 use bdmp::digest::TrajectoryDigest;
+use bdmp::planner::Detail;
 use bdmp::sim::Simulation;
 use std::time::Instant;
 
@@ -31,6 +32,8 @@ fn main() {
     let built = Instant::now();
     let scenario = ring_crowd(n);
     let mut sim = Simulation::new(&scenario);
+    // Only what the simulation reads of each decision record (the trajectories do not change).
+    sim.set_detail(Detail::Lean);
     if let Some(t) = threads {
         sim.set_threads(t);
     }

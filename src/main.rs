@@ -387,7 +387,11 @@ struct RunCommand {
 fn run_command(scenario: &Path, o: RunCommand, progress_style: ProgressStyle) -> Result<()> {
     let s = load_file(scenario)?;
     let dir = o.out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
-    let sim = Simulation::new(&s);
+    let mut sim = Simulation::new(&s);
+    if !o.decisions && !o.frames && o.video.is_none() {
+        // Nothing reads the decision records beyond the simulation itself.
+        sim.set_detail(bdmp::planner::Detail::Lean);
+    }
     // Open the video first: a bad extension or a missing ffmpeg fails before any work.
     let video_writer = match &o.video {
         Some(path) => {

@@ -5,7 +5,10 @@
 //! Vmax; `paper`: the cap (29b)), at speeds up to a little more than one period above Vmax.
 
 use bdmp::geometry::unit;
-use bdmp::planner::{decide, decision_space, DecisionSet, Guard, PerceivedObstacle, Perception};
+use bdmp::planner::{
+    decide, decide_with, decision_space, solve, solve_by_full_enumeration, DecisionSet, Detail, Guard,
+    PerceivedObstacle, Perception,
+};
 use bdmp::scenario::{GuardMode, LowSpeedModel, PlannerParams, SpeedLimit};
 use bdmp::sensing::{clip_to_range, tangent_cones};
 use bdmp::world::Shape;
@@ -167,6 +170,45 @@ proptest! {
             };
             check(&p, &params)?;
             check_guard(&p, &PlannerParams { guard: GuardMode::Passive, ..params })?;
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
+
+    /// The cost-ordered solver is the full enumeration, bit for bit, and a lean record's
+    /// decision is a full record's; with moving discs taken as other robots (mutual braking,
+    /// the guard's pair lines), under both speed limits and with the guard on and off.
+    #[test]
+    fn cost_ordered_solver_equals_full_enumeration(
+        speed in prop_oneof![Just(0.0), 0.0f64..0.5, 0.0f64..0.08, 0.45f64..0.57, Just(0.5)],
+        heading in -3.2f64..3.2,
+        goal_bearing in -3.2f64..3.2,
+        goal_dist in 0.1f64..10.0,
+        obs in proptest::collection::vec(obstacle(), 0..9),
+        robots in any::<bool>(),
+    ) {
+        let mut p = perception(speed, heading, goal_bearing, goal_dist, &obs);
+        if robots {
+            for o in p.obstacles.iter_mut().filter(|o| !o.is_static) {
+                o.is_robot = o.elements.iter().any(|e| matches!(e, bdmp::sensing::SensedElement::Arc { .. }));
+            }
+        }
+        for speed_limit in [SpeedLimit::Exact, SpeedLimit::Paper] {
+            for guard in [GuardMode::None, GuardMode::Passive] {
+                let params = PlannerParams { speed_limit, guard, ..PlannerParams::default() };
+                let space = decision_space(&p, &params);
+                let fast = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
+                let full = solve_by_full_enumeration(&space.objective, &space.omega, &space.constraints, space.emergency);
+                prop_assert_eq!(fast.set, full.set);
+                prop_assert_eq!((fast.point.x.to_bits(), fast.point.y.to_bits()), (full.point.x.to_bits(), full.point.y.to_bits()));
+                prop_assert_eq!(fast.cost.to_bits(), full.cost.to_bits());
+                let (a, b) = (decide(&p, &params), decide_with(&p, &params, Detail::Lean));
+                prop_assert_eq!(a.set, b.set);
+                prop_assert_eq!(a.record.decision.map(f64::to_bits), b.record.decision.map(f64::to_bits));
+                prop_assert_eq!(a.acceleration.to_array().map(f64::to_bits), b.acceleration.to_array().map(f64::to_bits));
+            }
         }
     }
 }

@@ -21,8 +21,18 @@ use crate::Vec2;
 
 /// Plans one period with `kind`'s planner (BDMP: [`crate::planner::decide`]).
 pub fn plan(kind: PlannerKind, perception: &Perception, params: &PlannerParams) -> Decision {
+    plan_with(kind, perception, params, crate::planner::Detail::Full)
+}
+
+/// [`plan`], with BDMP's record at `detail` (the baselines' records are always full).
+pub fn plan_with(
+    kind: PlannerKind,
+    perception: &Perception,
+    params: &PlannerParams,
+    detail: crate::planner::Detail,
+) -> Decision {
     match kind {
-        PlannerKind::Bdmp => crate::planner::decide(perception, params),
+        PlannerKind::Bdmp => crate::planner::decide_with(perception, params, detail),
         PlannerKind::Orca => orca(perception, params),
         PlannerKind::Dwa => dwa(perception, params),
         PlannerKind::Apf => apf(perception, params),

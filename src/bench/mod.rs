@@ -166,6 +166,7 @@ pub fn run_case(family: &str, seed: u64, planner: PlannerKind) -> Result<Row, Be
     let mut s = parse_str(&text, Path::new(&format!("{family}_{seed}.toml")))?;
     s.planner.kind = planner;
     let mut sim = Simulation::new(&s);
+    sim.set_detail(crate::planner::Detail::Lean);
     while !sim.is_done() {
         // A case takes up to seconds: checked every period, so that Ctrl-C leaves time to
         // write the finished rows before the deadline of `interrupt`.

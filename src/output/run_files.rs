@@ -70,9 +70,9 @@ pub fn run_to_files(
         let out = sim.step_period()?;
         buf.clear();
         // Rows at the period's start: the state then and the acceleration planned for it.
-        for (r, d) in out.start_states.iter().zip(&out.decisions) {
+        for ((r, d), robot) in out.start_states.iter().zip(&out.decisions).zip(&sim.robots) {
             let (p, v, a) = (r.position, r.velocity, d.acceleration);
-            let name = &d.record.robot;
+            let name = &robot.name;
             let _ = writeln!(buf, "{t},{name},{},{},{},{},{},{}", p.x, p.y, v.x, v.y, a.x, a.y);
             digest.add(&[t, p.x, p.y, v.x, v.y, a.x, a.y]);
         }

@@ -14,7 +14,7 @@ use super::psi_bound::psi_bound;
 use super::record::{CandidateRecord, DecisionRecord, GoalRecord, GuardRecord, ObstacleRecord, WeightsRecord};
 use super::redesigned_angle::redesigned_tangent_angle;
 use super::relative_motion::{relative_angle_alpha, relative_velocity};
-use super::solver::{better, solve, DecisionSet};
+use super::solver::{better, classify, solve, Candidates, DecisionSet};
 use super::stopping_distance::stopping_distance;
 use super::tangent_angles::tangent_angles;
 use crate::geometry::{angle_of, perp, unit};
@@ -82,6 +82,12 @@ pub struct DecisionSpace {
 
 /// Builds the decision-making space (sections 1-5 of docs/METHOD.md) from a perception.
 pub fn decision_space(perception: &Perception, params: &PlannerParams) -> DecisionSpace {
+    decision_space_with(perception, params, true)
+}
+
+/// [`decision_space`]; without `full`, the obstacle records leave out the names and the
+/// mutual coasting clearance (the rest of the space is the same).
+fn decision_space_with(perception: &Perception, params: &PlannerParams, full: bool) -> DecisionSpace {
     let t1 = params.period_s;
     let amax = perception.max_accel_mps2;
     let radius = constraint_circle_radius(t1, amax);
@@ -114,7 +120,7 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
     let n_v = perp(e_v);
     let frame = ObstacleFrame { v, heading, e_v, n_v, radius, virtual_velocity };
     for (index, o) in perception.obstacles.iter().enumerate() {
-        let terms = obstacle_terms(o, perception, params, &frame);
+        let terms = obstacle_terms(o, perception, params, &frame, full);
         if let Some(actual) = terms.threat {
             threats += actual.1;
             if urgent.is_none_or(|u| actual.0 < u.0) {
@@ -178,6 +184,7 @@ fn obstacle_terms(
     perception: &Perception,
     params: &PlannerParams,
     f: &ObstacleFrame,
+    full: bool,
 ) -> ObstacleTerms {
     let (v, heading, e_v, n_v, radius, virtual_velocity) = (f.v, f.heading, f.e_v, f.n_v, f.radius, f.virtual_velocity);
     let (t1, amax) = (params.period_s, perception.max_accel_mps2);
@@ -254,7 +261,7 @@ fn obstacle_terms(
     });
     let finite = |x: f64| x.is_finite().then_some(x);
     let record = ObstacleRecord {
-        name: o.name.clone(),
+        name: if full { o.name.clone() } else { String::new() },
         part: o.part,
         is_static: o.is_static,
         considered,
@@ -275,15 +282,32 @@ fn obstacle_terms(
         psi_direction: bound.map(|_| psi_direction.to_array()),
         psi_bound: bound.map(|b| b.clamp(-f64::MAX, f64::MAX)),
         model: if use_cone { "cone" } else { "band" },
-        mutual_coast_clearance_m: mutual.map(|m| m.least_distance(Vec2::ZERO) - m.keep_m),
+        mutual_coast_clearance_m: mutual.filter(|_| full).map(|m| m.least_distance(Vec2::ZERO) - m.keep_m),
     };
     ObstacleTerms { constraint, record, threat }
 }
 
+/// How much of a step's record [`decide_with`] fills in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Detail {
+    /// Everything: every obstacle's terms, every candidate with its set, the guard's lines.
+    Full,
+    /// Only what the simulation reads of a record: the decision, its set and cost, the
+    /// acceleration, the constraint circle and the robot's state (no names, no lists). The
+    /// decision itself is the same as with [`Detail::Full`], bit for bit.
+    Lean,
+}
+
 /// BDMP (44)-(50): builds the decision-making space from the perception and picks the optimal
-/// decision point exactly. Pure and deterministic.
+/// decision point exactly. Pure and deterministic. The record is full ([`Detail::Full`]).
 pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
-    let space = decision_space(perception, params);
+    decide_with(perception, params, Detail::Full)
+}
+
+/// [`decide`], with the record's `detail`.
+pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Detail) -> Decision {
+    let full = detail == Detail::Full;
+    let space = decision_space_with(perception, params, full);
     let DecisionSpace {
         objective,
         omega,
@@ -312,7 +336,7 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         objective: &objective,
         constraints: &constraints,
     });
-    let mut guard_record = guard_view.as_ref().map(|view| view.filter(&mut solution.candidates, &mut choice));
+    let mut guard_outcome = guard_view.as_ref().map(|view| view.filter(&mut solution.candidates, &mut choice));
     // The clearance fallback, and what it predicts for its point: the clearances of the braking
     // manoeuvre (the braking rule does not compute them: on 32 obstacles in range they cost
     // about 30 µs, ten times the rest of `decide`).
@@ -330,9 +354,10 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
             period_s: t1,
             axes: (e_v, n_v),
         };
-        let extra: Vec<Vec2> = solution.candidates.iter().map(|c| c.0).collect();
+        let mut extra: Vec<Vec2> = solution.candidates.points().to_vec();
+        extra.extend(guard_outcome.iter().flat_map(|g| g.added.iter().map(|a| a.0)));
         choice.point = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
-        if let (Some(view), Some(r)) = (&guard_view, guard_record.as_mut()) {
+        if let (Some(view), Some(r)) = (&guard_view, guard_outcome.as_mut()) {
             if !view.guard.allows(view.change_of(choice.point)) {
                 choice.point = view.braking_point();
                 r.braked = true;
@@ -345,8 +370,13 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
     let mut rest_start = None;
     let acceleration = if virtual_velocity {
         let rest = RestContext { perception, records: &records, objective: &objective, frame: &frame };
-        let (mut w, mut how) = rest.start(&solution.candidates, params.margin_m, &mut choice);
-        if let (Some(view), Some(r)) = (&guard_view, guard_record.as_mut()) {
+        let candidates = &mut solution.candidates;
+        let (mut w, mut how) = rest.start(
+            || effective_candidates(candidates, guard_view.as_ref().zip(guard_outcome.as_mut())),
+            params.margin_m,
+            &mut choice,
+        );
+        if let (Some(view), Some(r)) = (&guard_view, guard_outcome.as_mut()) {
             if !view.guard.allows(w) {
                 w = Vec2::ZERO;
                 choice.point = Vec2::new(-speed, 0.0);
@@ -361,8 +391,18 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         (e_v * choice.point.x + n_v * choice.point.y) / t1
     };
     let (p, cost, set) = (choice.point, choice.cost, choice.set);
+    // The lists only for a full record (a lean one allocates nothing).
+    let (candidates, guard_record) = if full {
+        let candidates =
+            effective_candidates(&mut solution.candidates, guard_view.as_ref().zip(guard_outcome.as_mut()));
+        let guard =
+            guard_view.as_ref().zip(guard_outcome.as_mut()).map(|(view, g)| view.record(&mut solution.candidates, g));
+        (candidates, guard)
+    } else {
+        (Vec::new(), None)
+    };
     let record = DecisionRecord {
-        robot: perception.robot.clone(),
+        robot: if full { perception.robot.clone() } else { String::new() },
         time_s: perception.time_s,
         position: perception.position.to_array(),
         velocity: perception.velocity.to_array(),
@@ -384,7 +424,7 @@ pub fn decide(perception: &Perception, params: &PlannerParams) -> Decision {
         },
         weights: WeightsRecord { k1: params.k1, k2: params.k2 },
         obstacles: records,
-        candidates: solution.candidates.iter().map(|(q, s)| CandidateRecord { point: q.to_array(), set: *s }).collect(),
+        candidates: candidates.iter().map(|(q, s)| CandidateRecord { point: q.to_array(), set: *s }).collect(),
         set,
         decision: p.to_array(),
         cost,
@@ -473,37 +513,47 @@ impl GuardView<'_> {
         }
     }
 
-    /// The set `p` belongs to by the paper's constraints.
-    fn class(&self, p: Vec2) -> Option<DecisionSet> {
-        if self.constraints.iter().all(|c| c.allows_avoid(p)) {
-            Some(DecisionSet::Avoid)
-        } else if self.constraints.iter().all(|c| c.allows_safe(p)) {
-            Some(DecisionSet::Safe)
-        } else {
-            None
-        }
+    /// Whether the guard admits candidate `i` (asked once per candidate).
+    fn admits(&self, candidates: &Candidates<'_>, outcome: &mut GuardOutcome, i: usize) -> bool {
+        *outcome.admitted[i].get_or_insert_with(|| self.guard.allows(self.change_of(candidates.point(i))))
     }
 
     /// Rules out the candidates the guard does not admit, adds points on its boundary between
     /// braking and the best of those, and re-picks the choice: the least J of `Ū_avoid`, then of
     /// `Ū_safe`, among the admitted; else braking. The braking point is always admitted
     /// (`planner::guard`), so the choice always is.
-    fn filter(&self, candidates: &mut Vec<(Vec2, Option<DecisionSet>)>, choice: &mut Choice) -> GuardRecord {
-        let rank = |s: DecisionSet| if s == DecisionSet::Avoid { 0 } else { 1 };
-        let mut removed: Vec<(usize, f64, Vec2)> = Vec::new();
-        for c in candidates.iter_mut() {
-            if let Some(set) = c.1 {
-                if !self.guard.allows(self.change_of(c.0)) {
-                    removed.push((rank(set), self.objective.eval(c.0), c.0));
-                    c.1 = None;
+    ///
+    /// The same choice as classifying every candidate, ruling out the rejected ones, and
+    /// scanning all (then the added points) in order: the best ruled-out candidates are the
+    /// first ones in order of (set, J, y, index), and the best admitted one of a set is found
+    /// by [`Candidates::best`], the scan's answer, which the added points then meet in order.
+    fn filter(&self, candidates: &mut Candidates<'_>, choice: &mut Choice) -> GuardOutcome {
+        let mut outcome =
+            GuardOutcome { admitted: vec![None; candidates.len()], added: Vec::new(), changed: false, braked: false };
+        let mut removed: Vec<usize> = Vec::with_capacity(GUARD_REFINED_CANDIDATES);
+        for want in [DecisionSet::Avoid, DecisionSet::Safe] {
+            let mut k = 0;
+            while let Some(i) = candidates.nth_by_cost(k) {
+                k += 1;
+                if removed.len() == GUARD_REFINED_CANDIDATES {
+                    break;
+                }
+                // The cheaper test first (both are pure): `Ū_avoid`'s, else the guard's.
+                let ruled_out = if want == DecisionSet::Avoid {
+                    candidates.is_avoid(i) && !self.admits(candidates, &mut outcome, i)
+                } else {
+                    !candidates.is_avoid(i)
+                        && !self.admits(candidates, &mut outcome, i)
+                        && candidates.class(i) == Some(want)
+                };
+                if ruled_out {
+                    removed.push(i);
                 }
             }
         }
-        let record_removed = removed.len();
-        removed.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.y.total_cmp(&b.2.y)));
         let brake = self.braking_point();
-        let mut added = 0;
-        for &(_, _, q) in removed.iter().take(GUARD_REFINED_CANDIDATES) {
+        for &i in &removed {
+            let q = candidates.point(i);
             let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
             for _ in 0..GUARD_BISECTION_STEPS {
                 let mid = 0.5 * (lo + hi);
@@ -515,40 +565,86 @@ impl GuardView<'_> {
             }
             let p = brake + (q - brake) * lo;
             if lo > 0.0 {
-                if let Some(set) = self.class(p) {
-                    candidates.push((p, Some(set)));
-                    added += 1;
+                if let Some(set) = classify(self.constraints, p) {
+                    outcome.added.push((p, set));
                 }
             }
         }
-        let mut best: [Option<(f64, Vec2)>; 2] = [None, None];
-        for &(p, set) in candidates.iter() {
-            let Some(set) = set else { continue };
-            let slot = &mut best[rank(set)];
-            let j = self.objective.eval(p);
-            if slot.is_none_or(|b| better((j, p), b)) {
-                *slot = Some((j, p));
+        let before = (choice.point, choice.set);
+        let mut pick = |want: DecisionSet, outcome: &mut GuardOutcome| {
+            let mut kept = candidates
+                .best(|c, i| {
+                    if want == DecisionSet::Avoid {
+                        c.is_avoid(i) && self.admits(c, outcome, i)
+                    } else {
+                        !c.is_avoid(i) && self.admits(c, outcome, i) && c.class(i) == Some(want)
+                    }
+                })
+                .map(|i| (candidates.cost(i), candidates.point(i)));
+            for &(p, set) in &outcome.added {
+                let j = self.objective.eval(p);
+                if set == want && kept.is_none_or(|b| better((j, p), b)) {
+                    kept = Some((j, p));
+                }
+            }
+            kept
+        };
+        *choice = if let Some((cost, point)) = pick(DecisionSet::Avoid, &mut outcome) {
+            Choice { point, cost, set: DecisionSet::Avoid }
+        } else if let Some((cost, point)) = pick(DecisionSet::Safe, &mut outcome) {
+            Choice { point, cost, set: DecisionSet::Safe }
+        } else {
+            // The paper's emergency point where the guard admits it, else braking.
+            let point = if before.1 == DecisionSet::Emergency && self.guard.allows(self.change_of(before.0)) {
+                before.0
+            } else {
+                outcome.braked = true;
+                brake
+            };
+            Choice { point, cost: self.objective.eval(point), set: DecisionSet::Emergency }
+        };
+        outcome.changed = (choice.point, choice.set) != before;
+        outcome
+    }
+
+    /// The guard's part of the record: its lines, and how many candidates it ruled out.
+    fn record(&self, candidates: &mut Candidates<'_>, outcome: &mut GuardOutcome) -> GuardRecord {
+        let removed = (0..candidates.len())
+            .filter(|&i| candidates.class(i).is_some() && !self.admits(candidates, outcome, i))
+            .count();
+        let lines = self.guard.lines.iter().map(|l| [l.normal.x, l.normal.y, l.bound]).collect();
+        GuardRecord { lines, removed, added: outcome.added.len(), changed: outcome.changed, braked: outcome.braked }
+    }
+}
+
+/// What the guard did to one step's candidates.
+struct GuardOutcome {
+    /// Per candidate, whether the guard admits it (`None`: not asked).
+    admitted: Vec<Option<bool>>,
+    /// The points added on the guard's boundary, with their sets.
+    added: Vec<(Vec2, DecisionSet)>,
+    /// Whether the guard changed the choice.
+    changed: bool,
+    /// Whether it made the robot brake.
+    braked: bool,
+}
+
+/// Every candidate with its set, the guard's rejects set to none and its points added: the
+/// candidates the choice was made from, in enumeration order.
+fn effective_candidates(
+    candidates: &mut Candidates<'_>,
+    guard: Option<(&GuardView<'_>, &mut GuardOutcome)>,
+) -> Vec<(Vec2, Option<DecisionSet>)> {
+    let mut out = candidates.classified();
+    if let Some((view, outcome)) = guard {
+        for (i, c) in out.iter_mut().enumerate() {
+            if c.1.is_some() && !view.admits(candidates, outcome, i) {
+                c.1 = None;
             }
         }
-        let before = (choice.point, choice.set);
-        let mut braked = false;
-        *choice = match best {
-            [Some((cost, point)), _] => Choice { point, cost, set: DecisionSet::Avoid },
-            [None, Some((cost, point))] => Choice { point, cost, set: DecisionSet::Safe },
-            [None, None] => {
-                // The paper's emergency point where the guard admits it, else braking.
-                let point = if before.1 == DecisionSet::Emergency && self.guard.allows(self.change_of(before.0)) {
-                    before.0
-                } else {
-                    braked = true;
-                    brake
-                };
-                Choice { point, cost: self.objective.eval(point), set: DecisionSet::Emergency }
-            }
-        };
-        let lines = self.guard.lines.iter().map(|l| [l.normal.x, l.normal.y, l.bound]).collect();
-        GuardRecord { lines, removed: record_removed, added, changed: (choice.point, choice.set) != before, braked }
+        out.extend(outcome.added.iter().map(|&(p, set)| (p, Some(set))));
     }
+    out
 }
 
 /// The redesigned angles `γ̄±` (41) cut to the half-plane facing the obstacle, relative to the
@@ -664,7 +760,7 @@ impl RestContext<'_> {
     /// changed the choice (`None`: it did not), updating `choice`.
     fn start(
         &self,
-        candidates: &[(Vec2, Option<DecisionSet>)],
+        candidates: impl FnOnce() -> Vec<(Vec2, Option<DecisionSet>)>,
         margin_m: f64,
         choice: &mut Choice,
     ) -> (Vec2, Option<&'static str>) {
@@ -684,7 +780,7 @@ impl RestContext<'_> {
         if approaches(frame.start_velocity(choice.point)) {
             let rank = |s: DecisionSet| if s == DecisionSet::Avoid { 0 } else { 1 };
             let mut best: Option<(i32, f64, Vec2, DecisionSet)> = None;
-            for &(q, set) in candidates {
+            for (q, set) in candidates() {
                 let Some(set) = set else { continue };
                 if approaches(frame.start_velocity(q)) {
                     continue;

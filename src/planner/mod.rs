@@ -28,7 +28,7 @@ pub use collision_condition::on_collision_course;
 pub use constraint::{circle_crossings, constraint_circle_radius, speed_cap_x, FeasibleSet, SpeedConstraint};
 pub use dead_band::dead_band;
 pub use decide::{
-    cut_to_facing_half_plane, decide, decision_space, emergency_point, Decision, DecisionSpace,
+    cut_to_facing_half_plane, decide, decide_with, decision_space, emergency_point, Decision, DecisionSpace, Detail,
     VIRTUAL_SPEED_THRESHOLD_MPS,
 };
 pub use decision_line::{decision_line, normal_point, DangerousBand, DecisionLine};
@@ -44,6 +44,6 @@ pub use record::{
 };
 pub use redesigned_angle::redesigned_tangent_angle;
 pub use relative_motion::{relative_angle_alpha, relative_velocity};
-pub use solver::{solve, DecisionSet, Solution};
+pub use solver::{classify, solve, solve_by_full_enumeration, Candidates, DecisionSet, OrderedSolution, Solution};
 pub use stopping_distance::stopping_distance;
 pub use tangent_angles::tangent_angles;

@@ -9,6 +9,8 @@ use super::objective::Objective;
 use super::obstacle_constraint::ObstacleConstraint;
 use crate::Vec2;
 use serde::{Deserialize, Serialize};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 /// Which set the decision point came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -94,20 +96,10 @@ pub(super) fn better(a: (f64, Vec2), b: (f64, Vec2)) -> bool {
     }
 }
 
-/// Solves BDMP exactly: the least-J point of `Ū_avoid ∩ Ωfea`, else of `Ū_safe ∩ Ωfea`, else
-/// the `emergency` point.
-///
-/// Ωfea is the constraint circle cut by the paper's cap (29b), a line, or by the exact speed
-/// disc. With the disc, its circle is one more boundary curve of every piece, so the
-/// candidates also include J's stationary points on it, its crossings with every boundary
-/// line, its (up to two) crossings with the constraint circle, and full braking `(-T1 amax, 0)`
-/// (the one point left when Ωfea shrinks to it).
-pub fn solve(
-    objective: &Objective,
-    omega: &FeasibleSet,
-    constraints: &[ObstacleConstraint],
-    emergency: Vec2,
-) -> Solution {
+/// Every point that can be the minimiser of J over a piece of Ωfea cut by the constraints'
+/// boundary lines (see [`solve`]), in the enumeration's fixed order, kept where finite and
+/// inside Ωfea.
+fn enumerate(objective: &Objective, omega: &FeasibleSet, constraints: &[ObstacleConstraint]) -> Vec<Vec2> {
     let r = omega.radius;
     let mut lines = Vec::with_capacity(3 * constraints.len() + 1);
     if let Some(cap_x) = omega.speed_cap_x() {
@@ -146,22 +138,37 @@ pub fn solve(
         points.extend(circle_crossings(r, -centre.x, speed_radius));
         points.push(Vec2::new(-r, 0.0));
     }
+    points.retain(|p| p.is_finite() && omega.contains(*p));
+    points
+}
 
+/// The class of `p` by the paper's constraints: `Ū_avoid`, else `Ū_safe`, else neither.
+pub fn classify(constraints: &[ObstacleConstraint], p: Vec2) -> Option<DecisionSet> {
+    if constraints.iter().all(|c| c.allows_avoid(p)) {
+        Some(DecisionSet::Avoid)
+    } else if constraints.iter().all(|c| c.allows_safe(p)) {
+        Some(DecisionSet::Safe)
+    } else {
+        None
+    }
+}
+
+/// Solves BDMP by the full enumeration: every candidate classified, the least J of
+/// `Ū_avoid ∩ Ωfea`, else of `Ū_safe ∩ Ωfea`, else the `emergency` point, each by one scan in
+/// enumeration order with [`better`]. The reference [`solve`] is checked against (and the
+/// decision record's list of candidates with their sets).
+pub fn solve_by_full_enumeration(
+    objective: &Objective,
+    omega: &FeasibleSet,
+    constraints: &[ObstacleConstraint],
+    emergency: Vec2,
+) -> Solution {
     let mut best_avoid: Option<(f64, Vec2)> = None;
     let mut best_safe: Option<(f64, Vec2)> = None;
     let mut candidates = Vec::new();
-    for p in points {
-        if !p.is_finite() || !omega.contains(p) {
-            continue;
-        }
+    for p in enumerate(objective, omega, constraints) {
         let j = objective.eval(p);
-        let class = if constraints.iter().all(|c| c.allows_avoid(p)) {
-            Some(DecisionSet::Avoid)
-        } else if constraints.iter().all(|c| c.allows_safe(p)) {
-            Some(DecisionSet::Safe)
-        } else {
-            None
-        };
+        let class = classify(constraints, p);
         let slot = match class {
             Some(DecisionSet::Avoid) => Some(&mut best_avoid),
             Some(DecisionSet::Safe) => Some(&mut best_safe),
@@ -180,6 +187,232 @@ pub fn solve(
         (None, None) => (DecisionSet::Emergency, (objective.eval(emergency), emergency)),
     };
     Solution { point, set, cost, candidates }
+}
+
+/// Candidates taken from the heap one by one before the rest is sorted at once.
+const HEAP_WALK: usize = 8;
+
+/// What is known of a candidate's class.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Known {
+    Nothing,
+    Avoid,
+    NotAvoid,
+    Safe,
+    Neither,
+}
+
+/// The candidates of one step in enumeration order, their J, and their classes, each computed
+/// when first asked for (the test against every constraint, Ψ's mutual braking included, is
+/// most of a step's cost).
+#[derive(Debug, Clone)]
+pub struct Candidates<'a> {
+    points: Vec<Vec2>,
+    costs: Vec<f64>,
+    known: Vec<Known>,
+    /// The first indices in order of (J, y, index), as far as they were asked for.
+    order: Vec<u32>,
+    /// The rest, to be taken in that order.
+    rest: BinaryHeap<Reverse<Key>>,
+    constraints: &'a [ObstacleConstraint],
+}
+
+/// A candidate's place in the order of (J, y, index).
+#[derive(Debug, Clone, Copy)]
+struct Key {
+    cost: f64,
+    y: f64,
+    index: u32,
+}
+
+impl Ord for Key {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.cost.total_cmp(&other.cost).then(self.y.total_cmp(&other.y)).then(self.index.cmp(&other.index))
+    }
+}
+
+impl PartialOrd for Key {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl PartialEq for Key {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == std::cmp::Ordering::Equal
+    }
+}
+
+impl Eq for Key {}
+
+/// `J` within the tie tolerance of [`better`], widened twice over so that rounding in the
+/// comparison can never leave out a candidate the scan could keep (see [`Candidates::best`]).
+fn within_tie_window(top: f64, j: f64) -> bool {
+    j - top <= 2.0 * (1e-9 * top.abs().max(j.abs()) + 1e-18)
+}
+
+impl<'a> Candidates<'a> {
+    fn new(objective: &Objective, points: Vec<Vec2>, constraints: &'a [ObstacleConstraint]) -> Self {
+        let costs: Vec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
+        // A heap: the order is paid for only as far as it is walked.
+        let rest = (0..points.len())
+            .map(|i| Reverse(Key { cost: costs[i], y: points[i].y, index: i as u32 }))
+            .collect::<Vec<_>>()
+            .into();
+        Candidates { known: vec![Known::Nothing; points.len()], points, costs, order: Vec::new(), rest, constraints }
+    }
+
+    /// The `k`-th candidate in order of (J, y, index) (`None`: fewer than `k + 1`).
+    pub fn nth_by_cost(&mut self, k: usize) -> Option<usize> {
+        if k >= HEAP_WALK && self.order.len() <= k && !self.rest.is_empty() {
+            // Walked this far, the rest is cheaper sorted at once than popped one by one.
+            let mut rest = std::mem::take(&mut self.rest).into_vec();
+            rest.sort_unstable_by_key(|r| r.0);
+            self.order.extend(rest.iter().map(|r| r.0.index));
+        }
+        while self.order.len() <= k {
+            let Reverse(key) = self.rest.pop()?;
+            self.order.push(key.index);
+        }
+        Some(self.order[k] as usize)
+    }
+
+    /// How many candidates there are.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Candidate `i`'s point.
+    pub fn point(&self, i: usize) -> Vec2 {
+        self.points[i]
+    }
+
+    /// Every candidate's point, in enumeration order.
+    pub fn points(&self) -> &[Vec2] {
+        &self.points
+    }
+
+    /// Candidate `i`'s J.
+    pub fn cost(&self, i: usize) -> f64 {
+        self.costs[i]
+    }
+
+    /// Whether candidate `i` is in `Ū_avoid` (the cheap half of its class).
+    pub fn is_avoid(&mut self, i: usize) -> bool {
+        if self.known[i] == Known::Nothing {
+            let p = self.points[i];
+            self.known[i] =
+                if self.constraints.iter().all(|c| c.allows_avoid(p)) { Known::Avoid } else { Known::NotAvoid };
+        }
+        self.known[i] == Known::Avoid
+    }
+
+    /// Candidate `i`'s class (as [`classify`]).
+    pub fn class(&mut self, i: usize) -> Option<DecisionSet> {
+        if self.is_avoid(i) {
+            return Some(DecisionSet::Avoid);
+        }
+        if self.known[i] == Known::NotAvoid {
+            let p = self.points[i];
+            self.known[i] =
+                if self.constraints.iter().all(|c| c.allows_safe(p)) { Known::Safe } else { Known::Neither };
+        }
+        (self.known[i] == Known::Safe).then_some(DecisionSet::Safe)
+    }
+
+    /// Every candidate with its class, in enumeration order.
+    pub fn classified(&mut self) -> Vec<(Vec2, Option<DecisionSet>)> {
+        (0..self.len()).map(|i| (self.points[i], self.class(i))).collect()
+    }
+
+    /// The candidate a scan in enumeration order would keep among those `admits` (each taking
+    /// the place of the one kept so far where [`better`]), found in order of cost: the
+    /// candidates are visited by (J, y, index), `admits` is asked only of those visited, and
+    /// the visit ends at the first candidate beyond the tie window of the last admitted one.
+    ///
+    /// Why this is the scan's answer. J ≥ 0 (its weights are not negative). Let `K` be the
+    /// admitted candidates visited: the least-J admitted candidate and every admitted one
+    /// reached from it through gaps of J within the window. Any admitted candidate `o` not in
+    /// `K` has `J(o) - J(k) > 2 tol(k, o)` for every `k` in `K` (the window is checked against
+    /// the largest J in `K`, and for J ≥ 0 the tolerance `1e-9 max(J(k), J(o)) + 1e-18` of the
+    /// larger J bounds that of any smaller one), so `better(k, o)` holds and `better(o, k)` does
+    /// not, with a margin of a whole tolerance over rounding. In the scan, once the first member
+    /// of `K` (in enumeration order) is reached it takes the place of whatever was kept (an
+    /// `o` or nothing), and from then on no `o` displaces a member of `K`; the members of `K`
+    /// meet one another in enumeration order, as in the scan of `K` alone that this function
+    /// runs last. So both scans end on the same candidate.
+    pub fn best(&mut self, mut admits: impl FnMut(&mut Self, usize) -> bool) -> Option<usize> {
+        let mut members: Vec<usize> = Vec::new();
+        let mut top: Option<f64> = None;
+        let mut k = 0;
+        while let Some(i) = self.nth_by_cost(k) {
+            k += 1;
+            let j = self.costs[i];
+            if top.is_some_and(|t| !within_tie_window(t, j)) {
+                break;
+            }
+            if admits(self, i) {
+                members.push(i);
+                top = Some(j);
+            }
+        }
+        members.sort_unstable();
+        let mut kept: Option<usize> = None;
+        for i in members {
+            if kept.is_none_or(|b| better((self.costs[i], self.points[i]), (self.costs[b], self.points[b]))) {
+                kept = Some(i);
+            }
+        }
+        kept
+    }
+}
+
+/// The cost-ordered solver's answer: the decision, and the candidates it was chosen from.
+#[derive(Debug, Clone)]
+pub struct OrderedSolution<'a> {
+    /// The decision point `(x, y)`.
+    pub point: Vec2,
+    /// Where it came from.
+    pub set: DecisionSet,
+    /// J at the point.
+    pub cost: f64,
+    /// The enumerated candidates inside Ωfea, classes known as far as the choice needed them.
+    pub candidates: Candidates<'a>,
+}
+
+/// Solves BDMP exactly: the least-J point of `Ū_avoid ∩ Ωfea`, else of `Ū_safe ∩ Ωfea`, else
+/// the `emergency` point.
+///
+/// Ωfea is the constraint circle cut by the paper's cap (29b), a line, or by the exact speed
+/// disc. With the disc, its circle is one more boundary curve of every piece, so the
+/// candidates also include J's stationary points on it, its crossings with every boundary
+/// line, its (up to two) crossings with the constraint circle, and full braking `(-T1 amax, 0)`
+/// (the one point left when Ωfea shrinks to it).
+///
+/// The candidates are tested in order of J ([`Candidates::best`]): the first in `Ū_avoid` and
+/// its ties decide, and `Ū_safe` is tested only where no candidate is in `Ū_avoid`. The answer
+/// is that of [`solve_by_full_enumeration`], bit for bit.
+pub fn solve<'a>(
+    objective: &Objective,
+    omega: &FeasibleSet,
+    constraints: &'a [ObstacleConstraint],
+    emergency: Vec2,
+) -> OrderedSolution<'a> {
+    let mut candidates = Candidates::new(objective, enumerate(objective, omega, constraints), constraints);
+    let chosen = match candidates.best(|c, i| c.is_avoid(i)) {
+        Some(i) => Some((DecisionSet::Avoid, i)),
+        None => candidates.best(|c, i| c.class(i) == Some(DecisionSet::Safe)).map(|i| (DecisionSet::Safe, i)),
+    };
+    let (set, cost, point) = match chosen {
+        Some((set, i)) => (set, candidates.cost(i), candidates.point(i)),
+        None => (DecisionSet::Emergency, objective.eval(emergency), emergency),
+    };
+    OrderedSolution { point, set, cost, candidates }
 }
 
 #[cfg(test)]
@@ -209,7 +442,8 @@ mod tests {
         // A band straddling the x axis symmetric about it; target at the origin: ties go right.
         let band = DangerousBand::new(0.0, 0.1, 0.2, -0.2);
         let c = ObstacleConstraint { band, cone: None, safe: None, mutual: None };
-        let s = solve(&obj(Vec2::ZERO), &FeasibleSet::with_cap(0.05, 0.0), &[c], Vec2::new(-0.05, 0.0));
+        let cs = [c];
+        let s = solve(&obj(Vec2::ZERO), &FeasibleSet::with_cap(0.05, 0.0), &cs, Vec2::new(-0.05, 0.0));
         assert_eq!(s.set, DecisionSet::Avoid, "a point clear of the band exists");
         assert!(s.point.y < 0.0, "right turn: {}", s.point);
         assert!((s.point.y + 0.02).abs() < 1e-12, "on DL-: {}", s.point);
@@ -224,11 +458,13 @@ mod tests {
             safe: Some(SafePart { direction: Vec2::X, bound: -0.03, brake_point: None }),
             mutual: None,
         };
-        let s = solve(&obj(Vec2::new(0.05, 0.0)), &FeasibleSet::with_cap(0.05, 0.0), &[safe], Vec2::new(-0.05, 0.0));
+        let safes = [safe];
+        let s = solve(&obj(Vec2::new(0.05, 0.0)), &FeasibleSet::with_cap(0.05, 0.0), &safes, Vec2::new(-0.05, 0.0));
         assert_eq!(s.set, DecisionSet::Safe, "band covers Ωfea, Ψ does not");
         assert!((s.point - Vec2::new(-0.03, 0.0)).length() < 1e-12, "nearest Ψ point: {}", s.point);
         let none = ObstacleConstraint { band, cone: None, safe: None, mutual: None };
-        let e = solve(&obj(Vec2::new(0.05, 0.0)), &FeasibleSet::with_cap(0.05, 0.0), &[none], Vec2::new(-0.05, 0.0));
+        let nones = [none];
+        let e = solve(&obj(Vec2::new(0.05, 0.0)), &FeasibleSet::with_cap(0.05, 0.0), &nones, Vec2::new(-0.05, 0.0));
         assert_eq!(e.set, DecisionSet::Emergency, "nothing feasible");
         assert_eq!(e.point, Vec2::new(-0.05, 0.0), "brakes");
     }
@@ -310,7 +546,8 @@ mod tests {
         // circle, x = sqrt(0.25 - 0.0004) - 0.5.
         let band = DangerousBand::new(0.0, 0.5, 0.08, -0.04);
         let c = ObstacleConstraint { band, cone: None, safe: None, mutual: None };
-        let s = solve(&obj(Vec2::new(0.05, 0.0)), &FeasibleSet::with_disc(0.05, 0.5, 0.5), &[c], Vec2::new(-0.05, 0.0));
+        let cs = [c];
+        let s = solve(&obj(Vec2::new(0.05, 0.0)), &FeasibleSet::with_disc(0.05, 0.5, 0.5), &cs, Vec2::new(-0.05, 0.0));
         assert_eq!(s.set, DecisionSet::Avoid);
         let expected = Vec2::new((0.25f64 - 0.0004).sqrt() - 0.5, -0.02);
         assert!((s.point - expected).length() < 1e-15, "{} vs {}", s.point, expected);

@@ -5,7 +5,7 @@ use super::contact::{earliest_contact, resolve, Contact, ObstacleBody, Other, Ro
 use super::metrics::{DecideTiming, Metrics, RobotMetrics};
 use super::state::{ObstacleInstance, RobotState};
 use crate::dynamics::{computed_torque, reference_at, tracking_control, PlantState, Reference};
-use crate::planner::{Decision, DecisionSet};
+use crate::planner::{Decision, DecisionSet, Detail};
 use crate::scenario::Scenario;
 use crate::sensing::{perceive, ObstacleView, RobotView, SceneView, SpatialGrid};
 use crate::Vec2;
@@ -86,6 +86,8 @@ pub struct Simulation {
     threads: usize,
     /// The planning threads, started with the first crowd period that uses them.
     pool: Option<super::pool::Pool>,
+    /// How much of each decision record is filled in.
+    detail: Detail,
 }
 
 const ROBOT_ID_BASE: u64 = 1 << 40;
@@ -111,6 +113,7 @@ impl Simulation {
             fault: None,
             threads: std::thread::available_parallelism().map_or(1, |n| n.get()).min(8),
             pool: None,
+            detail: Detail::Full,
         };
         let states = sim.obstacle_states(0.0);
         sim.measure(0.0, &states, None, None);
@@ -124,6 +127,13 @@ impl Simulation {
         if self.pool.as_ref().is_some_and(|p| p.threads() != self.threads) {
             self.pool = None;
         }
+    }
+
+    /// How much of each decision record the planner fills in: [`Detail::Full`] (the default:
+    /// what `decisions.jsonl`, frames and claims read) or [`Detail::Lean`] (only what the
+    /// simulation itself reads; the trajectories are the same).
+    pub fn set_detail(&mut self, detail: Detail) {
+        self.detail = detail;
     }
 
     /// The threads that plan a period.
@@ -226,11 +236,12 @@ impl Simulation {
         let params = &self.scenario.planner;
         let sensor = &self.scenario.sensor;
         let (range, margin, occlusion) = (sensor.range_m, params.margin_m, sensor.occlusion);
+        let detail = self.detail;
         let kinds: Vec<_> = self.robots.iter().map(|r| r.planner.unwrap_or(params.kind)).collect();
         let plan_one = |i: usize| {
             let perception = perceive(&scene, i, range, margin, occlusion);
             let started = Instant::now();
-            let d = crate::baselines::plan(kinds[i], &perception, params);
+            let d = crate::baselines::plan_with(kinds[i], &perception, params, detail);
             (d, started.elapsed().as_secs_f64() * 1e6)
         };
         // Each robot's plan depends only on the scene at the period's start, so large crowds are
