@@ -140,7 +140,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (name, items) in cases {
         let mut panel = Panel::new((50.0, 50.0, 700.0, 700.0), (0.0, 1.0, 0.0, 1.0));
         panel.items = items;
-        let scene = Scene { width_px: 1600, height_px: 800, background: Rgba::WHITE, panels: vec![panel] };
+        let scene = Scene {
+            width_px: 1600,
+            height_px: 800,
+            background: Rgba::WHITE,
+            panels: vec![panel],
+            font: Default::default(),
+        };
         for _ in 0..5 {
             r.render(&scene)?;
         }

@@ -282,7 +282,13 @@ fn layer_cache_steps_aside_where_panels_overlap() {
     }];
     let mut right = Panel::new((130.0, 10.0, 100.0, 100.0), (0.0, 1.0, 0.0, 1.0));
     right.items = vec![disc];
-    let scene = Scene { width_px: 240, height_px: 120, background: Rgba::WHITE, panels: vec![left, right] };
+    let scene = Scene {
+        width_px: 240,
+        height_px: 120,
+        background: Rgba::WHITE,
+        panels: vec![left, right],
+        font: Default::default(),
+    };
     with_renderer("layer_cache_steps_aside_where_panels_overlap", |renderer| {
         renderer.set_layer_cache(true);
         let _ = renderer.render(&scene).expect("renders");
@@ -319,7 +325,13 @@ fn text_survives_a_full_glyph_atlas() {
                 anchor: Anchor { h: bdmp::render::draw::HAlign::Left, v: bdmp::render::draw::VAlign::Top },
             })
             .collect();
-        Scene { width_px: 1600, height_px: 2000, background: Rgba::WHITE, panels: vec![panel] }
+        Scene {
+            width_px: 1600,
+            height_px: 2000,
+            background: Rgba::WHITE,
+            panels: vec![panel],
+            font: Default::default(),
+        }
     };
     // Each set alone fits the first 1024 x 1024 atlas, the two together do not; the last scene
     // needs a larger one.

@@ -69,6 +69,14 @@ pub enum RenderError {
         /// How to fix it.
         fix: String,
     },
+    /// A figure's SVG could not be turned into PDF (usvg or svg2pdf refused it).
+    #[error("cannot make a PDF of the figure: {stage} failed: {reason}")]
+    Pdf {
+        /// Which step: reading the SVG, or writing the PDF.
+        stage: &'static str,
+        /// The library's message.
+        reason: String,
+    },
     /// Copying the image back from the GPU failed.
     #[error("reading the image back from adapter `{adapter}` failed: {reason}")]
     Readback {

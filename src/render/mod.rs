@@ -7,5 +7,6 @@ pub mod golden;
 pub mod gpu;
 pub mod output;
 pub mod run;
+pub mod svg;
 
 pub use error::RenderError;

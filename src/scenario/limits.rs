@@ -56,3 +56,20 @@ pub const MIN_VIEW_EXTENT_M: f64 = 1e-3;
 pub const MAX_HORIZON_S: f64 = 60.0;
 /// Most samples per axis of DWA's window (the window is the square of this).
 pub const MAX_WINDOW_SAMPLES: u32 = 101;
+
+/// The fonts `[render] font` may name: the ones bundled with the program.
+pub const PAPER_FONTS: [&str; 2] = ["DejaVu Sans", "DejaVu Serif"];
+/// The palettes `[render] palette` may name.
+pub const PAPER_PALETTES: [&str; 2] = ["colour", "grey"];
+/// `[render] dpi` range.
+pub const MIN_DPI: f64 = 36.0;
+/// `[render] dpi` range.
+pub const MAX_DPI: f64 = 1200.0;
+/// `[render] font_size_pt` range.
+pub const MIN_FONT_PT: f64 = 4.0;
+/// `[render] font_size_pt` range.
+pub const MAX_FONT_PT: f64 = 36.0;
+/// `[render] line_width_scale` range.
+pub const MIN_LINE_SCALE: f64 = 0.25;
+/// `[render] line_width_scale` range.
+pub const MAX_LINE_SCALE: f64 = 8.0;

@@ -172,10 +172,34 @@ pub struct RenderSpec {
     pub snapshot_every_s: f64,
     /// Frame size `[width, height]` in pixels.
     pub size: [u32; 2],
+    /// Font of every picture: `"DejaVu Sans"` (the default) or `"DejaVu Serif"`, both bundled.
+    pub font: String,
+    /// Font size of the figures' labels in pt at `dpi`; default: from the image height.
+    pub font_size_pt: Option<f64>,
+    /// Every line width of the figures times this (1: as drawn by default).
+    pub line_width_scale: f64,
+    /// `"colour"` (the default) or `"grey"`: every colour of the figures as its grey level.
+    pub palette: String,
+    /// Size `[width, height]` of the figures in cm, drawn at `dpi` (the SVG and PDF declare it);
+    /// default: the program's pixel sizes.
+    pub figure_size_cm: Option<[f64; 2]>,
+    /// Pixels per inch for `figure_size_cm` and `font_size_pt`.
+    pub dpi: f64,
 }
 
 impl Default for RenderSpec {
     fn default() -> Self {
-        Self { view: None, focus: None, snapshot_every_s: 2.0, size: [1600, 800] }
+        Self {
+            view: None,
+            focus: None,
+            snapshot_every_s: 2.0,
+            size: [1600, 800],
+            font: "DejaVu Sans".to_string(),
+            font_size_pt: None,
+            line_width_scale: 1.0,
+            palette: "colour".to_string(),
+            figure_size_cm: None,
+            dpi: 96.0,
+        }
     }
 }

@@ -294,6 +294,70 @@ fn check_render(c: &mut Checker<'_, '_>, s: &Scenario) {
             c.report(key(&["render", "focus"]), format!("no robot is named {f:?}"), "name one of the [[robots]]");
         }
     }
+    check_paper_style(c, s);
+}
+
+/// `[render]`'s paper style: a bundled font, sizes and scales in range, a known palette.
+fn check_paper_style(c: &mut Checker<'_, '_>, s: &Scenario) {
+    let r = &s.render;
+    if !PAPER_FONTS.iter().any(|name| name.eq_ignore_ascii_case(r.font.trim())) {
+        c.report(
+            key(&["render", "font"]),
+            format!("font {:?} is not a bundled font", r.font),
+            format!("use one of {PAPER_FONTS:?} (no system font is ever loaded)"),
+        );
+    }
+    if !PAPER_PALETTES.contains(&r.palette.as_str()) {
+        c.report(
+            key(&["render", "palette"]),
+            format!("palette {:?} is not known", r.palette),
+            format!("use one of {PAPER_PALETTES:?}"),
+        );
+    }
+    let dpi_ok = c.finite(key(&["render", "dpi"]), r.dpi);
+    if dpi_ok && !(MIN_DPI..=MAX_DPI).contains(&r.dpi) {
+        c.report(
+            key(&["render", "dpi"]),
+            format!("{} dpi is out of range", r.dpi),
+            format!("give {MIN_DPI} to {MAX_DPI} pixels per inch (300 for print)"),
+        );
+    }
+    if let Some(pt) = r.font_size_pt {
+        if c.finite(key(&["render", "font_size_pt"]), pt) && !(MIN_FONT_PT..=MAX_FONT_PT).contains(&pt) {
+            c.report(
+                key(&["render", "font_size_pt"]),
+                format!("{pt} pt is out of range"),
+                format!("give {MIN_FONT_PT} to {MAX_FONT_PT} pt (8 to 10 pt for a paper)"),
+            );
+        }
+    }
+    let scale = r.line_width_scale;
+    if c.finite(key(&["render", "line_width_scale"]), scale) && !(MIN_LINE_SCALE..=MAX_LINE_SCALE).contains(&scale) {
+        c.report(
+            key(&["render", "line_width_scale"]),
+            format!("line width scale {scale} is out of range"),
+            format!("give {MIN_LINE_SCALE} to {MAX_LINE_SCALE} (1 draws the default widths)"),
+        );
+    }
+    if let Some(cm) = r.figure_size_cm {
+        let path = key(&["render", "figure_size_cm"]);
+        if cm.iter().any(|v| !v.is_finite() || *v <= 0.0) {
+            c.report(
+                path,
+                format!("figure size {cm:?} cm is not two positive numbers"),
+                "give [width, height] in cm, e.g. [8.5, 6]",
+            );
+        } else if dpi_ok && (MIN_DPI..=MAX_DPI).contains(&r.dpi) {
+            let px = cm.map(|v| (v / 2.54 * r.dpi).round());
+            if px.iter().any(|p| *p < 16.0 || *p > f64::from(MAX_IMAGE_SIDE_PX)) {
+                c.report(
+                    path,
+                    format!("figure size {cm:?} cm at {} dpi is {}x{} pixels, out of range", r.dpi, px[0], px[1]),
+                    format!("give a size and dpi making 16 to {MAX_IMAGE_SIDE_PX} pixels on each side"),
+                );
+            }
+        }
+    }
 }
 
 /// Robot and obstacle names: non-empty and unique (sorted, so O(n log n)).

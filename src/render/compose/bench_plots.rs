@@ -72,7 +72,7 @@ fn finish(
         ..AxesSpec::default()
     };
     axes(&panel, &spec)?.apply_to(&mut panel);
-    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
+    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel], font: Default::default() })
 }
 
 /// Success rate per family and planner: a bar each, with its Wilson 95 % interval.

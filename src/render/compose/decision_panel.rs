@@ -493,7 +493,7 @@ pub fn decision_scene(
     let layout = Layout::for_height(height_px);
     let rect = layout.plot_rect((0.0, 0.0, width_px as f32, height_px as f32));
     let panel = decision_panel(record, palette, &layout, rect)?;
-    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
+    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel], font: Default::default() })
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 //! velocity arrows, start and goal marks.
 use crate::frame::FigureData;
 use crate::render::compose::world_panel::{geometry_items, ARROW_TIME_S, CONTACT};
-use crate::render::compose::Layout;
+use crate::render::compose::FigureStyle;
 use crate::render::draw::{
     axes, Anchor, AxesSpec, HAlign, Item, MarkerKind, Panel, Rgba, Scene, Stroke, TextPos, VAlign,
 };
@@ -15,7 +15,17 @@ const TRAJECTORY_DASHES: [Option<[f32; 2]>; 4] = [None, Some([6.0, 3.0]), Some([
 
 /// The figure of `figure` as a `width_px` x `height_px` scene.
 pub fn figure_scene(figure: &FigureData, width_px: u32, height_px: u32) -> Result<Scene, RenderError> {
-    let layout = Layout::for_height(height_px);
+    figure_scene_styled(figure, width_px, height_px, &FigureStyle::default())
+}
+
+/// [`figure_scene`] in a paper style: its margins follow `style`'s font size.
+pub fn figure_scene_styled(
+    figure: &FigureData,
+    width_px: u32,
+    height_px: u32,
+    style: &FigureStyle,
+) -> Result<Scene, RenderError> {
+    let layout = style.layout(height_px);
     let font = layout.font_px * 0.85;
     let rect = layout.plot_rect((0.0, 0.0, width_px as f32, height_px as f32));
     let mut panel = Panel::new(rect, figure.view);
@@ -100,7 +110,9 @@ pub fn figure_scene(figure: &FigureData, width_px: u32, height_px: u32) -> Resul
         ..AxesSpec::default()
     };
     axes(&panel, &spec)?.apply_to(&mut panel);
-    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
+    let mut scene = Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel], font: style.font };
+    style.apply(&mut scene, true);
+    Ok(scene)
 }
 
 /// The thin black velocity arrow of a snapshot at `from`: `v` drawn over [`ARROW_TIME_S`].

@@ -20,5 +20,5 @@ pub fn frame_scene(frame: &FrameData, width_px: u32, height_px: u32) -> Result<S
     let left = world_panel(frame, &palette, &layout, layout.plot_rect((0.0, 0.0, half, h)))?;
     let right =
         decision_panel(&frame.decision, &palette, &layout, layout.plot_rect((half, 0.0, width_px as f32 - half, h)))?;
-    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![left, right] })
+    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![left, right], font: Default::default() })
 }

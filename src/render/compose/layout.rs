@@ -24,6 +24,15 @@ impl Layout {
     pub fn for_height(height_px: u32) -> Layout {
         let font_px = (height_px as f32 / 800.0 * 14.0).clamp(9.0, 18.0);
         let thick_px = if height_px >= 600 { 2.0 } else { 1.5 };
+        Layout { thick_px, ..Layout::with_font(font_px) }
+    }
+
+    /// This layout with labels `font_px` tall and the margins made for them.
+    pub fn with_font_px(self, font_px: f32) -> Layout {
+        Layout { thin_px: self.thin_px, thick_px: self.thick_px, ..Layout::with_font(font_px) }
+    }
+
+    fn with_font(font_px: f32) -> Layout {
         Layout {
             font_px,
             margin_left_px: (4.2 * font_px).round(),
@@ -31,7 +40,7 @@ impl Layout {
             margin_top_px: (3.2 * font_px).round(),
             margin_bottom_px: (3.4 * font_px).round(),
             thin_px: 1.0,
-            thick_px,
+            thick_px: 2.0,
         }
     }
 

@@ -36,7 +36,7 @@ pub fn decision_pair_scene(
         .zip(cells)
         .map(|(record, cell)| decision_panel(record, palette, &layout, layout.plot_rect(cell)))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels })
+    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels, font: Default::default() })
 }
 
 /// Speed against time of every series (one colour per robot from `palette`, with a legend)
@@ -127,7 +127,7 @@ pub fn speed_scene(
         ..AxesSpec::default()
     };
     axes(&panel, &spec)?.apply_to(&mut panel);
-    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel] })
+    Ok(Scene { width_px, height_px, background: Rgba::WHITE, panels: vec![panel], font: Default::default() })
 }
 
 /// An image size `width_px` wide whose plot fits `view` at equal aspect, the height kept

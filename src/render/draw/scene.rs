@@ -1,5 +1,5 @@
 //! A whole picture: image size, background and panels of items.
-use crate::render::draw::{Item, Rgba};
+use crate::render::draw::{FontFamily, Item, Rgba};
 
 /// One picture to render: its size in pixels, a background colour and panels drawn in order.
 #[derive(Clone, Debug, PartialEq)]
@@ -12,6 +12,8 @@ pub struct Scene {
     pub background: Rgba,
     /// Panels, drawn in order (later panels on top).
     pub panels: Vec<Panel>,
+    /// The font of every text item (a bundled family).
+    pub font: FontFamily,
 }
 
 /// A rectangle of the image showing a world window, with y pointing up.

@@ -169,7 +169,7 @@ mod tests {
         a.items = left;
         let mut b = Panel::new((130.0, 10.0, 100.0, 100.0), (0.0, 1.0, 0.0, 1.0));
         b.items = right;
-        Scene { width_px: 240, height_px: 120, background: Rgba::WHITE, panels: vec![a, b] }
+        Scene { width_px: 240, height_px: 120, background: Rgba::WHITE, panels: vec![a, b], font: Default::default() }
     }
 
     #[test]

@@ -4,7 +4,8 @@ use std::ops::Range;
 use lyon_tessellation::FillTessellator;
 
 use crate::render::draw::{
-    clip_polygon_half_plane, Anchor, Item, MarkerKind, Panel, PixelRect, Rgba, Scene, Stroke, TextPos, WorldToPixel,
+    clip_polygon_half_plane, Anchor, FontFamily, Item, MarkerKind, Panel, PixelRect, Rgba, Scene, Stroke, TextPos,
+    WorldToPixel,
 };
 use crate::render::gpu::fill_pipeline::{FillProgram, FillVertex, NO_PLANE};
 use crate::render::gpu::sdf_pipeline::{kind, SdfInstance, SdfProgram};
@@ -14,11 +15,11 @@ use crate::render::RenderError;
 
 /// An arrow's shaft runs this fraction of the head's length (at most 1 px) into the head, so
 /// that no seam shows between them.
-const ARROW_SHAFT_OVERLAP: f32 = 0.3;
+pub(crate) const ARROW_SHAFT_OVERLAP: f32 = 0.3;
 
 /// Half the width of an arrow's head at its base, as a fraction of the head's length (a head
 /// 0.7 times as wide as it is long).
-const ARROW_HEAD_HALF_WIDTH: f32 = 0.35;
+pub(crate) const ARROW_HEAD_HALF_WIDTH: f32 = 0.35;
 
 /// Vertices of the polygon standing in for a circle in a stretched (non equal-aspect) panel.
 const ELLIPSE_VERTICES: usize = 128;
@@ -52,6 +53,7 @@ pub(crate) struct TextJob {
     pub(crate) color: Rgba,
     pub(crate) anchor: Anchor,
     pub(crate) clip: [i32; 4],
+    pub(crate) family: FontFamily,
 }
 
 /// The whole scene as GPU-ready data; runs are in painter's order, text goes on top.
@@ -146,6 +148,7 @@ struct Lowerer<'a> {
     scissor: [u32; 4],
     clip: [i32; 4],
     tessellator: &'a mut FillTessellator,
+    font: FontFamily,
 }
 
 /// The error of an item with a number that is not finite.
@@ -158,7 +161,7 @@ fn invalid_numbers(location: &str, what: &str) -> RenderError {
 }
 
 /// Every number of `item` is finite (and its stroke valid), before it is lowered.
-fn check_item(item: &Item, location: &str) -> Result<(), RenderError> {
+pub(crate) fn check_item(item: &Item, location: &str) -> Result<(), RenderError> {
     let all = |points: &[[f64; 2]]| points.iter().all(|p| finite_point(*p));
     let (ok, what) = match item {
         Item::Line { points, width_px, .. } => {
@@ -212,6 +215,15 @@ fn finite_point(p: [f64; 2]) -> bool {
     p[0].is_finite() && p[1].is_finite()
 }
 
+/// A panel's scissor `[x0, y0, x1, y1]`: its rect rounded outwards, clamped to the image.
+pub(crate) fn scissor_px(rect: PixelRect, w: u32, h: u32) -> [u32; 4] {
+    let x0 = rect.x.floor().clamp(0.0, w as f32) as u32;
+    let y0 = rect.y.floor().clamp(0.0, h as f32) as u32;
+    let x1 = (rect.x + rect.w).ceil().clamp(0.0, w as f32) as u32;
+    let y1 = (rect.y + rect.h).ceil().clamp(0.0, h as f32) as u32;
+    [x0, y0, x1, y1]
+}
+
 /// Lower `scene`, reusing `tessellator`'s allocations; errors name the panel and item.
 pub(crate) fn lower_scene(
     scene: &Scene,
@@ -237,7 +249,13 @@ pub(crate) fn lower_scene_part(
         ));
     }
     let full = [0, 0, w, h];
-    let mut lowerer = Lowerer { out: Lowered::default(), scissor: full, clip: [0, 0, w as i32, h as i32], tessellator };
+    let mut lowerer = Lowerer {
+        out: Lowered::default(),
+        scissor: full,
+        clip: [0, 0, w as i32, h as i32],
+        tessellator,
+        font: scene.font,
+    };
     for (panel_index, panel) in scene.panels.iter().enumerate() {
         lowerer.panel(panel_index, panel, w, h, part)?;
     }
@@ -253,11 +271,7 @@ impl Lowerer<'_> {
             }
             other => other,
         })?;
-        // Scissor: the panel rect rounded outwards, clamped to the image.
-        let x0 = rect.x.floor().clamp(0.0, w as f32) as u32;
-        let y0 = rect.y.floor().clamp(0.0, h as f32) as u32;
-        let x1 = (rect.x + rect.w).ceil().clamp(0.0, w as f32) as u32;
-        let y1 = (rect.y + rect.h).ceil().clamp(0.0, h as f32) as u32;
+        let [x0, y0, x1, y1] = scissor_px(rect, w, h);
         if x1 > x0 && y1 > y0 {
             self.scissor = [x0, y0, x1 - x0, y1 - y0];
             self.clip = [x0 as i32, y0 as i32, x1 as i32, y1 as i32];
@@ -397,6 +411,7 @@ impl Lowerer<'_> {
                         color: *color,
                         anchor: *anchor,
                         clip: self.clip,
+                        family: self.font,
                     });
                 }
             }
@@ -715,7 +730,7 @@ mod tests {
     fn scene_with(items: Vec<Item>) -> Scene {
         let mut panel = Panel::new((0.0, 0.0, 100.0, 100.0), (0.0, 1.0, 0.0, 1.0));
         panel.items = items;
-        Scene { width_px: 100, height_px: 100, background: Rgba::WHITE, panels: vec![panel] }
+        Scene { width_px: 100, height_px: 100, background: Rgba::WHITE, panels: vec![panel], font: Default::default() }
     }
 
     #[test]

@@ -19,3 +19,6 @@ pub use backend::BackendChoice;
 pub use noise::{is_harmless_driver_message, HARMLESS_DRIVER_MESSAGES};
 pub use renderer::Renderer;
 pub use timings::{FrameTimings, SceneWork};
+
+pub(crate) use lower::{check_item, scissor_px, TextJob, ARROW_HEAD_HALF_WIDTH, ARROW_SHAFT_OVERLAP};
+pub(crate) use text_layer::TextShaper;

@@ -1,5 +1,5 @@
-//! Text: cosmic-text shapes with the bundled DejaVu Sans only (no system fonts: deterministic
-//! output), swash rasterises glyph masks into an atlas, and `shaders/text.wgsl` draws each
+//! Text: cosmic-text shapes with the bundled DejaVu Sans or Serif only (no system fonts:
+//! deterministic output), swash rasterises glyph masks into an atlas, and `shaders/text.wgsl` draws each
 //! glyph as a plain quad (six vertices). Glyph placement, clipping and blending follow glyphon
 //! 0.12 exactly (the renderer used it before): the same pixels, without glyphon's instanced
 //! draw, which cost llvmpipe about 3.5 us a glyph on its single command thread.
@@ -9,7 +9,7 @@ use cosmic_text::{
     fontdb, Attrs, Buffer, CacheKey, Family, FontSystem, LayoutRun, Metrics, Shaping, SwashCache, SwashContent,
 };
 
-use crate::render::draw::{HAlign, VAlign};
+use crate::render::draw::{FontFamily, HAlign, VAlign};
 use crate::render::gpu::blended_pipeline::{create_blended_pipeline, PipelineTarget};
 use crate::render::gpu::gpu_buffer::GrowableBuffer;
 use crate::render::gpu::lower::TextJob;
@@ -152,13 +152,9 @@ impl GlyphAtlas {
     }
 }
 
-/// The text state: fonts, glyph atlas, one layout buffer per text job (reused), the pipeline.
+/// The text state: the shaper (fonts, layout buffers), glyph atlas, the pipeline.
 pub(crate) struct TextLayer {
-    font_system: FontSystem,
-    swash_cache: SwashCache,
-    buffers: Vec<Buffer>,
-    /// What each buffer holds (text, size bits, width, lines): unchanged text is not reshaped.
-    shaped: Vec<Option<(String, u32, f32, usize)>>,
+    shaper: TextShaper,
     atlas: GlyphAtlas,
     atlas_layout: wgpu::BindGroupLayout,
     max_side_px: u32,
@@ -167,12 +163,129 @@ pub(crate) struct TextLayer {
     vertex_buffer: GrowableBuffer,
 }
 
-/// A font system holding only DejaVu Sans, which is also the sans-serif family.
+/// Text shaping shared by the GPU text layer and the SVG writer (`render::svg`): the bundled
+/// fonts, one layout buffer per text job (reused), and the glyph cache. Both place every glyph
+/// where [`TextShaper::glyphs`] says, so an SVG's outlines sit where the PNG's masks do.
+pub(crate) struct TextShaper {
+    pub(crate) font_system: FontSystem,
+    pub(crate) swash_cache: SwashCache,
+    buffers: Vec<Buffer>,
+    /// What each buffer holds: unchanged text is not reshaped.
+    shaped: Vec<Option<ShapedKey>>,
+}
+
+/// What a layout buffer was shaped from (text, size bits, family), its width and line count.
+type ShapedKey = (String, u32, FontFamily, f32, usize);
+
+/// One glyph placed by [`TextShaper::glyphs`]: its cache key (font, glyph, size, subpixel bin)
+/// and the whole-pixel pen position `(x, y)` (y down) its image or outline is placed from.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PlacedGlyph {
+    pub(crate) key: CacheKey,
+    pub(crate) x: i32,
+    pub(crate) y: i32,
+}
+
+/// A font system holding only the bundled DejaVu Sans (also the sans-serif family) and DejaVu
+/// Serif (the serif family): never a system font.
 pub(crate) fn bundled_font_system() -> FontSystem {
     let mut db = fontdb::Database::new();
     db.load_font_data(dejavu::sans::regular().to_vec());
+    db.load_font_data(dejavu::serif::regular().to_vec());
     db.set_sans_serif_family("DejaVu Sans");
+    db.set_serif_family("DejaVu Serif");
     FontSystem::new_with_locale_and_db("en-US".to_string(), db)
+}
+
+impl TextShaper {
+    pub(crate) fn new() -> TextShaper {
+        TextShaper {
+            font_system: bundled_font_system(),
+            swash_cache: SwashCache::new(),
+            buffers: Vec::new(),
+            shaped: Vec::new(),
+        }
+    }
+
+    /// Shape every job (reusing unchanged buffers); the top-left pixel of each.
+    pub(crate) fn shape(&mut self, jobs: &[TextJob]) -> Vec<(f32, f32)> {
+        while self.buffers.len() < jobs.len() {
+            self.buffers.push(Buffer::new_empty(Metrics::new(12.0, 12.0 * LINE_HEIGHT_EM)));
+            self.shaped.push(None);
+        }
+        let mut placements = Vec::with_capacity(jobs.len());
+        for ((job, buffer), shaped) in jobs.iter().zip(self.buffers.iter_mut()).zip(self.shaped.iter_mut()) {
+            // Most labels (ticks, names) repeat from frame to frame: reshape only changed text.
+            let (width, lines) = match shaped {
+                Some((text, size_bits, family, width, lines))
+                    if *text == job.text && *size_bits == job.size_px.to_bits() && *family == job.family =>
+                {
+                    (*width, *lines)
+                }
+                _ => {
+                    let family = match job.family {
+                        FontFamily::Sans => Family::SansSerif,
+                        FontFamily::Serif => Family::Serif,
+                    };
+                    let attrs = Attrs::new().family(family);
+                    buffer.set_metrics(Metrics::new(job.size_px, job.size_px * LINE_HEIGHT_EM));
+                    buffer.set_size(None, None);
+                    buffer.set_text(&job.text, &attrs, Shaping::Advanced, None);
+                    buffer.shape_until_scroll(&mut self.font_system, false);
+                    let (mut width, mut lines) = (0.0f32, 0usize);
+                    for run in buffer.layout_runs() {
+                        width = width.max(run.line_w);
+                        lines += 1;
+                    }
+                    *shaped = Some((job.text.clone(), job.size_px.to_bits(), job.family, width, lines));
+                    (width, lines)
+                }
+            };
+            let height = lines as f32 * job.size_px * LINE_HEIGHT_EM;
+            let left = job.pos_px[0]
+                - width
+                    * match job.anchor.h {
+                        HAlign::Left => 0.0,
+                        HAlign::Center => 0.5,
+                        HAlign::Right => 1.0,
+                    };
+            let top = job.pos_px[1]
+                - height
+                    * match job.anchor.v {
+                        VAlign::Top => 0.0,
+                        VAlign::Middle => 0.5,
+                        VAlign::Bottom => 1.0,
+                    };
+            // Whole pixels keep glyph rasterisation identical from frame to frame.
+            placements.push((left.round(), top.round()));
+        }
+        placements
+    }
+
+    /// The glyphs of job `index` (shaped by the last [`TextShaper::shape`]) placed at its
+    /// top-left pixel `(left, top)`, skipping lines wholly outside `clip`
+    /// (`[left, top, right, bottom]`).
+    pub(crate) fn glyphs(&self, index: usize, (left, top): (f32, f32), clip: [i32; 4]) -> Vec<PlacedGlyph> {
+        placed_glyphs(&self.buffers[index], (left, top), clip)
+    }
+}
+
+/// [`TextShaper::glyphs`] of one buffer.
+fn placed_glyphs(buffer: &Buffer, (left, top): (f32, f32), clip: [i32; 4]) -> Vec<PlacedGlyph> {
+    let [_, clip_t, _, clip_b] = clip;
+    let visible = |run: &LayoutRun| {
+        let start = (top + run.line_top) as i32;
+        let end = start + run.line_height as i32;
+        start <= clip_b && clip_t <= end
+    };
+    let mut out = Vec::new();
+    for run in buffer.layout_runs().skip_while(|r| !visible(r)).take_while(visible) {
+        for glyph in run.glyphs.iter() {
+            let physical = glyph.physical((left, top), 1.0);
+            out.push(PlacedGlyph { key: physical.cache_key, x: physical.x, y: run.line_y.round() as i32 + physical.y });
+        }
+    }
+    out
 }
 
 /// Pixel bounds `[min, max)` glyphs are clipped to, per axis (as glyphon clips).
@@ -224,10 +337,7 @@ impl TextLayer {
         );
         let side = ATLAS_START_PX.min(max_side_px);
         TextLayer {
-            font_system: bundled_font_system(),
-            swash_cache: SwashCache::new(),
-            buffers: Vec::new(),
-            shaped: Vec::new(),
+            shaper: TextShaper::new(),
             atlas: GlyphAtlas::new(device, &atlas_layout, side),
             atlas_layout,
             max_side_px,
@@ -246,7 +356,7 @@ impl TextLayer {
         width_px: u32,
         height_px: u32,
     ) -> Result<(), String> {
-        let placements = self.shape(jobs);
+        let placements = self.shaper.shape(jobs);
         let size = (width_px as i32, height_px as i32);
         let mut cleared = false;
         loop {
@@ -279,55 +389,6 @@ impl TextLayer {
         Ok(())
     }
 
-    /// Shape every job (reusing unchanged buffers); the top-left pixel of each.
-    fn shape(&mut self, jobs: &[TextJob]) -> Vec<(f32, f32)> {
-        while self.buffers.len() < jobs.len() {
-            self.buffers.push(Buffer::new_empty(Metrics::new(12.0, 12.0 * LINE_HEIGHT_EM)));
-            self.shaped.push(None);
-        }
-        let attrs = Attrs::new().family(Family::SansSerif);
-        let mut placements = Vec::with_capacity(jobs.len());
-        for ((job, buffer), shaped) in jobs.iter().zip(self.buffers.iter_mut()).zip(self.shaped.iter_mut()) {
-            // Most labels (ticks, names) repeat from frame to frame: reshape only changed text.
-            let (width, lines) = match shaped {
-                Some((text, size_bits, width, lines)) if *text == job.text && *size_bits == job.size_px.to_bits() => {
-                    (*width, *lines)
-                }
-                _ => {
-                    buffer.set_metrics(Metrics::new(job.size_px, job.size_px * LINE_HEIGHT_EM));
-                    buffer.set_size(None, None);
-                    buffer.set_text(&job.text, &attrs, Shaping::Advanced, None);
-                    buffer.shape_until_scroll(&mut self.font_system, false);
-                    let (mut width, mut lines) = (0.0f32, 0usize);
-                    for run in buffer.layout_runs() {
-                        width = width.max(run.line_w);
-                        lines += 1;
-                    }
-                    *shaped = Some((job.text.clone(), job.size_px.to_bits(), width, lines));
-                    (width, lines)
-                }
-            };
-            let height = lines as f32 * job.size_px * LINE_HEIGHT_EM;
-            let left = job.pos_px[0]
-                - width
-                    * match job.anchor.h {
-                        HAlign::Left => 0.0,
-                        HAlign::Center => 0.5,
-                        HAlign::Right => 1.0,
-                    };
-            let top = job.pos_px[1]
-                - height
-                    * match job.anchor.v {
-                        VAlign::Top => 0.0,
-                        VAlign::Middle => 0.5,
-                        VAlign::Bottom => 1.0,
-                    };
-            // Whole pixels keep glyph rasterisation identical from frame to frame.
-            placements.push((left.round(), top.round()));
-        }
-        placements
-    }
-
     /// The quads of every glyph of `jobs` into `self.vertices`.
     fn glyph_quads(
         &mut self,
@@ -336,7 +397,7 @@ impl TextLayer {
         placements: &[(f32, f32)],
         (width_px, height_px): (i32, i32),
     ) -> Result<(), AtlasFull> {
-        for ((job, buffer), &(left, top)) in jobs.iter().zip(&self.buffers).zip(placements) {
+        for ((job, buffer), &(left, top)) in jobs.iter().zip(&self.shaper.buffers).zip(placements) {
             let [r, g, b, a] = job.color.0.map(|c| f32::from(c) / 255.0);
             let color = [r, g, b, a];
             let [clip_l, clip_t, clip_r, clip_b] = job.clip;
@@ -345,23 +406,15 @@ impl TextLayer {
                 x: (x_min, clip_r.min(width_px).max(x_min)),
                 y: (y_min, clip_b.min(height_px).max(y_min)),
             };
-            let visible = |run: &LayoutRun| {
-                let start = (top + run.line_top) as i32;
-                let end = start + run.line_height as i32;
-                start <= clip_b && clip_t <= end
-            };
-            for run in buffer.layout_runs().skip_while(|r| !visible(r)).take_while(visible) {
-                for glyph in run.glyphs.iter() {
-                    let physical = glyph.physical((left, top), 1.0);
-                    let Some(entry) =
-                        self.atlas.glyph(queue, &mut self.font_system, &mut self.swash_cache, physical.cache_key)?
-                    else {
-                        continue;
-                    };
-                    let x = physical.x + entry.left;
-                    let y = run.line_y.round() as i32 + physical.y - entry.top;
-                    push_quad(&mut self.vertices, &bounds, (x, y), &entry, color);
-                }
+            for glyph in placed_glyphs(buffer, (left, top), job.clip) {
+                let Some(entry) =
+                    self.atlas.glyph(queue, &mut self.shaper.font_system, &mut self.shaper.swash_cache, glyph.key)?
+                else {
+                    continue;
+                };
+                let x = glyph.x + entry.left;
+                let y = glyph.y - entry.top;
+                push_quad(&mut self.vertices, &bounds, (x, y), &entry, color);
             }
         }
         Ok(())
