@@ -3,9 +3,10 @@
 use anyhow::{bail, Context, Result};
 use bdmp::output::{run_to_files, RunOptions};
 use bdmp::progress::ProgressStyle;
+use bdmp::render::compose::FigureStyle;
 use bdmp::render::compose::{decision_scene, Palette};
 use bdmp::render::gpu::{BackendChoice, Renderer};
-use bdmp::render::output::write_png_atomic;
+use bdmp::render::output::{write_png_atomic, FigureFormat};
 use bdmp::render::run::{parse_size, resolve_focus, PictureOptions, RunPictures};
 use bdmp::scenario::load_file;
 use bdmp::sim::Simulation;
@@ -27,7 +28,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate a scenario and write metrics.json, trajectory.csv, obstacles.csv, figure.png.
+    /// Simulate a scenario and write metrics.json, trajectory.csv, obstacles.csv, figure.png
+    /// (or figure.svg, figure.pdf: --figure-format).
     Run {
         /// The scenario file (TOML).
         scenario: PathBuf,
@@ -44,8 +46,11 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         every: u64,
         /// Data files only: no figure, no frames, no graphics adapter needed.
-        #[arg(long, conflicts_with_all = ["frames", "focus", "size", "backend", "video"])]
+        #[arg(long, conflicts_with_all = ["frames", "focus", "size", "backend", "video", "figure_format"])]
         no_render: bool,
+        /// Formats of the figure: png, svg, pdf; several as png,svg,pdf or repeated.
+        #[arg(long, value_name = "FORMAT", value_delimiter = ',', value_parser = figure_format_arg, default_value = "png")]
+        figure_format: Vec<FigureFormat>,
         #[command(flatten)]
         picture: PictureArgs,
         /// Also write a review video: .png (animated PNG), .gif or .mp4 (needs ffmpeg).
@@ -85,8 +90,11 @@ enum Command {
         #[arg(long, default_value = "scenarios")]
         scenarios: PathBuf,
         /// Data files, claims and SUMMARY.md only: no pictures, no graphics adapter needed.
-        #[arg(long, conflicts_with_all = ["video", "backend"])]
+        #[arg(long, conflicts_with_all = ["video", "backend", "format"])]
         no_render: bool,
+        /// Formats of the figures: png, svg, pdf; several as png,svg,pdf or repeated.
+        #[arg(long, value_name = "FORMAT", value_delimiter = ',', value_parser = figure_format_arg, default_value = "png")]
+        format: Vec<FigureFormat>,
         /// Also write a review video per scene: <id>_video.png (animated PNG) unless
         /// --video-format says gif or mp4 (needs ffmpeg).
         #[arg(long)]
@@ -244,6 +252,12 @@ impl VideoFormatArg {
     }
 }
 
+/// `--format` and `--figure-format`: png, svg or pdf (clap names the flag in its error).
+fn figure_format_arg(text: &str) -> std::result::Result<FigureFormat, String> {
+    FigureFormat::parse(text)
+        .ok_or_else(|| format!("unknown figure format `{text}`; fix: give png, svg or pdf (several as png,svg,pdf)"))
+}
+
 /// `--backend`: auto, vulkan, gl, metal or dx12.
 fn backend_arg(text: &str) -> std::result::Result<BackendChoice, String> {
     BackendChoice::parse(text, "--backend").map_err(|e| e.to_string())
@@ -340,20 +354,20 @@ fn run(cli: Cli) -> Result<()> {
     QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     let progress_style = ProgressStyle::detect(cli.quiet);
     match cli.command {
-        Command::Run { scenario, out, decisions, frames, every, no_render, picture, video, fps } => {
-            let options = RunCommand { out, decisions, frames, every, no_render, picture, video, fps };
+        Command::Run { scenario, out, decisions, frames, every, no_render, figure_format, picture, video, fps } => {
+            let options = RunCommand { out, decisions, frames, every, no_render, figure_format, picture, video, fps };
             run_command(&scenario, options, progress_style)
         }
         Command::Decide { scenario, robot, at, png, size, backend } => {
             decide_command(&scenario, robot.as_deref(), at, png.as_deref(), size, backend)
         }
-        Command::Figures { out, scenarios, no_render, video, video_format, every, video_size, backend } => {
+        Command::Figures { out, scenarios, no_render, format, video, video_format, every, video_size, backend } => {
             let video = video.then(|| bdmp::paper::VideoOptions {
                 extension: video_format.extension().to_string(),
                 every,
                 size: video_size,
             });
-            figures_command(&scenarios, &out, no_render, video, backend)
+            figures_command(&scenarios, &out, no_render, &format, video, backend)
         }
         Command::Check { scenarios } => check_command(&scenarios),
         Command::Bench { action, suite, planners, seeds, out, shard, jobs, no_render } => match action {
@@ -378,6 +392,7 @@ struct RunCommand {
     frames: bool,
     every: u64,
     no_render: bool,
+    figure_format: Vec<FigureFormat>,
     picture: PictureArgs,
     video: Option<PathBuf>,
     fps: Option<f64>,
@@ -408,6 +423,8 @@ fn run_command(scenario: &Path, o: RunCommand, progress_style: ProgressStyle) ->
             size: o.picture.size.unwrap_or((s.render.size[0], s.render.size[1])),
             focus: resolve_focus(&s, o.picture.focus.as_deref())?,
             encoder_threads: std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(2, 8),
+            figure_formats: o.figure_format.clone(),
+            style: FigureStyle::from_render(&s.render),
         };
         let renderer = open_renderer(o.picture.backend)?;
         std::fs::create_dir_all(&dir)
@@ -474,7 +491,8 @@ fn report_pictures(drawn: &bdmp::render::run::RunPicturesSummary, video: Option<
             drawn.gpu.layer_drawn,
         );
     }
-    say!("wrote {} (adapter {})", drawn.figure.display(), drawn.adapter);
+    let figures: Vec<String> = drawn.figures.iter().map(|p| p.display().to_string()).collect();
+    say!("wrote {} (adapter {})", figures.join(", "), drawn.adapter);
     if let Some(path) = video {
         say!("wrote {} ({} frames)", path.display(), drawn.frames);
     }
@@ -561,11 +579,15 @@ fn figures_command(
     scenarios: &Path,
     out: &Path,
     no_render: bool,
+    formats: &[FigureFormat],
     video: Option<bdmp::paper::VideoOptions>,
     backend: Option<BackendChoice>,
 ) -> Result<()> {
-    let mut drawer =
-        if no_render { None } else { Some(bdmp::paper::FigureDrawer::new(open_renderer(backend)?, video)?) };
+    let mut drawer = if no_render {
+        None
+    } else {
+        Some(bdmp::paper::FigureDrawer::new(open_renderer(backend)?, video)?.with_formats(formats))
+    };
     let report = bdmp::paper::run_figures(scenarios, out, drawer.as_mut(), |line| say!("{line}"))?;
     if !report.pictures.is_empty() {
         say!("wrote {} pictures and videos into {}", report.pictures.len(), out.display());

@@ -9,10 +9,10 @@ use super::scene_run::SceneRun;
 use crate::frame::{fit_view, FigureData, FrameData, RunHistory, ViewBounds};
 use crate::planner::DecisionRecord;
 use crate::render::compose::{
-    decision_pair_scene, figure_scene, figure_size, frame_scene, speed_scene, Palette, SpeedSeries,
+    decision_pair_scene, figure_scene_styled, figure_size, frame_scene, speed_scene, FigureStyle, Palette, SpeedSeries,
 };
 use crate::render::gpu::Renderer;
-use crate::render::output::write_png_atomic;
+use crate::render::output::{FigureFiles, FigureFormat};
 use crate::render::RenderError;
 use crate::scenario::Scenario;
 use crate::sim::{PeriodOutput, Simulation};
@@ -112,6 +112,7 @@ pub struct VideoOptions {
 pub struct FigureDrawer {
     renderer: Renderer,
     video: Option<VideoOptions>,
+    formats: Vec<FigureFormat>,
 }
 
 impl FigureDrawer {
@@ -126,7 +127,13 @@ impl FigureDrawer {
         if let Some(v) = &video {
             renderer.check_image_size(v.size)?;
         }
-        Ok(FigureDrawer { renderer, video })
+        Ok(FigureDrawer { renderer, video, formats: vec![FigureFormat::Png] })
+    }
+
+    /// Writes each picture in `formats` (`bdmp figures --format`; none: PNG) instead of PNG only.
+    pub fn with_formats(mut self, formats: &[FigureFormat]) -> FigureDrawer {
+        self.formats = formats.to_vec();
+        self
     }
 
     /// The renderer in use.
@@ -166,24 +173,25 @@ impl FigureDrawer {
 
     /// Draws `<id>.png` (the paper-style figure), `<id>_decisions.png` (the two panels of
     /// `inputs.decision_snapshots` side by side) and, for `fig12`, `fig12_speed.png` (each
-    /// robot's [`speed_profiles`] with the Vmax line), and returns the files written.
+    /// robot's [`speed_profiles`] with the Vmax line), each also or instead as `.svg` and `.pdf`
+    /// (see [`FigureDrawer::with_formats`]), in the paper style of the scene's `[render]`
+    /// table, and returns the files written.
     pub fn draw(&mut self, inputs: &FigureInputs<'_>) -> Result<Vec<PathBuf>, PaperError> {
         let id = inputs.entry.id;
         let mut files = Vec::new();
         std::fs::create_dir_all(inputs.dir)
             .map_err(|source| crate::output::OutputError::CreateDir { path: inputs.dir.to_path_buf(), source })?;
-        let (w, h) = paper_figure_size(inputs.figure.view, FIGURE_WIDTH_PX);
-        let image = self.renderer.render(&figure_scene(inputs.figure, w, h)?)?;
-        let path = inputs.dir.join(format!("{id}.png"));
-        write_png_atomic(&path, &image, png::Compression::Fast).map_err(RenderError::from)?;
-        files.push(path);
+        let style = FigureStyle::from_render(&inputs.run.scenario.render);
+        let mut writer = FigureFiles::new(&self.formats, style.size_cm);
+        let (w, h) = style.size_px(paper_figure_size(inputs.figure.view, FIGURE_WIDTH_PX));
+        let scene = figure_scene_styled(inputs.figure, w, h, &style)?;
+        files.extend(writer.write(&mut self.renderer, &scene, &inputs.dir.join(id))?);
         let palette = scene_palette(&inputs.run.scenario, inputs.run.focus);
         if inputs.entry.group == super::catalogue::Group::Paper {
-            let (w, h) = DECISIONS_SIZE_PX;
-            let image = self.renderer.render(&decision_pair_scene(inputs.decision_snapshots, &palette, w, h)?)?;
-            let path = inputs.dir.join(format!("{id}_decisions.png"));
-            write_png_atomic(&path, &image, png::Compression::Fast).map_err(RenderError::from)?;
-            files.push(path);
+            let (w, h) = style.size_px(DECISIONS_SIZE_PX);
+            let mut scene = decision_pair_scene(inputs.decision_snapshots, &palette, w, h)?;
+            style.apply(&mut scene, false);
+            files.extend(writer.write(&mut self.renderer, &scene, &inputs.dir.join(format!("{id}_decisions")))?);
         }
         if id == "fig12" {
             let series: Vec<SpeedSeries> = speed_profiles(inputs.run)
@@ -191,11 +199,10 @@ impl FigureDrawer {
                 .map(|p| SpeedSeries { name: p.robot, samples: p.samples, max_speed_mps: p.max_speed_mps })
                 .collect();
             let title = format!("{}: speed of each robot", inputs.run.scenario.name);
-            let (w, h) = SPEED_SIZE_PX;
-            let image = self.renderer.render(&speed_scene(&series, &palette, &title, w, h)?)?;
-            let path = inputs.dir.join(format!("{id}_speed.png"));
-            write_png_atomic(&path, &image, png::Compression::Fast).map_err(RenderError::from)?;
-            files.push(path);
+            let (w, h) = style.size_px(SPEED_SIZE_PX);
+            let mut scene = speed_scene(&series, &palette, &title, w, h)?;
+            style.apply(&mut scene, false);
+            files.extend(writer.write(&mut self.renderer, &scene, &inputs.dir.join(format!("{id}_speed")))?);
         }
         Ok(files)
     }
@@ -271,7 +278,11 @@ impl SceneRecorder<'_> {
 
 impl std::fmt::Debug for FigureDrawer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("FigureDrawer").field("renderer", &self.renderer).field("video", &self.video).finish()
+        f.debug_struct("FigureDrawer")
+            .field("renderer", &self.renderer)
+            .field("video", &self.video)
+            .field("formats", &self.formats)
+            .finish()
     }
 }
 

@@ -1,10 +1,12 @@
 //! Images out of the renderer: the RGBA image type, atomic PNG files and a frame-sequence writer.
+mod figure_file;
 mod frame_writer;
 mod image;
 mod output_error;
 mod png_file;
 mod rendered_frame;
 
+pub use figure_file::{FigureFiles, FigureFormat};
 pub use frame_writer::{FrameWriter, FrameWriterStats, FRAME_COMPRESSION};
 pub use image::RgbaImage;
 pub use output_error::OutputError;

@@ -1,4 +1,6 @@
 //! What `bdmp run` draws, and the parsing of `--size WxH` and `--focus NAME`.
+use crate::render::compose::FigureStyle;
+use crate::render::output::FigureFormat;
 use crate::render::RenderError;
 use crate::scenario::Scenario;
 
@@ -18,6 +20,10 @@ pub struct PictureOptions {
     pub focus: usize,
     /// PNG encoder threads for frames.
     pub encoder_threads: usize,
+    /// The formats of `figure.*` (`--figure-format`; none: PNG).
+    pub figure_formats: Vec<FigureFormat>,
+    /// The paper style of the figure (the scenario's `[render]` table).
+    pub style: FigureStyle,
 }
 
 /// Parse `WxH` (e.g. `1600x800`): both sides 1..=8192 pixels.

@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::frame::{fit_view, FigureData, FrameData, RunHistory, ViewBounds};
-use crate::render::compose::{figure_scene, frame_scene};
+use crate::render::compose::{figure_scene_styled, frame_scene};
 use crate::render::gpu::{FrameTimings, Renderer};
-use crate::render::output::{write_atomic, write_png_atomic, FrameWriter, FrameWriterStats, RenderedFrame};
+use crate::render::output::{write_atomic, FigureFiles, FrameWriter, FrameWriterStats, RenderedFrame};
 use crate::render::run::PictureOptions;
 use crate::render::RenderError;
 use crate::sim::{PeriodOutput, Simulation};
@@ -29,8 +29,10 @@ pub struct RunPicturesSummary {
     pub gpu: FrameTimings,
     /// Encoder totals.
     pub writer: FrameWriterStats,
-    /// The figure's path.
+    /// The figure's path (the first of [`Self::figures`]).
     pub figure: PathBuf,
+    /// The figure's files, one per format.
+    pub figures: Vec<PathBuf>,
     /// The adapter used.
     pub adapter: String,
     /// Image size, px.
@@ -79,6 +81,7 @@ impl RunPictures {
             });
         }
         renderer.check_image_size(options.size)?;
+        renderer.check_image_size(options.style.size_px(options.size))?;
         let writer = if options.frames {
             Some(FrameWriter::new(&dir.join("frames"), "frame_", options.encoder_threads, QUEUE_FRAMES)?)
         } else {
@@ -194,10 +197,13 @@ impl RunPictures {
             return Err(e);
         }
         let (w, h) = self.options.size;
-        let image = self.renderer.render(&figure_scene(&self.figure, w, h)?)?;
-        let path = dir.join("figure.png");
-        write_png_atomic(&path, &image, png::Compression::Fast)?;
-        self.summary.figure = path;
+        let style = self.options.style;
+        let (fw, fh) = style.size_px((w, h));
+        let scene = figure_scene_styled(&self.figure, fw, fh, &style)?;
+        let mut files = FigureFiles::new(&self.options.figure_formats, style.size_cm);
+        let written = files.write(&mut self.renderer, &scene, &dir.join("figure"))?;
+        self.summary.figure = written.first().cloned().unwrap_or_default();
+        self.summary.figures = written;
         let info = self.renderer.adapter_info();
         let n = self.summary.frames.max(1) as f64;
         let ms = |s: f64| (1e3 * s / n * 1000.0).round() / 1000.0;
