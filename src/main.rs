@@ -59,6 +59,10 @@ enum Command {
         /// Video frame rate (default: real time, one frame per drawn period).
         #[arg(long, requires = "video")]
         fps: Option<f64>,
+        /// Threads that plan crowds of 64 robots or more (default: the available cores, at most
+        /// 8); the trajectories are the same for any number.
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+        threads: Option<u16>,
     },
     /// Run the scene to a time and print one robot's decision record as JSON.
     Decide {
@@ -354,8 +358,21 @@ fn run(cli: Cli) -> Result<()> {
     QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     let progress_style = ProgressStyle::detect(cli.quiet);
     match cli.command {
-        Command::Run { scenario, out, decisions, frames, every, no_render, figure_format, picture, video, fps } => {
-            let options = RunCommand { out, decisions, frames, every, no_render, figure_format, picture, video, fps };
+        Command::Run {
+            scenario,
+            out,
+            decisions,
+            frames,
+            every,
+            no_render,
+            figure_format,
+            picture,
+            video,
+            fps,
+            threads,
+        } => {
+            let options =
+                RunCommand { out, decisions, frames, every, no_render, figure_format, picture, video, fps, threads };
             run_command(&scenario, options, progress_style)
         }
         Command::Decide { scenario, robot, at, png, size, backend } => {
@@ -396,6 +413,7 @@ struct RunCommand {
     picture: PictureArgs,
     video: Option<PathBuf>,
     fps: Option<f64>,
+    threads: Option<u16>,
 }
 
 /// `bdmp run`: simulate, write the data files and the pictures, print one line per robot.
@@ -403,6 +421,9 @@ fn run_command(scenario: &Path, o: RunCommand, progress_style: ProgressStyle) ->
     let s = load_file(scenario)?;
     let dir = o.out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
     let mut sim = Simulation::new(&s);
+    if let Some(t) = o.threads {
+        sim.set_threads(usize::from(t));
+    }
     if !o.decisions && !o.frames && o.video.is_none() {
         // Nothing reads the decision records beyond the simulation itself.
         sim.set_detail(bdmp::planner::Detail::Lean);

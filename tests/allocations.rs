@@ -1,0 +1,59 @@
+//! Heap allocations of a crowd's planning period in steady state, counted by a counting global
+//! allocator over a few hundred periods after warm-up.
+//!
+//! The target is none. Today sensing, planning and the control steps still allocate their
+//! working lists per robot per period (82 allocations and about 15 KB per robot-period, measured
+//! with this test); the bound keeps that from growing until they draw on reused buffers.
+
+use bdmp::bench::ring_crowd;
+use bdmp::planner::Detail;
+use bdmp::sim::Simulation;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+static BYTES: AtomicU64 = AtomicU64::new(0);
+
+// SAFETY: forwards to the system allocator, counting on the way.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        BYTES.fetch_add(layout.size() as u64, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        BYTES.fetch_add(new_size as u64, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn allocations_per_robot_period_in_steady_state() {
+    let n = 200;
+    let mut sim = Simulation::new(&ring_crowd(n));
+    sim.set_threads(1);
+    sim.set_detail(Detail::Lean);
+    for _ in 0..50 {
+        sim.step_period().expect("finite");
+    }
+    let (a0, b0) = (ALLOCATIONS.load(Ordering::Relaxed), BYTES.load(Ordering::Relaxed));
+    let periods = 300;
+    for _ in 0..periods {
+        sim.step_period().expect("finite");
+    }
+    let per = |x: u64| x as f64 / (periods * n) as f64;
+    let allocations = per(ALLOCATIONS.load(Ordering::Relaxed) - a0);
+    let bytes = per(BYTES.load(Ordering::Relaxed) - b0);
+    println!("{allocations:.2} allocations, {bytes:.0} bytes per robot-period");
+    assert!(allocations <= 85.0, "{allocations:.2} allocations per robot-period, more than the 82 measured");
+    assert!(bytes <= 16_000.0, "{bytes:.0} bytes per robot-period, more than the 14 800 measured");
+}
