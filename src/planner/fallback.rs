@@ -21,7 +21,7 @@
 //! maximin is not claimed, only that the chosen point is the best of those compared.
 
 use super::constraint::FeasibleSet;
-use super::mutual_stop::MutualStop;
+use super::mutual_stop::{MutualStop, BOUND_MARGIN_M};
 use super::objective::Objective;
 use crate::model::PerceivedObstacle;
 use crate::Vec2;
@@ -96,6 +96,41 @@ impl Manoeuvre {
     }
 }
 
+impl Manoeuvre {
+    /// A bound on how far from the start the relative path of [`Manoeuvre::path`] goes: the
+    /// period's two points as they are, and braking covers at most `|after|² / 2 amax`.
+    fn reach(&self, p: Vec2, other: Vec2) -> f64 {
+        let t1 = self.period_s;
+        let now = self.world(self.velocity_now) - other;
+        let after = self.world(self.planning_velocity + p) - other;
+        let mid = (now * 0.75 + after * 0.25) * (0.5 * t1);
+        let end = (now + after) * (0.5 * t1);
+        mid.length().max(end.length() + after.length_squared() / (2.0 * self.max_accel_mps2))
+    }
+}
+
+/// For each hazard, its clearance where the manoeuvre starts: a point's clearance along the
+/// manoeuvre is at least this less the path's reach (distances are 1-Lipschitz).
+fn start_clearances(hazards: &[Hazard<'_>]) -> Vec<f64> {
+    hazards
+        .iter()
+        .map(|h| match h.mutual {
+            Some(mutual) => mutual.center.length() - mutual.keep_m,
+            None => distance_to(h.obstacle, Vec2::ZERO) - h.obstacle.enlarge_m,
+        })
+        .collect()
+}
+
+/// Whether hazard `h`'s clearance along the manoeuvre of `p` is certainly at least `cap`
+/// (by [`BOUND_MARGIN_M`], far above rounding), so that the capped minimum cannot change.
+fn certainly_at_least(p: Vec2, h: &Hazard<'_>, start: f64, m: &Manoeuvre, cap: f64) -> bool {
+    let reach = match h.mutual {
+        Some(mutual) => mutual.reach(p),
+        None => m.reach(p, h.obstacle.velocity),
+    };
+    start - reach >= cap + BOUND_MARGIN_M
+}
+
 fn distance_to(obstacle: &PerceivedObstacle, q: Vec2) -> f64 {
     obstacle.elements.iter().map(|e| e.distance_from(q)).fold(f64::INFINITY, f64::min)
 }
@@ -129,15 +164,23 @@ fn hazard_clearance(p: Vec2, h: &Hazard<'_>, m: &Manoeuvre) -> f64 {
 /// part first, then the moving one, each a running minimum that only falls. Skipping such a
 /// point never changes the choice of [`fallback_point`], which only takes a point that ranks
 /// above the best so far.
+///
+/// A hazard whose clearance is certainly at least its cap (0 for a static one, the margin for
+/// the others; [`certainly_at_least`]) is not evaluated: it could not lower the running minimum,
+/// and every test on that minimum was already passed.
 fn stepped_clearances_unless_below(
     p: Vec2,
-    hazards: &[Hazard<'_>],
+    (hazards, starts): (&[Hazard<'_>], &[f64]),
     m: &Manoeuvre,
     margin_m: f64,
     best: Option<(f64, f64)>,
 ) -> Option<(f64, f64)> {
     let mut fixed = 0.0_f64;
-    for h in hazards.iter().filter(|h| h.mutual.is_none() && h.obstacle.is_static) {
+    let is_fixed = |h: &Hazard<'_>| h.mutual.is_none() && h.obstacle.is_static;
+    for (h, &start) in hazards.iter().zip(starts).filter(|(h, _)| is_fixed(h)) {
+        if certainly_at_least(p, h, start, m, 0.0) {
+            continue;
+        }
         fixed = fixed.min(hazard_clearance(p, h, m));
         if best.is_some_and(|(bf, _)| (fixed / STATIC_STEP_M).floor() < bf) {
             return None;
@@ -145,7 +188,10 @@ fn stepped_clearances_unless_below(
     }
     let fixed = (fixed / STATIC_STEP_M).floor();
     let mut moving = margin_m;
-    for h in hazards.iter().filter(|h| h.mutual.is_some() || !h.obstacle.is_static) {
+    for (h, &start) in hazards.iter().zip(starts).filter(|(h, _)| !is_fixed(h)) {
+        if certainly_at_least(p, h, start, m, margin_m) {
+            continue;
+        }
         moving = moving.min(hazard_clearance(p, h, m));
         if best.is_some_and(|(bf, bm)| fixed == bf && (moving / MOVING_STEP_M).floor() < bm) {
             return None;
@@ -187,9 +233,11 @@ pub fn fallback_point(
     extra: &[Vec2],
 ) -> Vec2 {
     let mut best: Option<(f64, f64, f64, Vec2)> = None;
+    let starts = start_clearances(hazards);
     for p in candidates(omega, braking, extra) {
         let bound = best.map(|b| (b.0, b.1));
-        let Some((fixed, moving)) = stepped_clearances_unless_below(p, hazards, manoeuvre, margin_m, bound) else {
+        let Some((fixed, moving)) = stepped_clearances_unless_below(p, (hazards, &starts), manoeuvre, margin_m, bound)
+        else {
             continue;
         };
         let j = objective.eval(p);

@@ -73,7 +73,7 @@ impl Braking {
 
 /// Margin (m) by which the quick bound of [`MutualStop::allows`] must clear `keep_m` before it
 /// decides alone: far above the rounding of the sampled path (about 1e-15 m at these sizes).
-const BOUND_MARGIN_M: f64 = 1e-9;
+pub(super) const BOUND_MARGIN_M: f64 = 1e-9;
 
 impl MutualStop {
     /// The least distance between the centres along the manoeuvre: decision `p` for one period,
@@ -125,17 +125,23 @@ impl MutualStop {
     /// clears `keep_m` by [`BOUND_MARGIN_M`], the sampled test cannot fail; otherwise it runs,
     /// and stops at the first segment closer than `keep_m`. The answer is the full test's.
     pub fn allows(&self, p: Vec2) -> bool {
+        if self.center.length() - self.reach(p) >= self.keep_m + BOUND_MARGIN_M {
+            return true;
+        }
+        self.least_distance_above(p, self.keep_m) >= self.keep_m
+    }
+
+    /// A bound on how far from the start the relative path of decision `p` goes: no sampled
+    /// point of [`MutualStop::least_distance`] is farther from the origin (see
+    /// [`MutualStop::allows`]), so `least_distance(p) >= |center| - reach(p)`, up to rounding.
+    pub fn reach(&self, p: Vec2) -> f64 {
         let t1 = self.period_s;
         let a = self.max_accel_mps2;
         let after = self.planning_velocity + p;
         let mid = (self.velocity_now * 0.75 + after * 0.25) * (0.5 * t1) - self.other_velocity * (0.5 * t1);
         let start = (self.velocity_now + after) * (0.5 * t1) - self.other_velocity * t1;
         let braking = (after.length_squared() + self.other_velocity.length_squared()) / (2.0 * a);
-        let reach = mid.length().max(start.length() + braking);
-        if self.center.length() - reach >= self.keep_m + BOUND_MARGIN_M {
-            return true;
-        }
-        self.least_distance_above(p, self.keep_m) >= self.keep_m
+        mid.length().max(start.length() + braking)
     }
 }
 
