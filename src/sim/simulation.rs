@@ -427,16 +427,19 @@ impl Simulation {
         let fastest = self.robots.iter().map(|r| r.max_speed_mps).fold(0.0, f64::max)
             + states.iter().map(|s| s.1.length()).fold(0.0, f64::max);
         let reach = self.scenario.sensor.range_m + 2.0 * fastest * self.scenario.planner.period_s;
-        self.robots
-            .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                let p = r.state.position;
-                let mut others = robot_grid.query(p, reach);
-                others.retain(|&j| j != i);
-                (obstacle_grid.query(p, reach), others)
-            })
-            .collect()
+        let near = |i: usize| {
+            let p = self.robots[i].state.position;
+            let mut others = robot_grid.query(p, reach);
+            others.retain(|&j| j != i);
+            (obstacle_grid.query(p, reach), others)
+        };
+        // Per robot and pure: on the planning threads where the crowd has them.
+        match &self.pool {
+            Some(pool) if self.robots.len() >= PARALLEL_MIN_ROBOTS => {
+                super::pool::map_in_order(pool, self.robots.len(), &near)
+            }
+            _ => (0..self.robots.len()).map(near).collect(),
+        }
     }
 
     /// Updates the metrics at time `t_s`, the obstacles at `states` (after a control step from
