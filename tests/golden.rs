@@ -381,3 +381,23 @@ paper_goldens! {
     paper_fig13 => "fig13",
     paper_fig14 => "fig14",
 }
+
+/// End to end: the crowd figure (from `CROWD_MIN_ROBOTS` robots on) of a live run of 36 robots
+/// on a ring, each to the antipode (`scenarios/render/crowd_36.toml`, 24 s): one colour per
+/// robot, start and goal marks, snapshots spaced apart, the legend panel right of the plot.
+#[test]
+fn figure_crowd_36() {
+    use bdmp::render::compose::{spaced_snapshots, CROWD_MIN_ROBOTS, MAX_SNAPSHOTS, SNAPSHOT_SPACING};
+    let figure = figure_of_run(&scenario("render/crowd_36")).expect("finite run");
+    assert_eq!(figure.robots.len(), 36);
+    assert!(figure.robots.len() >= CROWD_MIN_ROBOTS);
+    for r in &figure.robots {
+        let kept = spaced_snapshots(r);
+        assert!(kept.len() <= MAX_SNAPSHOTS, "{}: {} snapshots", r.name, kept.len());
+        for pair in kept.windows(2) {
+            let (a, b) = (pair[0].position, pair[1].position);
+            assert!((a[0] - b[0]).hypot(a[1] - b[1]) >= SNAPSHOT_SPACING * 2.0 * r.radius_m, "{}", r.name);
+        }
+    }
+    check("figure_crowd_36", &figure_scene(&figure, 640, 400).expect("composes"));
+}

@@ -102,6 +102,18 @@ fn check_vector_figure(renderer: &mut Renderer, case: &str, scene: &Scene, size_
     mean
 }
 
+/// The crowd figure (36 robots: colours, spaced snapshots, the legend panel) as SVG looks as
+/// its PNG, and its PDF opens.
+#[test]
+fn crowd_svg_matches_png() {
+    let Some(mut renderer) = renderer() else { return };
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/render/crowd_36.toml");
+    let scenario = load_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    let figure = figure_of_run(&scenario).expect("finite run");
+    let scene = figure_scene_styled(&figure, 960, 600, &FigureStyle::default()).expect("composes");
+    check_vector_figure(&mut renderer, "crowd_36", &scene, None);
+}
+
 /// The paper's Fig. 8 (the figure `bdmp figures` writes, at its size) and the same figure in a
 /// paper style (DejaVu Serif, 9 pt, grey, 8.5 cm x 6 cm at 200 dpi).
 #[test]

@@ -2,6 +2,7 @@
 //! obstacles, full trajectories, robots and moving obstacles at numbered snapshots with
 //! velocity arrows, start and goal marks.
 use crate::frame::FigureData;
+use crate::render::compose::crowd::{crowd_figure_scene, CROWD_MIN_ROBOTS};
 use crate::render::compose::world_panel::{geometry_items, ARROW_TIME_S, CONTACT};
 use crate::render::compose::FigureStyle;
 use crate::render::draw::{
@@ -13,7 +14,8 @@ const BLACK: Rgba = Rgba::BLACK;
 /// Dash patterns telling the robots' trajectories apart (solid, dashed, dotted, ...).
 const TRAJECTORY_DASHES: [Option<[f32; 2]>; 4] = [None, Some([6.0, 3.0]), Some([2.0, 2.0]), Some([10.0, 3.0])];
 
-/// The figure of `figure` as a `width_px` x `height_px` scene.
+/// The figure of `figure` as a `width_px` x `height_px` scene. From [`CROWD_MIN_ROBOTS`] robots
+/// on, the crowd figure instead (one colour per robot, spaced snapshots, a legend panel).
 pub fn figure_scene(figure: &FigureData, width_px: u32, height_px: u32) -> Result<Scene, RenderError> {
     figure_scene_styled(figure, width_px, height_px, &FigureStyle::default())
 }
@@ -25,12 +27,14 @@ pub fn figure_scene_styled(
     height_px: u32,
     style: &FigureStyle,
 ) -> Result<Scene, RenderError> {
+    if figure.robots.len() >= CROWD_MIN_ROBOTS {
+        return crowd_figure_scene(figure, width_px, height_px, style);
+    }
     let layout = style.layout(height_px);
     let font = layout.font_px * 0.85;
     let rect = layout.plot_rect((0.0, 0.0, width_px as f32, height_px as f32));
     let mut panel = Panel::new(rect, figure.view);
     panel.equal_aspect = true;
-    let mut items = Vec::new();
     let label = |pos: [f64; 2], text: String, anchor: Anchor| Item::Text {
         pos: TextPos::World(pos),
         text,
@@ -38,18 +42,7 @@ pub fn figure_scene_styled(
         color: BLACK,
         anchor,
     };
-    for o in &figure.obstacles {
-        for (snapshot, geometry) in &o.placements {
-            if o.is_static {
-                items.push(geometry_items(geometry, Some(Rgba::rgb(205, 205, 205)), Stroke::solid(BLACK, 1.0)));
-            } else {
-                items.push(geometry_items(geometry, Some(Rgba::new(0, 0, 0, 18)), Stroke::solid(BLACK, 1.0)));
-                let c = geometry.center();
-                items.push(velocity_arrow(c, snapshot.velocity));
-                items.push(label(c, snapshot.number.to_string(), Anchor::CENTER));
-            }
-        }
-    }
+    let mut items = obstacle_items(figure, font);
     for (i, r) in figure.robots.iter().enumerate() {
         items.push(Item::Line {
             points: r.trajectory.clone(),
@@ -115,8 +108,33 @@ pub fn figure_scene_styled(
     Ok(scene)
 }
 
+/// The obstacles of `figure`: static ones grey, moving ones at each numbered snapshot with a
+/// velocity arrow and the snapshot number (labels `font_px` tall).
+pub(super) fn obstacle_items(figure: &FigureData, font_px: f32) -> Vec<Item> {
+    let mut items = Vec::new();
+    for o in &figure.obstacles {
+        for (snapshot, geometry) in &o.placements {
+            if o.is_static {
+                items.push(geometry_items(geometry, Some(Rgba::rgb(205, 205, 205)), Stroke::solid(BLACK, 1.0)));
+            } else {
+                items.push(geometry_items(geometry, Some(Rgba::new(0, 0, 0, 18)), Stroke::solid(BLACK, 1.0)));
+                let c = geometry.center();
+                items.push(velocity_arrow(c, snapshot.velocity));
+                items.push(Item::Text {
+                    pos: TextPos::World(c),
+                    text: snapshot.number.to_string(),
+                    size_px: font_px,
+                    color: BLACK,
+                    anchor: Anchor::CENTER,
+                });
+            }
+        }
+    }
+    items
+}
+
 /// The thin black velocity arrow of a snapshot at `from`: `v` drawn over [`ARROW_TIME_S`].
-fn velocity_arrow(from: [f64; 2], v: [f64; 2]) -> Item {
+pub(super) fn velocity_arrow(from: [f64; 2], v: [f64; 2]) -> Item {
     Item::Arrow {
         from,
         to: [from[0] + v[0] * ARROW_TIME_S, from[1] + v[1] * ARROW_TIME_S],

@@ -1,6 +1,7 @@
 //! Composing plain run data ([`crate::frame`]) into renderer [`crate::render::draw::Scene`]s:
 //! the two-panel frame, the decision panel alone and the paper-style figure.
 mod bench_plots;
+mod crowd;
 mod decision_panel;
 mod figure;
 mod frame_scene;
@@ -12,6 +13,7 @@ mod window_line;
 mod world_panel;
 
 pub use bench_plots::{success_scene, times_scene};
+pub use crowd::{crowd_color, spaced_snapshots, CROWD_MIN_ROBOTS, MAX_SNAPSHOTS, SNAPSHOT_SPACING};
 pub use decision_panel::{decision_panel, decision_scene, decision_window};
 pub use figure::{figure_scene, figure_scene_styled};
 pub use frame_scene::frame_scene;
