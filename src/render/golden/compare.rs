@@ -27,6 +27,7 @@
 use crate::render::golden::{GoldenFailure, Mismatch};
 use crate::render::gpu::AdapterSummary;
 use crate::render::output::RgbaImage;
+use ::image::buffer::ConvertBuffer;
 
 /// Unchanged pixels in a diff image: the expected image's brightness faded to light grey,
 /// `DIFF_GREY_BASE + brightness / DIFF_GREY_DIVISOR` (200 to 251), so that the changed pixels
@@ -168,9 +169,15 @@ fn compare_exactish(
     ))
 }
 
+/// `image`'s RGB bytes (alpha dropped: goldens are opaque), converted by the `image` crate.
 fn rgb8(image: &RgbaImage) -> nv_flip::FlipImageRgb8 {
-    let rgb: Vec<u8> = image.pixels.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-    nv_flip::FlipImageRgb8::with_data(image.width, image.height, &rgb)
+    let rgb: ::image::RgbImage =
+        match ::image::ImageBuffer::<::image::Rgba<u8>, &[u8]>::from_raw(image.width, image.height, &image.pixels) {
+            Some(rgba) => rgba.convert(),
+            // A buffer of the wrong length (callers check sizes first): FLIP of an empty image.
+            None => ::image::RgbImage::new(image.width, image.height),
+        };
+    nv_flip::FlipImageRgb8::with_data(image.width, image.height, rgb.as_raw())
 }
 
 /// The FLIP mean error of `actual` against `expected` (images of the same size).
@@ -186,11 +193,12 @@ fn compare_flip(actual: &RgbaImage, expected: &RgbaImage, adapter: &AdapterSumma
         return Ok(());
     }
     let colored = error_map.apply_color_lut(&nv_flip::magma_lut()).to_vec();
-    let diff = RgbaImage {
-        width: actual.width,
-        height: actual.height,
-        pixels: colored.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect(),
+    // The magma-coloured error map as an opaque RGBA diff image, converted by the `image` crate.
+    let pixels = match ::image::RgbImage::from_raw(actual.width, actual.height, colored) {
+        Some(rgb) => ::image::DynamicImage::ImageRgb8(rgb).into_rgba8().into_raw(),
+        None => vec![255; actual.width as usize * actual.height as usize * 4],
     };
+    let diff = RgbaImage { width: actual.width, height: actual.height, pixels };
     Err(failure(adapter, Mismatch::Flip { mean, threshold: MAX_FLIP_MEAN }, Some(diff)))
 }
 
@@ -253,6 +261,19 @@ mod tests {
         let stats = diff_stats(&actual, &expected).expect("same size");
         assert_eq!(stats, DiffStats { total: 10_000, differing: 2, over_delta: 1, max_delta: 10 });
         assert_eq!(diff_stats(&actual, &RgbaImage { width: 1, height: 1, pixels: vec![0; 4] }), None);
+    }
+
+    /// The `image` crate's RGBA to RGB conversion (FLIP's input) drops alpha and keeps the
+    /// bytes, as the project's own loop did.
+    #[test]
+    fn rgb_conversion_keeps_the_bytes() {
+        let pixels: Vec<u8> = (0..=255u8).cycle().take(7 * 5 * 4).collect();
+        let rgba = RgbaImage { width: 7, height: 5, pixels };
+        let own: Vec<u8> = rgba.pixels.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+        let converted: ::image::RgbImage =
+            ::image::ImageBuffer::<::image::Rgba<u8>, &[u8]>::from_raw(7, 5, &rgba.pixels).expect("sized").convert();
+        assert_eq!(converted.as_raw(), &own);
+        assert_eq!(flip_mean(&rgba, &rgba), 0.0);
     }
 
     #[test]

@@ -70,43 +70,22 @@ pub fn write_png_atomic(path: &Path, image: &RgbaImage, compression: png::Compre
     write_atomic(path, &bytes)
 }
 
-/// Read a PNG file as 8-bit RGBA (grey, RGB and palette images are expanded).
+/// Read a PNG file as 8-bit RGBA, through the `image` crate: grey, RGB and palette images are
+/// expanded (alpha 255 where the file has none), 16-bit channels rounded to 8 bits.
 pub fn read_png(path: &Path) -> Result<RgbaImage, OutputError> {
     let file = std::fs::File::open(path).map_err(|source| OutputError::Io {
         action: "opening",
         path: path.to_path_buf(),
         source,
     })?;
-    let png_error = |e: png::DecodingError| OutputError::Png {
+    let reader = ::image::ImageReader::with_format(std::io::BufReader::new(file), ::image::ImageFormat::Png);
+    let decoded = reader.decode().map_err(|e| OutputError::Png {
         action: "decoding",
         path: path.to_path_buf(),
         message: e.to_string(),
-    };
-    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
-    decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
-    let mut reader = decoder.read_info().map_err(png_error)?;
-    let size = reader.output_buffer_size().ok_or_else(|| OutputError::Png {
-        action: "decoding",
-        path: path.to_path_buf(),
-        message: "image too large".to_string(),
     })?;
-    let mut buffer = vec![0; size];
-    let info = reader.next_frame(&mut buffer).map_err(png_error)?;
-    buffer.truncate(info.buffer_size());
-    let pixels = match info.color_type {
-        png::ColorType::Rgba => buffer,
-        png::ColorType::Rgb => buffer.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect(),
-        png::ColorType::GrayscaleAlpha => buffer.chunks_exact(2).flat_map(|p| [p[0], p[0], p[0], p[1]]).collect(),
-        png::ColorType::Grayscale => buffer.iter().flat_map(|&g| [g, g, g, 255]).collect(),
-        png::ColorType::Indexed => {
-            return Err(OutputError::Png {
-                action: "decoding",
-                path: path.to_path_buf(),
-                message: "palette image was not expanded".to_string(),
-            })
-        }
-    };
-    Ok(RgbaImage { width: info.width, height: info.height, pixels })
+    let rgba = decoded.into_rgba8();
+    Ok(RgbaImage { width: rgba.width(), height: rgba.height(), pixels: rgba.into_raw() })
 }
 
 #[cfg(test)]
@@ -124,6 +103,68 @@ mod tests {
         let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(left, vec![std::ffi::OsString::from("a.png")], "only the PNG: its temporary was renamed away");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Grey, grey with alpha, RGB and palette files read as RGBA the way the former decoder of
+    /// the project read them (each grey level or colour repeated, alpha 255 where none).
+    #[test]
+    fn other_colour_types_expand_to_rgba() {
+        let dir = std::env::temp_dir().join(format!("bdmp_png_types_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let write = |name: &str, color: png::ColorType, data: &[u8], palette: Option<&[u8]>| {
+            let path = dir.join(name);
+            let mut bytes = Vec::new();
+            {
+                let mut encoder = png::Encoder::new(&mut bytes, 2, 1);
+                encoder.set_color(color);
+                encoder.set_depth(png::BitDepth::Eight);
+                if let Some(p) = palette {
+                    encoder.set_palette(p.to_vec());
+                }
+                let mut writer = encoder.write_header().unwrap();
+                writer.write_image_data(data).unwrap();
+            }
+            std::fs::write(&path, bytes).unwrap();
+            read_png(&path).unwrap().pixels
+        };
+        assert_eq!(write("g.png", png::ColorType::Grayscale, &[7, 200], None), [7, 7, 7, 255, 200, 200, 200, 255]);
+        assert_eq!(
+            write("ga.png", png::ColorType::GrayscaleAlpha, &[7, 9, 200, 0], None),
+            [7, 7, 7, 9, 200, 200, 200, 0]
+        );
+        assert_eq!(write("rgb.png", png::ColorType::Rgb, &[1, 2, 3, 4, 5, 6], None), [1, 2, 3, 255, 4, 5, 6, 255]);
+        let palette = [10, 20, 30, 40, 50, 60];
+        assert_eq!(
+            write("p.png", png::ColorType::Indexed, &[1, 0], Some(&palette)),
+            [40, 50, 60, 255, 10, 20, 30, 255]
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Every golden of `golden/` reads to the very bytes the `png` crate decodes (what the
+    /// project's own reader returned for these 8-bit RGBA files): the goldens compare as before.
+    #[test]
+    fn goldens_read_as_the_png_crate_decodes_them() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
+        let mut checked = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_none_or(|e| e != "png") {
+                continue;
+            }
+            let mut decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&path).unwrap()));
+            decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+            let mut reader = decoder.read_info().unwrap();
+            let mut buffer = vec![0; reader.output_buffer_size().unwrap()];
+            let info = reader.next_frame(&mut buffer).unwrap();
+            assert_eq!(info.color_type, png::ColorType::Rgba, "{}", path.display());
+            buffer.truncate(info.buffer_size());
+            let read = read_png(&path).unwrap();
+            assert_eq!((read.width, read.height), (info.width, info.height), "{}", path.display());
+            assert!(read.pixels == buffer, "{}: other pixels", path.display());
+            checked += 1;
+        }
+        assert!(checked >= 16, "{checked} goldens");
     }
 
     #[test]
