@@ -97,6 +97,60 @@ pub struct Metrics {
     pub decide_time_us: DecideTiming,
 }
 
+/// Wall-clock samples of the planner kept as counts in bins 1 % wide (log-spaced from 1 ns to
+/// 1000 s), so that a run of any length or crowd keeps a fixed 17 KB and allocates nothing per
+/// sample. The quantiles it gives are within 1 % of the samples' own.
+#[derive(Debug, Clone)]
+pub struct TimingHistogram {
+    bins: Vec<u64>,
+    count: u64,
+}
+
+/// Bins per factor of 10.
+const BINS_PER_DECADE: f64 = 231.0; // 10^(1/231) = 1.0100
+/// The lower edge of bin 0, µs.
+const SMALLEST_US: f64 = 1e-3;
+/// Decades covered, from [`SMALLEST_US`].
+const DECADES: f64 = 12.0;
+
+impl Default for TimingHistogram {
+    fn default() -> Self {
+        TimingHistogram { bins: vec![0; (BINS_PER_DECADE * DECADES) as usize + 1], count: 0 }
+    }
+}
+
+impl TimingHistogram {
+    /// Counts one sample (µs; below the range it counts in the first bin, above in the last).
+    pub fn add(&mut self, us: f64) {
+        let last = self.bins.len() - 1;
+        let k = if us > SMALLEST_US { ((us / SMALLEST_US).log10() * BINS_PER_DECADE) as usize } else { 0 };
+        self.bins[k.min(last)] += 1;
+        self.count += 1;
+    }
+
+    /// Median and p99 (the geometric middle of the bin that holds the sample of that rank;
+    /// zero when empty).
+    pub fn timing(&self) -> DecideTiming {
+        if self.count == 0 {
+            return DecideTiming { median: 0.0, p99: 0.0 };
+        }
+        let at = |q: f64| {
+            let rank = ((self.count - 1) as f64 * q).round() as u64;
+            let mut seen = 0;
+            let k = self
+                .bins
+                .iter()
+                .position(|&c| {
+                    seen += c;
+                    seen > rank
+                })
+                .unwrap_or(self.bins.len() - 1);
+            SMALLEST_US * 10f64.powf((k as f64 + 0.5) / BINS_PER_DECADE)
+        };
+        DecideTiming { median: at(0.5), p99: at(0.99) }
+    }
+}
+
 impl DecideTiming {
     /// Median and p99 of samples (zero when empty).
     pub fn from_samples(mut samples: Vec<f64>) -> Self {
@@ -106,5 +160,29 @@ impl DecideTiming {
         samples.sort_by(f64::total_cmp);
         let at = |q: f64| samples[((samples.len() - 1) as f64 * q).round() as usize];
         DecideTiming { median: at(0.5), p99: at(0.99) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_histogram_quantiles_are_within_one_percent() {
+        let samples: Vec<f64> = (1..=5000).map(|i| 0.37 * (i as f64).powf(1.7)).collect();
+        let mut h = TimingHistogram::default();
+        for &x in samples.iter().rev() {
+            h.add(x);
+        }
+        let (exact, binned) = (DecideTiming::from_samples(samples), h.timing());
+        for (e, b) in [(exact.median, binned.median), (exact.p99, binned.p99)] {
+            assert!((b / e - 1.0).abs() < 0.01, "{b} vs {e}");
+        }
+        assert_eq!(TimingHistogram::default().timing(), DecideTiming { median: 0.0, p99: 0.0 });
+        let mut tiny = TimingHistogram::default();
+        for x in [0.0, 0.0, -1.0, 1e9] {
+            tiny.add(x);
+        }
+        assert!(tiny.timing().median < 2e-3 && tiny.timing().p99 > 1e8, "out of range: the end bins");
     }
 }

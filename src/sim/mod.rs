@@ -8,6 +8,6 @@ mod simulation;
 mod state;
 
 pub use contact::{Contact, CONTACT_GAP_M, TOUCH_M};
-pub use metrics::{DecideTiming, Metrics, RobotMetrics, TurnSigns, TURN_THRESHOLD_FRACTION};
+pub use metrics::{DecideTiming, Metrics, RobotMetrics, TimingHistogram, TurnSigns, TURN_THRESHOLD_FRACTION};
 pub use simulation::{PeriodOutput, SimError, Simulation};
 pub use state::{ObstacleInstance, RobotState};

@@ -2,7 +2,7 @@
 //! plan at the control rate; obstacles move; clearances are measured on the true shapes.
 
 use super::contact::{earliest_contact, resolve, Contact, ObstacleBody, Other, RobotBody, TOUCH_M};
-use super::metrics::{DecideTiming, Metrics, RobotMetrics};
+use super::metrics::{Metrics, RobotMetrics, TimingHistogram};
 use super::state::{ObstacleInstance, RobotState};
 use crate::dynamics::{computed_torque, reference_at, tracking_control, PlantState, Reference};
 use crate::planner::{Decision, DecisionSet, Detail};
@@ -73,7 +73,7 @@ pub struct Simulation {
     pub obstacles: Vec<ObstacleInstance>,
     periods: u64,
     acc: Vec<Accumulator>,
-    decide_us: Vec<f64>,
+    decide_us: TimingHistogram,
     grid_cell_m: f64,
     /// Robots halted for good by a contact (`[sim] on_contact = "stop"`).
     halted: Vec<bool>,
@@ -108,7 +108,7 @@ impl Simulation {
             struck: vec![false; robots.len()],
             robots,
             periods: 0,
-            decide_us: Vec::new(),
+            decide_us: TimingHistogram::default(),
             grid_cell_m: scenario.sensor.range_m.max(2.0 * max_radius),
             fault: None,
             threads: std::thread::available_parallelism().map_or(1, |n| n.get()).min(8),
@@ -256,7 +256,7 @@ impl Simulation {
         };
         let mut decisions = Vec::with_capacity(results.len());
         for (d, us) in results {
-            self.decide_us.push(us);
+            self.decide_us.add(us);
             decisions.push(d);
         }
         PeriodOutput { time_s: t0, start_states: self.robots.iter().map(|r| r.state).collect(), decisions }
@@ -544,7 +544,7 @@ impl Simulation {
                     turn_sign_changes: a.turn_signs.changes(),
                 })
                 .collect(),
-            decide_time_us: DecideTiming::from_samples(self.decide_us.clone()),
+            decide_time_us: self.decide_us.timing(),
         }
     }
 }
