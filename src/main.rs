@@ -146,6 +146,36 @@ enum Command {
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
     },
+    /// Open a window that plays a scenario: the world and decision panels of `run --frames`,
+    /// space play/pause, arrows step, click a robot to focus it, `h` lists the keys (needs a
+    /// build with `--features viewer` and a display).
+    View {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// The panels' size WIDTHxHEIGHT (the window is 28 px taller for the time slider;
+        /// default: the [render] size's aspect, at most 1200 wide).
+        #[arg(long, value_parser = size_arg)]
+        size: Option<(u32, u32)>,
+        /// The robot the decision panel shows first (default: [render] focus, else the first).
+        #[arg(long)]
+        focus: Option<String>,
+        /// Graphics backend: auto, vulkan or gl (default: WGPU_BACKEND, else auto).
+        #[arg(long, value_parser = backend_arg)]
+        backend: Option<BackendChoice>,
+        /// Run the viewer script FILE once the window shows (one command a line: step N,
+        /// goto N|end, focus NAME, play, pause, speed X, wait MS, help, save FILE, quit).
+        #[arg(long, value_name = "FILE")]
+        script: Option<PathBuf>,
+        /// Scripted: step N periods once the window shows (after --script).
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
+        step: Option<i64>,
+        /// Scripted: then save the frame as PNG.
+        #[arg(long, value_name = "FILE")]
+        screenshot: Option<PathBuf>,
+        /// Scripted: then close the window.
+        #[arg(long)]
+        quit: bool,
+    },
     /// Encode a folder of frame_*.png (in frame order) into a video: .png (animated PNG,
     /// lossless), .gif or .mp4 (H.264, needs ffmpeg on PATH).
     Video {
@@ -275,7 +305,7 @@ static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new
 /// `println!` unless `--quiet`.
 macro_rules! say {
     ($($arg:tt)*) => {
-        if !QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        if !crate::QUIET.load(std::sync::atomic::Ordering::Relaxed) {
             println!($($arg)*);
         }
     };
@@ -284,11 +314,14 @@ macro_rules! say {
 /// `eprintln!` unless `--quiet` (for notes that are not errors).
 macro_rules! note {
     ($($arg:tt)*) => {
-        if !QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        if !crate::QUIET.load(std::sync::atomic::Ordering::Relaxed) {
             eprintln!($($arg)*);
         }
     };
 }
+
+#[cfg(feature = "viewer")]
+mod viewer;
 
 /// Mesa's Vulkan loader complains on stderr when `XDG_RUNTIME_DIR` is unset (harmless on a
 /// headless machine): point it at a private folder before any adapter is opened.
@@ -323,6 +356,7 @@ impl Command {
             Command::Figures { no_render, .. } => !no_render,
             Command::Bench { action: Some(BenchAction::Merge { no_render, .. }), .. } => !no_render,
             Command::Bench { action: None, no_render, .. } => !no_render,
+            Command::View { .. } => true,
             Command::Check { .. } | Command::Video { .. } | Command::Bench { .. } => false,
         }
     }
@@ -382,7 +416,47 @@ fn run(cli: Cli) -> Result<()> {
         Command::Video { frames_dir, output, fps, period } => {
             video_command(&frames_dir, &output, fps, period, progress_style)
         }
+        Command::View { scenario, size, focus, backend, script, step, screenshot, quit } => {
+            view_command(scenario, size, focus, backend, (script, step, screenshot, quit))
+        }
     }
+}
+
+/// `bdmp view`: the viewer window (feature `viewer`).
+#[cfg(feature = "viewer")]
+fn view_command(
+    scenario: PathBuf,
+    size: Option<(u32, u32)>,
+    focus: Option<String>,
+    backend: Option<BackendChoice>,
+    (script, step, screenshot, quit): (Option<PathBuf>, Option<i64>, Option<PathBuf>, bool),
+) -> Result<()> {
+    use viewer::Action;
+    let mut actions = match &script {
+        Some(path) => viewer::read_script(path)?,
+        None => Vec::new(),
+    };
+    actions.extend(step.map(Action::Step));
+    actions.extend(screenshot.map(Action::Save));
+    if quit {
+        actions.push(Action::Quit);
+    }
+    viewer::view(viewer::ViewOptions { target: scenario, size, focus, backend, script: actions })
+}
+
+/// `bdmp view` in a build without the viewer: says how to get it.
+#[cfg(not(feature = "viewer"))]
+fn view_command(
+    _scenario: PathBuf,
+    _size: Option<(u32, u32)>,
+    _focus: Option<String>,
+    _backend: Option<BackendChoice>,
+    _script: (Option<PathBuf>, Option<i64>, Option<PathBuf>, bool),
+) -> Result<()> {
+    bail!(
+        "this bdmp was built without the viewer; fix: build it with `cargo build --release --features viewer`, \
+         or draw off-screen with `bdmp run SCENARIO --frames` or `--video FILE`"
+    )
 }
 
 /// The options of `bdmp run` besides the scenario.

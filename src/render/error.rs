@@ -25,6 +25,12 @@ pub enum RenderError {
         /// Where it came from, e.g. `WGPU_BACKEND`.
         origin: String,
     },
+    /// A window's surface could not be made or configured (the viewer).
+    #[error("cannot draw into the window: {reason}; fix: try another backend with WGPU_BACKEND=vulkan|gl, or draw off-screen with `bdmp run --frames` or `--video`")]
+    Surface {
+        /// What failed and why.
+        reason: String,
+    },
     /// The adapter was found but refused to open a device.
     #[error(
         "could not open a device on adapter `{adapter}`: {reason}; try another backend with WGPU_BACKEND=vulkan|gl"

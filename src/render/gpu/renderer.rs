@@ -138,25 +138,46 @@ fn lock_errors(errors: &Mutex<Vec<String>>) -> std::sync::MutexGuard<'_, Vec<Str
     }
 }
 
+/// What [`open_device`] opened.
+type Opened = (wgpu::Adapter, AdapterSummary, wgpu::Limits, wgpu::Device, wgpu::Queue, Option<wgpu::Surface<'static>>);
+
+/// A window to present into: the display connection (for the instance; GL needs it) and the
+/// window the surface is made from.
+pub(crate) type WindowTarget = (Box<dyn wgpu::wgt::WgpuHasDisplayHandle>, wgpu::SurfaceTarget<'static>);
+
 /// The adapter `choice` (or `WGPU_BACKEND`) picks, ranked as [`auto_rank`] says, and a device
-/// on it with WebGL2-level limits raised to the adapter's resolution.
-fn open_device(
-    choice: BackendChoice,
-) -> Result<(wgpu::Adapter, AdapterSummary, wgpu::Limits, wgpu::Device, wgpu::Queue), RenderError> {
+/// on it with WebGL2-level limits raised to the adapter's resolution. With a `window`, the
+/// instance holds its display, a surface is made from it and only adapters that can present
+/// to that surface are considered.
+fn open_device(choice: BackendChoice, window: Option<WindowTarget>) -> Result<Opened, RenderError> {
     let (choice, requested) = choice.resolve_env()?;
-    let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+    let (mut descriptor, target) = match window {
+        Some((display, target)) => (wgpu::InstanceDescriptor::new_with_display_handle(display), Some(target)),
+        None => (wgpu::InstanceDescriptor::new_without_display_handle(), None),
+    };
     descriptor.backends = choice.backends();
     let instance = wgpu::Instance::new(descriptor);
+    let surface = match target {
+        Some(target) => Some(instance.create_surface(target).map_err(|e| RenderError::Surface {
+            reason: format!("cannot make a surface of the window ({requested}): {e}"),
+        })?),
+        None => None,
+    };
     let adapters = pollster::block_on(instance.enumerate_adapters(choice.backends()));
     let adapter = adapters
         .into_iter()
+        .filter(|a| surface.as_ref().is_none_or(|s| a.is_surface_supported(s)))
         .min_by_key(|a| {
             let info = a.get_info();
             auto_rank(&info, AdapterSummary::from_info(&info).is_software)
         })
         .ok_or_else(|| RenderError::NoAdapter {
             requested: requested.clone(),
-            tried: format!("{:?}", choice.backends()),
+            tried: if surface.is_some() {
+                format!("{:?}, able to present to the window", choice.backends())
+            } else {
+                format!("{:?}", choice.backends())
+            },
         })?;
     let summary = AdapterSummary::from_info(&adapter.get_info());
     let limits =
@@ -170,7 +191,7 @@ fn open_device(
         trace: wgpu::Trace::Off,
     }))
     .map_err(|e| RenderError::RequestDevice { adapter: summary.to_string(), reason: e.to_string() })?;
-    Ok((adapter, summary, limits, device, queue))
+    Ok((adapter, summary, limits, device, queue, surface))
 }
 
 /// The uniform buffer of [`Globals`], its layout and bind group, and the pipeline layout every
@@ -235,7 +256,29 @@ impl Renderer {
     /// Open an adapter for `choice` (see [`BackendChoice`]; `WGPU_BACKEND` overrides `Auto`)
     /// and build the pipelines.
     pub fn new(choice: BackendChoice) -> Result<Renderer, RenderError> {
-        let (adapter, summary, limits, device, queue) = open_device(choice)?;
+        let (adapter, summary, limits, device, queue, _) = open_device(choice, None)?;
+        Renderer::on_device(adapter, summary, limits, device, queue)
+    }
+
+    /// A renderer on an adapter that can present to `window`, and the window's surface (see
+    /// [`crate::render::gpu::WindowPresenter`]).
+    pub(crate) fn for_window(
+        choice: BackendChoice,
+        window: WindowTarget,
+    ) -> Result<(Renderer, wgpu::Adapter, wgpu::Surface<'static>), RenderError> {
+        let (adapter, summary, limits, device, queue, surface) = open_device(choice, Some(window))?;
+        let surface = surface.ok_or_else(|| RenderError::Surface { reason: "no surface was made".to_string() })?;
+        let renderer = Renderer::on_device(adapter.clone(), summary, limits, device, queue)?;
+        Ok((renderer, adapter, surface))
+    }
+
+    fn on_device(
+        adapter: wgpu::Adapter,
+        summary: AdapterSummary,
+        limits: wgpu::Limits,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+    ) -> Result<Renderer, RenderError> {
         let errors = Arc::new(Mutex::new(Vec::new()));
         let sink = Arc::clone(&errors);
         device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
@@ -311,6 +354,17 @@ impl Renderer {
             });
         }
         Ok(())
+    }
+
+    /// The device, its queue and the texture holding the last rendered image (for presenting
+    /// it in a window).
+    pub(crate) fn device_queue_image(&self) -> (&wgpu::Device, &wgpu::Queue, Option<&wgpu::Texture>) {
+        (&self.device, &self.queue, self.targets.as_ref().map(|t| &t.resolved))
+    }
+
+    /// GPU errors reported since the last check, as an error naming `stage`.
+    pub(crate) fn take_errors(&self, stage: &str) -> Result<(), RenderError> {
+        self.check_errors(stage)
     }
 
     /// The adapter this renderer draws with.

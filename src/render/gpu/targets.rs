@@ -41,7 +41,12 @@ impl Targets {
                 .create_view(&wgpu::TextureViewDescriptor::default())
         });
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
-        let resolved = texture("bdmp resolved target", 1, usage | wgpu::TextureUsages::COPY_DST);
+        // TEXTURE_BINDING: the viewer draws this image into its window (`window_presenter`).
+        let resolved = texture(
+            "bdmp resolved target",
+            1,
+            usage | wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
         let resolved_view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
         let layer = texture("bdmp cached layer", 1, usage);
         let layer_view = layer.create_view(&wgpu::TextureViewDescriptor::default());
