@@ -537,9 +537,8 @@ impl App {
                 self.changed();
             }
             WindowEvent::RedrawRequested => {
-                if self.redraw()? == Presented::Shown {
-                    self.shown = true;
-                }
+                let shown = self.redraw()? == Presented::Shown;
+                self.shown |= shown;
             }
             WindowEvent::KeyboardInput { event, .. } => self.key(event_loop, &event)?,
             WindowEvent::CursorMoved { position, .. } => {
