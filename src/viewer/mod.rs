@@ -48,19 +48,19 @@ pub(crate) struct ViewOptions {
 }
 
 /// The keys, as the help overlay and the README list them.
-const HELP: [&str; 12] = [
-    "space       play / pause",
-    "right/left  one period forward / back",
-    "+ / -       faster / slower playback",
-    "Home / End  first / last period",
-    "drag slider scrub through time",
-    "click robot focus of the decision panel",
-    "wheel       zoom the world panel",
-    "drag world  pan the world panel",
-    "0           reset zoom and pan",
-    "s           save the frame as PNG",
-    "h           this help",
-    "q / Esc     quit",
+const HELP: [(&str, &str); 12] = [
+    ("space", "play / pause"),
+    ("right/left", "one period forward / back"),
+    ("+ / -", "faster / slower playback"),
+    ("Home / End", "first / last period"),
+    ("slider", "click or drag: scrub in time"),
+    ("click", "a robot: focus of the decision panel"),
+    ("wheel", "zoom the world panel"),
+    ("drag world", "pan the world panel"),
+    ("0", "reset zoom and pan"),
+    ("s", "save the frame as PNG"),
+    ("h", "this help"),
+    ("q / Esc", "quit"),
 ];
 
 /// Run the viewer until its window closes.
@@ -206,18 +206,20 @@ impl Player {
         });
         scene.panels.push(slider);
         if help {
-            let (bw, bh) = (360.0_f32.min(w as f32 / 2.0 - 20.0), 20.0 + 20.0 * HELP.len() as f32);
+            let (bw, bh) = (380.0_f32.min(w as f32 / 2.0 - 20.0), 20.0 + 20.0 * HELP.len() as f32);
             let (bx, by) = (20.0, 20.0_f32.min((h as f32 - bh).max(0.0)));
             let mut panel = Panel::new((bx, by, bw.max(10.0), bh), (0.0, 1.0, 0.0, 1.0));
             panel.background = Some(Rgba::new(255, 255, 250, 235));
-            for (i, line) in HELP.iter().enumerate() {
-                panel.items.push(Item::Text {
-                    pos: TextPos::Px([bx + 12.0, by + 10.0 + 20.0 * i as f32]),
-                    text: (*line).to_string(),
-                    size_px: 14.0,
-                    color: Rgba::BLACK,
-                    anchor: Anchor::TOP_LEFT,
-                });
+            for (i, (key, what)) in HELP.iter().enumerate() {
+                for (dx, text) in [(12.0, key), (120.0, what)] {
+                    panel.items.push(Item::Text {
+                        pos: TextPos::Px([bx + dx, by + 10.0 + 20.0 * i as f32]),
+                        text: (*text).to_string(),
+                        size_px: 13.0,
+                        color: Rgba::BLACK,
+                        anchor: Anchor::TOP_LEFT,
+                    });
+                }
             }
             scene.panels.push(panel);
         }
