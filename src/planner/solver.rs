@@ -9,8 +9,6 @@ use super::objective::Objective;
 use super::obstacle_constraint::ObstacleConstraint;
 use crate::Vec2;
 use serde::{Deserialize, Serialize};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// Which set the decision point came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -189,9 +187,6 @@ pub fn solve_by_full_enumeration(
     Solution { point, set, cost, candidates }
 }
 
-/// Candidates taken from the heap one by one before the rest is sorted at once.
-const HEAP_WALK: usize = 8;
-
 /// What is known of a candidate's class.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Known {
@@ -210,10 +205,8 @@ pub struct Candidates<'a> {
     points: Vec<Vec2>,
     costs: Vec<f64>,
     known: Vec<Known>,
-    /// The first indices in order of (J, y, index), as far as they were asked for.
+    /// The indices in order of (J, y, index).
     order: Vec<u32>,
-    /// The rest, to be taken in that order.
-    rest: BinaryHeap<Reverse<Key>>,
     constraints: &'a [ObstacleConstraint],
 }
 
@@ -254,27 +247,16 @@ fn within_tie_window(top: f64, j: f64) -> bool {
 impl<'a> Candidates<'a> {
     fn new(objective: &Objective, points: Vec<Vec2>, constraints: &'a [ObstacleConstraint]) -> Self {
         let costs: Vec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
-        // A heap: the order is paid for only as far as it is walked.
-        let rest = (0..points.len())
-            .map(|i| Reverse(Key { cost: costs[i], y: points[i].y, index: i as u32 }))
-            .collect::<Vec<_>>()
-            .into();
-        Candidates { known: vec![Known::Nothing; points.len()], points, costs, order: Vec::new(), rest, constraints }
+        let mut keys: Vec<Key> =
+            (0..points.len()).map(|i| Key { cost: costs[i], y: points[i].y, index: i as u32 }).collect();
+        keys.sort_unstable();
+        let order = keys.iter().map(|k| k.index).collect();
+        Candidates { known: vec![Known::Nothing; points.len()], points, costs, order, constraints }
     }
 
     /// The `k`-th candidate in order of (J, y, index) (`None`: fewer than `k + 1`).
-    pub fn nth_by_cost(&mut self, k: usize) -> Option<usize> {
-        if k >= HEAP_WALK && self.order.len() <= k && !self.rest.is_empty() {
-            // Walked this far, the rest is cheaper sorted at once than popped one by one.
-            let mut rest = std::mem::take(&mut self.rest).into_vec();
-            rest.sort_unstable_by_key(|r| r.0);
-            self.order.extend(rest.iter().map(|r| r.0.index));
-        }
-        while self.order.len() <= k {
-            let Reverse(key) = self.rest.pop()?;
-            self.order.push(key.index);
-        }
-        Some(self.order[k] as usize)
+    pub fn nth_by_cost(&self, k: usize) -> Option<usize> {
+        self.order.get(k).map(|&i| i as usize)
     }
 
     /// How many candidates there are.
