@@ -14,9 +14,11 @@ use std::fmt::Write as _;
 use cosmic_text::Command;
 
 use crate::render::draw::{
-    clip_polygon_half_plane, fit_dash_to_loop, Item, MarkerKind, PixelRect, Rgba, Scene, Stroke, TextPos, WorldToPixel,
+    clip_polygon_half_plane, fit_dash_to_loop, Item, MarkerKind, Rgba, Scene, Stroke, TextPos, WorldToPixel,
 };
-use crate::render::gpu::{check_item, scissor_px, TextJob, TextShaper, ARROW_HEAD_HALF_WIDTH, ARROW_SHAFT_OVERLAP};
+use crate::render::gpu::{
+    check_item, panel_map, scissor_px, TextJob, TextShaper, ARROW_HEAD_HALF_WIDTH, ARROW_SHAFT_OVERLAP,
+};
 use crate::render::RenderError;
 
 /// The largest image side an SVG is written for, px (as the renderer's limit).
@@ -134,13 +136,7 @@ impl SvgWriter {
         let mut texts: Vec<(TextJob, Option<usize>)> = Vec::new();
         let mut clip_ids = 0usize;
         for (index, panel) in scene.panels.iter().enumerate() {
-            let rect = PixelRect::from_tuple(panel.rect_px);
-            let map = WorldToPixel::new(rect, panel.world, panel.equal_aspect).map_err(|e| match e {
-                RenderError::InvalidScene { what, fix, .. } => {
-                    RenderError::InvalidScene { location: format!("panels[{index}]"), what, fix }
-                }
-                other => other,
-            })?;
+            let (rect, map) = panel_map(index, panel)?;
             let [x0, y0, x1, y1] = scissor_px(rect, w, h);
             if x1 > x0 && y1 > y0 {
                 let _ = writeln!(

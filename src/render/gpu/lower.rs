@@ -216,6 +216,19 @@ fn finite_point(p: [f64; 2]) -> bool {
 }
 
 /// A panel's scissor `[x0, y0, x1, y1]`: its rect rounded outwards, clamped to the image.
+/// Panel `index`'s pixel rectangle and its world-to-pixel map (an invalid one located at
+/// `panels[index]`).
+pub(crate) fn panel_map(index: usize, panel: &Panel) -> Result<(PixelRect, WorldToPixel), RenderError> {
+    let rect = PixelRect::from_tuple(panel.rect_px);
+    let map = WorldToPixel::new(rect, panel.world, panel.equal_aspect).map_err(|e| match e {
+        RenderError::InvalidScene { what, fix, .. } => {
+            RenderError::InvalidScene { location: format!("panels[{index}]"), what, fix }
+        }
+        other => other,
+    })?;
+    Ok((rect, map))
+}
+
 pub(crate) fn scissor_px(rect: PixelRect, w: u32, h: u32) -> [u32; 4] {
     let x0 = rect.x.floor().clamp(0.0, w as f32) as u32;
     let y0 = rect.y.floor().clamp(0.0, h as f32) as u32;
@@ -264,13 +277,7 @@ pub(crate) fn lower_scene_part(
 
 impl Lowerer<'_> {
     fn panel(&mut self, index: usize, panel: &Panel, w: u32, h: u32, part: Part<'_>) -> Result<(), RenderError> {
-        let rect = PixelRect::from_tuple(panel.rect_px);
-        let map = WorldToPixel::new(rect, panel.world, panel.equal_aspect).map_err(|e| match e {
-            RenderError::InvalidScene { what, fix, .. } => {
-                RenderError::InvalidScene { location: format!("panels[{index}]"), what, fix }
-            }
-            other => other,
-        })?;
+        let (rect, map) = panel_map(index, panel)?;
         let [x0, y0, x1, y1] = scissor_px(rect, w, h);
         if x1 > x0 && y1 > y0 {
             self.scissor = [x0, y0, x1 - x0, y1 - y0];

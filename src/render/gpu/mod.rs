@@ -22,5 +22,5 @@ pub use renderer::Renderer;
 pub use timings::{FrameTimings, SceneWork};
 pub use window_presenter::{Presented, WindowPresenter};
 
-pub(crate) use lower::{check_item, scissor_px, TextJob, ARROW_HEAD_HALF_WIDTH, ARROW_SHAFT_OVERLAP};
+pub(crate) use lower::{check_item, panel_map, scissor_px, TextJob, ARROW_HEAD_HALF_WIDTH, ARROW_SHAFT_OVERLAP};
 pub(crate) use text_layer::TextShaper;

@@ -302,19 +302,7 @@ impl TextLayer {
         sample_count: u32,
         max_side_px: u32,
     ) -> TextLayer {
-        let atlas_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("bdmp glyph atlas layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
+        let atlas_layout = texture_layout(device, "bdmp glyph atlas layout");
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("bdmp text pipeline layout"),
             bind_group_layouts: &[Some(globals_layout), Some(&atlas_layout)],
@@ -454,6 +442,24 @@ fn push_quad(out: &mut Vec<TextVertex>, bounds: &GlyphBounds, (x, y): (i32, i32)
     };
     let (a, b, c, d) = (corner(x0, y0), corner(x1, y0), corner(x1, y1), corner(x0, y1));
     out.extend_from_slice(&[a, b, c, a, c, d]);
+}
+
+/// A bind group layout of one 2D float texture (read with `textureLoad`, not filtered) at
+/// binding 0, for the fragment stage: the glyph atlas, and the finished image the viewer copies.
+pub(super) fn texture_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        }],
+    })
 }
 
 #[cfg(test)]

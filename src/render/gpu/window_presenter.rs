@@ -38,19 +38,7 @@ impl WindowPresenter {
         let target: WindowTarget = (display, window.into());
         let (renderer, adapter, surface) = Renderer::for_window(choice, target)?;
         let (device, _, _) = renderer.device_queue_image();
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("bdmp present layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
+        let layout = super::text_layer::texture_layout(device, "bdmp present layout");
         let margin = wgpu::Color { r: 0.85, g: 0.85, b: 0.85, a: 1.0 };
         let presenter =
             WindowPresenter { surface, adapter, config: None, view_format: None, layout, pipeline: None, margin };
