@@ -87,13 +87,20 @@ fn no_module_imports_one_of_its_layer_or_above() {
     let mut files = Vec::new();
     sources(&src, &mut files);
     files.sort();
+    // The command's own modules (`mod NAME;` in main.rs, e.g. the viewer) belong to the binary,
+    // where `crate::` is the binary, not the library: they are outside the library's layers.
+    let main = std::fs::read_to_string(src.join("main.rs")).expect("main.rs is readable");
+    let binary_modules: Vec<String> = without_comments(&main)
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("mod ")?.strip_suffix(';').map(str::to_string))
+        .collect();
     let mut violations = Vec::new();
     let mut checked = 0;
     for f in &files {
         let rel = f.strip_prefix(&src).expect("under src");
         let top = rel.components().next().and_then(|c| c.as_os_str().to_str()).unwrap_or_default();
         let module = top.trim_end_matches(".rs");
-        if module == "lib" || module == "main" {
+        if module == "lib" || module == "main" || binary_modules.iter().any(|m| m == module) {
             continue;
         }
         let own = layer_of(module)
