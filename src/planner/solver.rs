@@ -1,6 +1,8 @@
 //! The exact BDMP solver (44)-(50) and Theorem 4: enumerate every point that can be the
-//! minimiser of the convex objective over a piece of Ωfea cut by the bands, keep the feasible
-//! ones, take the least J, with the set order avoid, then safe, then the braking emergency.
+//! minimiser of the convex objective over a piece of Ωfea cut by the bands, and take the least
+//! J among the feasible ones, with the set order avoid, then safe, then the braking emergency.
+//! [`solve`] tests the candidates in order of J and stops where the answer is certain;
+//! [`solve_by_full_enumeration`] tests them all (the reference it equals).
 
 use super::circle_stationary::circle_stationary_points;
 use super::constraint::{circle_crossings, FeasibleSet};
@@ -22,7 +24,7 @@ pub enum DecisionSet {
     Emergency,
 }
 
-/// The solver's answer.
+/// The full enumeration's answer ([`solve_by_full_enumeration`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
     /// The decision point `(x, y)`.
