@@ -23,6 +23,7 @@ pub mod progress;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod scenario;
+pub mod scratch;
 pub mod sensing;
 pub mod sim;
 #[cfg(feature = "render")]

@@ -8,7 +8,7 @@ use parry2d_f64::shape::{Ball, Capsule};
 use std::f64::consts::TAU;
 
 /// One sensed piece of an obstacle's boundary, relative to the robot's centre.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SensedElement {
     /// A straight piece.
     Segment {

@@ -35,8 +35,28 @@ pub struct PerceivedObstacle {
     pub elements: Vec<SensedElement>,
 }
 
+impl PerceivedObstacle {
+    /// A piece with no name, no elements and every number zero: a buffer to refill.
+    pub fn empty() -> Self {
+        PerceivedObstacle {
+            name: String::new(),
+            part: 0,
+            is_static: false,
+            is_robot: false,
+            velocity: Vec2::ZERO,
+            acceleration: Vec2::ZERO,
+            cone_center_rad: 0.0,
+            cone_half_width_rad: 0.0,
+            inside: false,
+            distance_m: 0.0,
+            enlarge_m: 0.0,
+            elements: Vec::new(),
+        }
+    }
+}
+
 /// Everything one planning step knows.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Perception {
     /// The robot's name.
     pub robot: String,

@@ -1,5 +1,6 @@
 //! Unions of arcs of directions on the circle, keeping track of which inputs form each union.
 
+use crate::scratch::ScratchVec;
 use std::f64::consts::TAU;
 
 /// An arc of directions `[start, start + width]`, with the inputs it was merged from.
@@ -15,50 +16,91 @@ pub struct ArcInterval {
 
 /// Merges arcs `(start, width)` that overlap or touch into disjoint arcs, sorted by start.
 pub fn merge_circular(arcs: &[(f64, f64)]) -> Vec<ArcInterval> {
-    const EPS: f64 = 1e-12;
-    let mut items: Vec<ArcInterval> = arcs
+    let mut merged = ScratchVec::new();
+    let mut members = ScratchVec::new();
+    merge_circular_into(arcs, &mut merged, &mut members);
+    merged
         .iter()
-        .enumerate()
-        .map(|(i, &(s, w))| ArcInterval {
-            start_rad: s.rem_euclid(TAU),
-            width_rad: w.clamp(0.0, TAU),
-            members: vec![i],
+        .map(|m| ArcInterval {
+            start_rad: m.start_rad,
+            width_rad: m.width_rad,
+            members: members[m.members.0 as usize..m.members.1 as usize].to_vec(),
         })
-        .collect();
-    items.sort_by(|a, b| a.start_rad.total_cmp(&b.start_rad).then(a.members.cmp(&b.members)));
-    let mut merged: Vec<ArcInterval> = Vec::new();
-    for it in items {
+        .collect()
+}
+
+/// One arc of [`merge_circular_into`]: its members are `members[from..to]` of that call.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MergedArc {
+    /// First direction, in [0, 2π).
+    pub start_rad: f64,
+    /// Angular width, at most 2π (2π: every direction).
+    pub width_rad: f64,
+    /// `(from, to)`: where the arc's input indices (ascending) are in the members list.
+    pub members: (u32, u32),
+}
+
+crate::pooled!(MergedArc);
+
+/// As [`merge_circular`], into reused lists (both cleared first): `merged` gets the arcs, and
+/// `members` the indices of the inputs of each arc, ascending, at the arc's `members` range.
+///
+/// The arcs are sorted by (start, index) and swept once, merging each into the one before
+/// where it starts within `EPS` of that one's end; then the first arcs are merged into the
+/// last while the last runs past 2π into them.
+pub fn merge_circular_into(arcs: &[(f64, f64)], merged: &mut Vec<MergedArc>, members: &mut Vec<usize>) {
+    const EPS: f64 = 1e-12;
+    merged.clear();
+    members.clear();
+    let n = arcs.len();
+    let item = |i: usize| (arcs[i].0.rem_euclid(TAU), arcs[i].1.clamp(0.0, TAU));
+    // The inputs by (start, index): the order of the sweep.
+    let mut sweep: ScratchVec<usize> = ScratchVec::from_iter_in(0..n);
+    let starts: ScratchVec<f64> = ScratchVec::from_iter_in((0..n).map(|i| item(i).0));
+    sweep.sort_unstable_by(|&a, &b| starts[a].total_cmp(&starts[b]).then(a.cmp(&b)));
+    for (k, &i) in sweep.iter().enumerate() {
+        let (start, width) = item(i);
         if let Some(last) = merged.last_mut() {
             let end = last.start_rad + last.width_rad;
-            if it.start_rad <= end + EPS {
-                let new_end = end.max(it.start_rad + it.width_rad);
+            if start <= end + EPS {
+                let new_end = end.max(start + width);
                 last.width_rad = (new_end - last.start_rad).min(TAU);
-                last.members.extend(it.members);
+                last.members.1 = k as u32 + 1;
                 continue;
             }
         }
-        merged.push(it);
+        merged.push(MergedArc { start_rad: start, width_rad: width, members: (k as u32, k as u32 + 1) });
     }
-    // The last arc may run past 2π into the first ones.
-    while merged.len() > 1 {
-        let last = &merged[merged.len() - 1];
+    // The last arc may run past 2π into the first ones: those (a prefix of the sweep) join it.
+    let mut absorbed = 0;
+    while merged.len() - absorbed > 1 {
+        let last = merged[merged.len() - 1];
         let end = last.start_rad + last.width_rad - TAU;
-        if merged[0].start_rad > end + EPS {
+        let first = merged[absorbed];
+        if first.start_rad > end + EPS {
             break;
         }
-        let first = merged.remove(0);
-        let last = merged.last_mut().expect("more than one arc");
         let new_end = (last.start_rad + last.width_rad).max(first.start_rad + first.width_rad + TAU);
-        last.width_rad = (new_end - last.start_rad).min(TAU);
-        last.members.extend(first.members);
+        let tail = merged.len() - 1;
+        merged[tail].width_rad = (new_end - last.start_rad).min(TAU);
+        absorbed += 1;
     }
-    for m in &mut merged {
-        m.members.sort_unstable();
+    // Each arc's members, ascending: the sweep's runs, the last one with the absorbed prefix.
+    let wrapped = if absorbed > 0 { merged[absorbed - 1].members.1 as usize } else { 0 };
+    merged.drain(..absorbed);
+    let count = merged.len();
+    for (g, m) in merged.iter_mut().enumerate() {
+        let from = members.len();
+        members.extend_from_slice(&sweep[m.members.0 as usize..m.members.1 as usize]);
+        if g + 1 == count {
+            members.extend_from_slice(&sweep[..wrapped]);
+        }
+        members[from..].sort_unstable();
+        m.members = (from as u32, members.len() as u32);
         if m.width_rad >= TAU - EPS {
             m.width_rad = TAU;
         }
     }
-    merged
 }
 
 #[cfg(test)]

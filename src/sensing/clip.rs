@@ -10,10 +10,18 @@ use std::f64::consts::TAU;
 /// The sensed elements of `shape` placed at `origin`, as seen by a sensor at `sensor` with
 /// range `range_m`, in coordinates relative to `sensor`.
 pub fn clip_to_range(shape: &Shape, origin: Vec2, sensor: Vec2, range_m: f64) -> Vec<SensedElement> {
+    let mut out = Vec::new();
+    clip_into(shape, origin, sensor, range_m, &mut out);
+    out
+}
+
+/// As [`clip_to_range`], into `out` (cleared first), so that a caller can reuse one buffer.
+pub fn clip_into(shape: &Shape, origin: Vec2, sensor: Vec2, range_m: f64, out: &mut Vec<SensedElement>) {
     let rel = origin - sensor;
+    out.clear();
     match shape {
-        Shape::Circle { radius_m } => clip_circle(rel, *radius_m, range_m).into_iter().collect(),
-        _ => shape.segments(rel).into_iter().filter_map(|(a, b)| clip_segment(a, b, range_m)).collect(),
+        Shape::Circle { radius_m } => out.extend(clip_circle(rel, *radius_m, range_m)),
+        _ => out.extend(shape.each_segment(rel).filter_map(|(a, b)| clip_segment(a, b, range_m))),
     }
 }
 

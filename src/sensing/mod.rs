@@ -9,8 +9,8 @@ mod spatial_grid;
 mod tangent_cone;
 
 pub use crate::model::SensedElement;
-pub use angular_interval::{merge_circular, ArcInterval};
-pub use clip::clip_to_range;
-pub use perceive::{perceive, ObstacleView, RobotView, SceneView};
+pub use angular_interval::{merge_circular, merge_circular_into, ArcInterval, MergedArc};
+pub use clip::{clip_into, clip_to_range};
+pub use perceive::{perceive, perceive_into, ObstacleView, PerceptionBuffer, RobotView, SceneView};
 pub use spatial_grid::SpatialGrid;
-pub use tangent_cone::{tangent_cones, ConeGroup};
+pub use tangent_cone::{each_tangent_cone, tangent_cones, Cone, ConeGroup};

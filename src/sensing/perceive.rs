@@ -1,11 +1,12 @@
 //! Building one robot's [`Perception`] from a view of the scene.
 
-use super::clip::clip_to_range;
+use super::clip::clip_into;
 use super::spatial_grid::SpatialGrid;
-use super::tangent_cone::tangent_cones;
+use super::tangent_cone::each_tangent_cone;
 use crate::geometry::{angle_of, distance_to_segment, segments_intersect, unit};
 use crate::model::SensedElement;
 use crate::model::{PerceivedObstacle, Perception};
+use crate::scratch::ScratchVec;
 use crate::world::Shape;
 use crate::Vec2;
 
@@ -66,10 +67,37 @@ pub struct SceneView<'a> {
 /// `occlusion`, moving obstacles and other robots hidden behind static obstacles are left out
 /// (see [`hidden`]).
 pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64, occlusion: bool) -> Perception {
+    let mut buffer = PerceptionBuffer::default();
+    perceive_into(scene, index, range_m, margin_m, occlusion, &mut buffer);
+    buffer.perception
+}
+
+/// A [`Perception`] kept from one period to the next with the pieces it no longer holds, so
+/// that [`perceive_into`] reuses their names' and elements' buffers.
+#[derive(Debug, Default)]
+pub struct PerceptionBuffer {
+    /// The latest perception.
+    pub perception: Perception,
+    spare: Vec<PerceivedObstacle>,
+}
+
+/// As [`perceive`], into `buffer`, reusing its lists: once they have grown, nothing is
+/// allocated. Returns the perception.
+pub fn perceive_into<'b>(
+    scene: &SceneView<'_>,
+    index: usize,
+    range_m: f64,
+    margin_m: f64,
+    occlusion: bool,
+    buffer: &'b mut PerceptionBuffer,
+) -> &'b Perception {
     let me = &scene.robots[index];
     let rho = me.radius_m + margin_m;
-    let mut obstacles = Vec::new();
-    let near = scene.obstacle_grid.query(me.position, range_m);
+    let PerceptionBuffer { perception: out, spare } = buffer;
+    spare.append(&mut out.obstacles);
+    let obstacles = &mut out.obstacles;
+    let mut near: ScratchVec<usize> = ScratchVec::new();
+    scene.obstacle_grid.query_into(me.position, range_m, &mut near);
     let occluders: Vec<Occluder<'_>> = if occlusion {
         near.iter()
             .map(|&k| &scene.obstacles[k])
@@ -79,45 +107,48 @@ pub fn perceive(scene: &SceneView<'_>, index: usize, range_m: f64, margin_m: f64
     } else {
         Vec::new()
     };
-    let mut push = |name: &str, is_robot: bool, is_static: bool, velocity: Vec2, elements: Vec<SensedElement>| {
-        for (part, g) in tangent_cones(&elements, rho).into_iter().enumerate() {
-            let mut obstacle = PerceivedObstacle::from_cone(name, part, is_static, velocity, rho, g);
-            obstacle.is_robot = is_robot;
+    let mut push = |name: &str, is_robot: bool, is_static: bool, velocity: Vec2, elements: &[SensedElement]| {
+        let mut part = 0;
+        each_tangent_cone(elements, rho, |cone, members| {
+            let mut obstacle = spare.pop().unwrap_or_else(PerceivedObstacle::empty);
+            obstacle.refill(name, part, is_static, is_robot, velocity, rho, cone, members);
             obstacles.push(obstacle);
-        }
+            part += 1;
+        });
     };
-    for k in near {
+    let mut elements: ScratchVec<SensedElement> = ScratchVec::new();
+    for &k in near.iter() {
         let o = &scene.obstacles[k];
-        let elements = clip_to_range(o.shape, o.origin, me.position, range_m);
+        clip_into(o.shape, o.origin, me.position, range_m, &mut elements);
         if !elements.is_empty() && (o.is_static || !hidden(me.position, &occluders, || sight_points(&elements))) {
-            push(o.name, false, o.is_static, o.velocity, elements);
+            push(o.name, false, o.is_static, o.velocity, &elements);
         }
     }
-    for k in scene.robot_grid.query(me.position, range_m) {
+    scene.robot_grid.query_into(me.position, range_m, &mut near);
+    for &k in near.iter() {
         if k == index {
             continue;
         }
         let r = &scene.robots[k];
         let disc = Shape::Circle { radius_m: r.radius_m };
-        let elements = clip_to_range(&disc, r.position, me.position, range_m);
+        clip_into(&disc, r.position, me.position, range_m, &mut elements);
         if !elements.is_empty()
             && !hidden(me.position, &occluders, || near_side_points(r.position - me.position, r.radius_m))
         {
             // A halted robot is a static disc: always considered within range like a mover (it
             // is not a wall the static range was made for), never reciprocal.
-            push(&r.name, !r.halted, false, r.velocity, elements);
+            push(&r.name, !r.halted, false, r.velocity, &elements);
         }
     }
-    Perception {
-        robot: me.name.clone(),
-        time_s: scene.time_s,
-        position: me.position,
-        velocity: me.velocity,
-        goal: me.goal,
-        max_speed_mps: me.max_speed_mps,
-        max_accel_mps2: me.max_accel_mps2,
-        obstacles,
-    }
+    out.robot.clear();
+    out.robot.push_str(&me.name);
+    out.time_s = scene.time_s;
+    out.position = me.position;
+    out.velocity = me.velocity;
+    out.goal = me.goal;
+    out.max_speed_mps = me.max_speed_mps;
+    out.max_accel_mps2 = me.max_accel_mps2;
+    out
 }
 
 /// A static obstacle that blocks lines of sight.

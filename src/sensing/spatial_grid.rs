@@ -25,8 +25,17 @@ fn cell_of_key(key: i64) -> (i64, i64) {
 impl SpatialGrid {
     /// Buckets items given as `(index, (min, max))` into cells of `cell_m`.
     pub fn build(cell_m: f64, items: impl IntoIterator<Item = (usize, (Vec2, Vec2))>) -> Self {
-        let cell_m = if cell_m.is_finite() && cell_m > 0.0 { cell_m } else { 1.0 };
-        let mut grid = SpatialGrid { cell_m, entries: Vec::new(), large: Vec::new() };
+        let mut grid = SpatialGrid::default();
+        grid.rebuild(cell_m, items);
+        grid
+    }
+
+    /// As [`SpatialGrid::build`], in place: the grid's lists are cleared and reused.
+    pub fn rebuild(&mut self, cell_m: f64, items: impl IntoIterator<Item = (usize, (Vec2, Vec2))>) {
+        self.cell_m = if cell_m.is_finite() && cell_m > 0.0 { cell_m } else { 1.0 };
+        self.entries.clear();
+        self.large.clear();
+        let grid = self;
         for (i, (lo, hi)) in items {
             let (x0, y0) = grid.cell_of(lo);
             let (x1, y1) = grid.cell_of(hi);
@@ -41,7 +50,6 @@ impl SpatialGrid {
             }
         }
         grid.entries.sort_unstable();
-        grid
     }
 
     fn cell_of(&self, p: Vec2) -> (i64, i64) {
@@ -52,9 +60,18 @@ impl SpatialGrid {
     /// Indices of the items whose cells meet the disc about `center`, ascending, each once
     /// (a superset of the items within `radius_m`).
     pub fn query(&self, center: Vec2, radius_m: f64) -> Vec<usize> {
+        let mut out = Vec::new();
+        self.query_into(center, radius_m, &mut out);
+        out
+    }
+
+    /// As [`SpatialGrid::query`], into `out` (cleared first), so that a caller can reuse one
+    /// buffer.
+    pub fn query_into(&self, center: Vec2, radius_m: f64, out: &mut Vec<usize>) {
         let (x0, y0) = self.cell_of(center - Vec2::splat(radius_m));
         let (x1, y1) = self.cell_of(center + Vec2::splat(radius_m));
-        let mut out = self.large.clone();
+        out.clear();
+        out.extend_from_slice(&self.large);
         let cells = (x1 - x0 + 1).saturating_mul(y1 - y0 + 1);
         if cells > self.entries.len() as i64 {
             // More cells than entries (a large radius): one pass over the entries costs less,
@@ -79,7 +96,6 @@ impl SpatialGrid {
         }
         out.sort_unstable();
         out.dedup();
-        out
     }
 }
 

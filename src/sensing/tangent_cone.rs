@@ -1,9 +1,10 @@
 //! Tangent cones (docs/METHOD.md sections 1-2): the sensed elements of one obstacle, enlarged,
 //! grouped into the disjoint cones of directions that hit them.
 
-use super::angular_interval::merge_circular;
+use super::angular_interval::merge_circular_into;
 use crate::geometry::{angle_of, wrap_angle};
 use crate::model::{Extent, PerceivedObstacle, SensedElement};
+use crate::scratch::ScratchVec;
 use crate::Vec2;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -26,8 +27,39 @@ pub struct ConeGroup {
 /// element's enlargement, that element blocks the half-plane of directions towards its nearest
 /// point (a choice the paper leaves open: moving away stays possible).
 pub fn tangent_cones(elements: &[SensedElement], rho: f64) -> Vec<ConeGroup> {
-    let mut arcs = Vec::with_capacity(elements.len());
-    let mut inside = Vec::with_capacity(elements.len());
+    let mut out = Vec::new();
+    each_tangent_cone(elements, rho, |cone, members| {
+        out.push(ConeGroup {
+            center_rad: cone.center_rad,
+            half_width_rad: cone.half_width_rad,
+            inside: cone.inside,
+            distance_m: cone.distance_m,
+            elements: members.to_vec(),
+        })
+    });
+    out
+}
+
+/// A cone of [`each_tangent_cone`]: a [`ConeGroup`] without its elements.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cone {
+    /// Direction of the cone's centre line (world angle, wrapped).
+    pub center_rad: f64,
+    /// Half of the cone's opening; π when the cone is every direction.
+    pub half_width_rad: f64,
+    /// The robot's centre is inside the enlargement (C-distance 0).
+    pub inside: bool,
+    /// Distance from the robot's centre to the true (not enlarged) sensed boundary.
+    pub distance_m: f64,
+}
+
+crate::pooled!(SensedElement, (f64, f64));
+
+/// As [`tangent_cones`], handing each cone and its elements to `f` in order, with reused
+/// working lists (nothing is allocated once this thread's lists have grown).
+pub fn each_tangent_cone(elements: &[SensedElement], rho: f64, mut f: impl FnMut(Cone, &[SensedElement])) {
+    let mut arcs: ScratchVec<(f64, f64)> = ScratchVec::new();
+    let mut inside: ScratchVec<bool> = ScratchVec::new();
     for el in elements {
         match el.extent(rho) {
             Extent::Cone { start_rad, width_rad } => {
@@ -40,23 +72,26 @@ pub fn tangent_cones(elements: &[SensedElement], rho: f64) -> Vec<ConeGroup> {
             }
         }
     }
-    merge_circular(&arcs)
-        .into_iter()
-        .map(|arc| {
-            let members: Vec<SensedElement> = arc.members.iter().map(|&i| elements[i].clone()).collect();
-            let is_inside = arc.members.iter().any(|&i| inside[i]);
-            let (distance_m, nearest) = members
-                .iter()
-                .map(|e| (e.distance(), e.nearest_point()))
-                .fold((f64::INFINITY, None), |acc, (d, p)| if d < acc.0 { (d, Some(p)) } else { acc });
-            let (center_rad, half_width_rad) = if arc.width_rad >= TAU {
-                (nearest.map_or(0.0, angle_of), PI)
-            } else {
-                (wrap_angle(arc.start_rad + arc.width_rad / 2.0), arc.width_rad / 2.0)
-            };
-            ConeGroup { center_rad, half_width_rad, inside: is_inside, distance_m, elements: members }
-        })
-        .collect()
+    let mut merged = ScratchVec::new();
+    let mut indices = ScratchVec::new();
+    merge_circular_into(&arcs, &mut merged, &mut indices);
+    let mut members: ScratchVec<SensedElement> = ScratchVec::new();
+    for arc in merged.iter() {
+        let of_arc = &indices[arc.members.0 as usize..arc.members.1 as usize];
+        members.clear();
+        members.extend(of_arc.iter().map(|&i| elements[i]));
+        let is_inside = of_arc.iter().any(|&i| inside[i]);
+        let (distance_m, nearest) = members
+            .iter()
+            .map(|e| (e.distance(), e.nearest_point()))
+            .fold((f64::INFINITY, None), |acc, (d, p)| if d < acc.0 { (d, Some(p)) } else { acc });
+        let (center_rad, half_width_rad) = if arc.width_rad >= TAU {
+            (nearest.map_or(0.0, angle_of), PI)
+        } else {
+            (wrap_angle(arc.start_rad + arc.width_rad / 2.0), arc.width_rad / 2.0)
+        };
+        f(Cone { center_rad, half_width_rad, inside: is_inside, distance_m }, &members);
+    }
 }
 
 impl PerceivedObstacle {
@@ -69,20 +104,63 @@ impl PerceivedObstacle {
         enlarge_m: f64,
         cone: ConeGroup,
     ) -> Self {
-        PerceivedObstacle {
-            name: name.to_string(),
+        let head = Cone {
+            center_rad: cone.center_rad,
+            half_width_rad: cone.half_width_rad,
+            inside: cone.inside,
+            distance_m: cone.distance_m,
+        };
+        let mut o = PerceivedObstacle {
+            name: String::new(),
             part,
             is_static,
             is_robot: false,
             velocity,
             acceleration: Vec2::ZERO,
-            cone_center_rad: cone.center_rad,
-            cone_half_width_rad: cone.half_width_rad,
-            inside: cone.inside,
-            distance_m: cone.distance_m,
+            cone_center_rad: 0.0,
+            cone_half_width_rad: 0.0,
+            inside: false,
+            distance_m: 0.0,
             enlarge_m,
             elements: cone.elements,
-        }
+        };
+        o.name.push_str(name);
+        o.set_cone(head);
+        o
+    }
+
+    /// Makes this piece the `part`-th cone of a sensed obstacle, as [`PerceivedObstacle::from_cone`]
+    /// does, reusing its name's and elements' buffers.
+    #[allow(clippy::too_many_arguments)]
+    pub fn refill(
+        &mut self,
+        name: &str,
+        part: usize,
+        is_static: bool,
+        is_robot: bool,
+        velocity: Vec2,
+        enlarge_m: f64,
+        cone: Cone,
+        elements: &[SensedElement],
+    ) {
+        self.name.clear();
+        self.name.push_str(name);
+        self.part = part;
+        self.is_static = is_static;
+        self.is_robot = is_robot;
+        self.velocity = velocity;
+        self.acceleration = Vec2::ZERO;
+        self.enlarge_m = enlarge_m;
+        self.elements.clear();
+        self.elements.extend_from_slice(elements);
+        self.set_cone(cone);
+    }
+
+    fn set_cone(&mut self, cone: Cone) {
+        self.cone_center_rad = cone.center_rad;
+        self.cone_half_width_rad = cone.half_width_rad;
+        self.inside = cone.inside;
+        self.distance_m = cone.distance_m;
     }
 }
 

@@ -7,9 +7,15 @@ use super::state::{ObstacleInstance, RobotState};
 use crate::dynamics::{computed_torque, reference_at, tracking_control, PlantState, Reference};
 use crate::planner::{Decision, DecisionSet, Detail};
 use crate::scenario::Scenario;
-use crate::sensing::{perceive, ObstacleView, RobotView, SceneView, SpatialGrid};
+use crate::sensing::{perceive_into, ObstacleView, PerceptionBuffer, RobotView, SceneView, SpatialGrid};
 use crate::Vec2;
+use std::cell::RefCell;
 use std::time::Instant;
+
+thread_local! {
+    /// This thread's perception, refilled for each robot it plans (its lists reused).
+    static PERCEPTION: RefCell<PerceptionBuffer> = RefCell::new(PerceptionBuffer::default());
+}
 
 /// Why a simulation cannot go on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -239,10 +245,12 @@ impl Simulation {
         let detail = self.detail;
         let kinds: Vec<_> = self.robots.iter().map(|r| r.planner.unwrap_or(params.kind)).collect();
         let plan_one = |i: usize| {
-            let perception = perceive(&scene, i, range, margin, occlusion);
-            let started = Instant::now();
-            let d = crate::baselines::plan_with(kinds[i], &perception, params, detail);
-            (d, started.elapsed().as_secs_f64() * 1e6)
+            PERCEPTION.with_borrow_mut(|buffer| {
+                let perception = perceive_into(&scene, i, range, margin, occlusion, buffer);
+                let started = Instant::now();
+                let d = crate::baselines::plan_with(kinds[i], perception, params, detail);
+                (d, started.elapsed().as_secs_f64() * 1e6)
+            })
         };
         // Each robot's plan depends only on the scene at the period's start, so large crowds are
         // planned by a persistent pool of threads; the results are gathered in scene order,

@@ -20,11 +20,19 @@ pub enum Shape {
 impl Shape {
     /// The boundary segments, placed at `origin` (empty for a disc).
     pub fn segments(&self, origin: Vec2) -> Vec<(Vec2, Vec2)> {
-        match self {
-            Shape::Circle { .. } => Vec::new(),
-            Shape::Polygon(p) => (0..p.len()).map(|i| (origin + p[i], origin + p[(i + 1) % p.len()])).collect(),
-            Shape::Polyline(p) => p.windows(2).map(|w| (origin + w[0], origin + w[1])).collect(),
-        }
+        self.each_segment(origin).collect()
+    }
+
+    /// The boundary segments, placed at `origin`, one by one (none for a disc).
+    pub fn each_segment(&self, origin: Vec2) -> impl Iterator<Item = (Vec2, Vec2)> + '_ {
+        let (points, closed): (&[Vec2], bool) = match self {
+            Shape::Circle { .. } => (&[], false),
+            Shape::Polygon(p) => (p, true),
+            Shape::Polyline(p) => (p, false),
+        };
+        let n = points.len();
+        let count = if closed { n } else { n.saturating_sub(1) };
+        (0..count).map(move |i| (origin + points[i], origin + points[(i + 1) % n]))
     }
 
     /// Whether `point` is inside the solid shape placed at `origin` (never for a polyline).
