@@ -70,6 +70,11 @@ impl<T: Pooled> ScratchVec<T> {
         ScratchVec(take())
     }
 
+    /// The list as a plain `Vec` (its buffer leaves the pool for good).
+    pub fn into_vec(mut self) -> Vec<T> {
+        std::mem::take(&mut self.0)
+    }
+
     /// The elements of `items`, in a reused buffer.
     pub fn from_iter_in(items: impl IntoIterator<Item = T>) -> Self {
         let mut v = Self::new();

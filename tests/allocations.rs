@@ -1,9 +1,9 @@
 //! Heap allocations of a crowd's planning period in steady state, counted by a counting global
 //! allocator over a few hundred periods after warm-up.
 //!
-//! The target is none. Today sensing, planning and the control steps still allocate their
-//! working lists per robot per period (82 allocations and about 15 KB per robot-period, measured
-//! with this test); the bound keeps that from growing until they draw on reused buffers.
+//! The target is none. Sensing, planning and the control steps draw their working lists from
+//! reused buffers (`bdmp::scratch`, the simulation's kept lists); what is left is the clearance
+//! fallback of the robots in an emergency (a few per period in this crowd).
 
 use bdmp::bench::ring_crowd;
 use bdmp::planner::Detail;
@@ -53,7 +53,10 @@ fn allocations_per_robot_period_in_steady_state() {
     let per = |x: u64| x as f64 / (periods * n) as f64;
     let allocations = per(ALLOCATIONS.load(Ordering::Relaxed) - a0);
     let bytes = per(BYTES.load(Ordering::Relaxed) - b0);
-    println!("{allocations:.2} allocations, {bytes:.0} bytes per robot-period");
-    assert!(allocations <= 85.0, "{allocations:.2} allocations per robot-period, more than the 82 measured");
-    assert!(bytes <= 16_000.0, "{bytes:.0} bytes per robot-period, more than the 14 800 measured");
+    println!(
+        "{allocations:.4} allocations, {bytes:.1} bytes per robot-period ({} allocations in {periods} periods)",
+        ALLOCATIONS.load(Ordering::Relaxed) - a0
+    );
+    assert!(allocations <= 0.02, "{allocations:.4} allocations per robot-period, more than the 0.0085 measured");
+    assert!(bytes <= 40.0, "{bytes:.1} bytes per robot-period, more than the 16.8 measured");
 }

@@ -35,11 +35,15 @@ pub struct PerceivedObstacle {
     pub elements: Vec<SensedElement>,
 }
 
+/// Bytes of name a refillable piece has room for from the start.
+pub(crate) const NAME_ROOM: usize = 32;
+
 impl PerceivedObstacle {
-    /// A piece with no name, no elements and every number zero: a buffer to refill.
+    /// A piece with no name, no elements and every number zero: a buffer to refill, with room
+    /// for a name of [`NAME_ROOM`] bytes (so that refilling it with another name seldom grows it).
     pub fn empty() -> Self {
         PerceivedObstacle {
-            name: String::new(),
+            name: String::with_capacity(NAME_ROOM),
             part: 0,
             is_static: false,
             is_robot: false,

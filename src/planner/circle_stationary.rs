@@ -3,6 +3,7 @@
 //! Lagrange (secular) equation.
 
 use super::objective::Objective;
+use crate::scratch::ScratchVec;
 use crate::Vec2;
 
 /// Root of a convex function `f` (derivative `df`) that changes sign on `(lo, hi)`; `lo_positive`
@@ -68,11 +69,11 @@ fn newton_bracketed(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, mut lo: f64
 /// Lagrange gives `p(μ) = (wx a / (wx + μ), wy b / (wy + μ))` with `|p(μ)| = radius`; the
 /// secular function is monotone left and right of its two poles and convex between them, so
 /// each root is bracketed and found by safeguarded Newton steps to machine precision.
-pub fn circle_stationary_points(objective: &Objective, radius: f64) -> Vec<Vec2> {
+pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVec<Vec2> {
     let (wx, wy) = (objective.weight_x, objective.weight_y);
     let (a, b) = (objective.target.x, objective.target.y);
     let r = radius;
-    let mut out = Vec::with_capacity(6);
+    let mut out = ScratchVec::new();
     if r <= 0.0 {
         out.push(Vec2::ZERO);
         return out;

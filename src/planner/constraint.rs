@@ -7,6 +7,7 @@
 //! its radius Vmax (`planner.speed_limit`, README "What the project chose").
 
 use crate::model::SpeedLimit;
+use crate::scratch::ScratchVec;
 use crate::Vec2;
 
 /// Radius of the constraint circle (29a): `x² + y² <= (T1 amax)²`.
@@ -124,7 +125,8 @@ impl FeasibleSet {
                     }
                 }
                 circle_crossings(r, speed, radius)
-                    .into_iter()
+                    .iter()
+                    .copied()
                     .min_by(|a, b| (*a - p).length().total_cmp(&(*b - p).length()))
                     .unwrap_or(Vec2::new(-r, 0.0))
             }
@@ -136,27 +138,29 @@ impl FeasibleSet {
 /// circle `|p + (Vr, 0)| = vmax`. Subtracting the two equations gives the common chord
 /// `x = ((vmax - Vr)(vmax + Vr) - r²) / (2 Vr)` (factored against cancellation), then
 /// `y = ±sqrt(r² - x²)`; a tangency up to rounding counts as one point.
-pub fn circle_crossings(r: f64, speed: f64, vmax: f64) -> Vec<Vec2> {
+pub fn circle_crossings(r: f64, speed: f64, vmax: f64) -> ScratchVec<Vec2> {
+    let mut out = ScratchVec::new();
     if speed.is_nan() || speed <= 0.0 {
-        return Vec::new();
+        return out;
     }
     let x = ((vmax - speed) * (vmax + speed) - r * r) / (2.0 * speed);
     let mut h2 = r * r - x * x;
     if !h2.is_finite() {
-        return Vec::new();
+        return out;
     }
     if h2 < 0.0 {
         if h2 < -1e-12 * r * r {
-            return Vec::new();
+            return out;
         }
         h2 = 0.0;
     }
     let h = h2.sqrt();
     if h == 0.0 {
-        vec![Vec2::new(x.clamp(-r, r), 0.0)]
+        out.push(Vec2::new(x.clamp(-r, r), 0.0));
     } else {
-        vec![Vec2::new(x, h), Vec2::new(x, -h)]
+        out.extend([Vec2::new(x, h), Vec2::new(x, -h)]);
     }
+    out
 }
 
 #[cfg(test)]
@@ -194,7 +198,7 @@ mod tests {
         for &(speed, vmax) in &[(0.5, 0.5), (0.48, 0.5), (0.52, 0.5), (0.45, 0.5), (0.05, 0.08)] {
             let pts = circle_crossings(0.05, speed, vmax);
             assert_eq!(pts.len(), 2, "two crossings for Vr = {speed}");
-            for p in pts {
+            for &p in pts.iter() {
                 assert!((p.length() - 0.05).abs() < 1e-15, "on the constraint circle: {p}");
                 assert!(((Vec2::new(speed + p.x, p.y)).length() - vmax).abs() < 1e-15, "on the speed circle: {p}");
             }
@@ -213,7 +217,7 @@ mod tests {
         assert!(!f.contains(Vec2::new(-0.049, 0.0)), "nor inside it");
         let touch = circle_crossings(0.05, 0.6, 0.55);
         assert!(!touch.is_empty(), "the circles touch");
-        for p in touch {
+        for &p in touch.iter() {
             // Tangency up to rounding: y = ±sqrt(h²) with h² of a few ulps of r² is ~1e-9.
             assert!((p - Vec2::new(-0.05, 0.0)).length() < 1e-8, "tangent at full braking: {p}");
             assert!(f.contains(p), "and in Ωfea: {p}");

@@ -20,6 +20,7 @@ use super::tangent_angles::tangent_angles;
 use crate::geometry::{angle_of, perp, unit};
 use crate::model::{Fallback, GuardMode, LowSpeedModel, OtherRobots, PlannerParams, SpeedDemand};
 use crate::model::{PerceivedObstacle, Perception};
+use crate::scratch::ScratchVec;
 use crate::sensing::SensedElement;
 use crate::Vec2;
 
@@ -65,9 +66,9 @@ pub struct DecisionSpace {
     /// Ωfea (30).
     pub omega: FeasibleSet,
     /// One constraint per considered obstacle.
-    pub constraints: Vec<ObstacleConstraint>,
+    pub constraints: ScratchVec<ObstacleConstraint>,
     /// For each constraint, the index of its obstacle piece in the perception.
-    pub considered: Vec<usize>,
+    pub considered: ScratchVec<usize>,
     /// Full braking along v: where the fallback starts.
     pub emergency: Vec2,
     /// The planning velocity (the virtual one at rest).
@@ -77,8 +78,10 @@ pub struct DecisionSpace {
     /// The goal terms.
     pub goal: GoalTerms,
     /// Per perceived obstacle piece, what was computed.
-    pub obstacle_records: Vec<ObstacleRecord>,
+    pub obstacle_records: ScratchVec<ObstacleRecord>,
 }
+
+crate::pooled!(ObstacleConstraint, ObstacleRecord, Option<bool>, (Vec2, DecisionSet));
 
 /// Builds the decision-making space (sections 1-5 of docs/METHOD.md) from a perception.
 pub fn decision_space(perception: &Perception, params: &PlannerParams) -> DecisionSpace {
@@ -109,14 +112,14 @@ fn decision_space_with(perception: &Perception, params: &PlannerParams, full: bo
     // as for the paper's cap): centre `(-Vr, 0)` of the exact disc, or `Vmax - Vr` of (29b).
     let omega = FeasibleSet::new(params.speed_limit, radius, perception.max_speed_mps, speed);
 
-    let mut constraints = Vec::with_capacity(perception.obstacles.len());
+    let mut constraints = ScratchVec::new();
     // Threats for the braking fallback: the sum of the actual relative velocities of the
     // considered obstacles on a collision course, and the single most urgent one (least slack
     // li - li0).
     let mut threats = Vec2::ZERO;
     let mut urgent: Option<(f64, Vec2)> = None;
-    let mut records = Vec::with_capacity(perception.obstacles.len());
-    let mut considered_indices = Vec::with_capacity(perception.obstacles.len());
+    let mut records = ScratchVec::new();
+    let mut considered_indices = ScratchVec::new();
     let n_v = perp(e_v);
     let frame = ObstacleFrame { v, heading, e_v, n_v, radius, virtual_velocity };
     for (index, o) in perception.obstacles.iter().enumerate() {
@@ -423,7 +426,7 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
             target: objective.target.to_array(),
         },
         weights: WeightsRecord { k1: params.k1, k2: params.k2 },
-        obstacles: records,
+        obstacles: if full { records.into_vec() } else { Vec::new() },
         candidates: candidates.iter().map(|(q, s)| CandidateRecord { point: q.to_array(), set: *s }).collect(),
         set,
         decision: p.to_array(),
@@ -528,9 +531,10 @@ impl GuardView<'_> {
     /// first ones in order of (set, J, y, index), and the best admitted one of a set is found
     /// by [`Candidates::best`], the scan's answer, which the added points then meet in order.
     fn filter(&self, candidates: &mut Candidates<'_>, choice: &mut Choice) -> GuardOutcome {
-        let mut outcome =
-            GuardOutcome { admitted: vec![None; candidates.len()], added: Vec::new(), changed: false, braked: false };
-        let mut removed: Vec<usize> = Vec::with_capacity(GUARD_REFINED_CANDIDATES);
+        let mut admitted = ScratchVec::new();
+        admitted.resize(candidates.len(), None);
+        let mut outcome = GuardOutcome { admitted, added: ScratchVec::new(), changed: false, braked: false };
+        let mut removed: ScratchVec<usize> = ScratchVec::new();
         for want in [DecisionSet::Avoid, DecisionSet::Safe] {
             let mut k = 0;
             while let Some(i) = candidates.nth_by_cost(k) {
@@ -552,7 +556,7 @@ impl GuardView<'_> {
             }
         }
         let brake = self.braking_point();
-        for &i in &removed {
+        for &i in removed.iter() {
             let q = candidates.point(i);
             let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
             for _ in 0..GUARD_BISECTION_STEPS {
@@ -620,9 +624,9 @@ impl GuardView<'_> {
 /// What the guard did to one step's candidates.
 struct GuardOutcome {
     /// Per candidate, whether the guard admits it (`None`: not asked).
-    admitted: Vec<Option<bool>>,
+    admitted: ScratchVec<Option<bool>>,
     /// The points added on the guard's boundary, with their sets.
-    added: Vec<(Vec2, DecisionSet)>,
+    added: ScratchVec<(Vec2, DecisionSet)>,
     /// Whether the guard changed the choice.
     changed: bool,
     /// Whether it made the robot brake.

@@ -38,6 +38,7 @@
 use super::decision_line::DecisionLine;
 use crate::geometry::closest_point_on_segment;
 use crate::model::{PerceivedObstacle, Perception, SensedElement};
+use crate::scratch::ScratchVec;
 use crate::Vec2;
 
 /// Rounding allowance on the guard's tests, m.
@@ -138,9 +139,11 @@ pub struct Guard {
     /// cap's emergency point above Vmax).
     reach_change: f64,
     /// One line per other robot in sight.
-    pub lines: Vec<GuardLine>,
-    statics: Vec<GuardStatic>,
+    pub lines: ScratchVec<GuardLine>,
+    statics: ScratchVec<GuardStatic>,
 }
+
+crate::pooled!(GuardLine, GuardStatic);
 
 /// Whether a perceived piece never moves for the guard: static obstacles, and halted robots
 /// (perceived as discs that are neither static obstacles nor robots, at rest).
@@ -159,21 +162,24 @@ impl Guard {
         let reach_change = 2.0 * amax * period_s;
         let speed = velocity.length();
         let reach = period_s * (speed + 0.5 * reach_change) + braking_distance(speed + reach_change, amax, period_s);
-        let mut lines: Vec<GuardLine> = Vec::new();
-        let mut seen: Vec<&str> = Vec::new();
-        let mut statics = Vec::new();
-        for o in &perception.obstacles {
-            // Another robot that plans (and brakes) as this one does.
+        let mut lines = ScratchVec::new();
+        let mut statics = ScratchVec::new();
+        let disc_of = |o: &PerceivedObstacle| {
+            o.elements.iter().find_map(|e| match *e {
+                SensedElement::Arc { center, radius_m, .. } => Some((center, radius_m)),
+                SensedElement::Segment { .. } => None,
+            })
+        };
+        for (k, o) in perception.obstacles.iter().enumerate() {
+            // Another robot that plans (and brakes) as this one does: one line per robot, from
+            // its first piece with a disc.
             if o.is_robot {
-                if seen.contains(&o.name.as_str()) {
+                let Some((center, other_radius)) = disc_of(o) else { continue };
+                let seen =
+                    perception.obstacles[..k].iter().any(|p| p.is_robot && p.name == o.name && disc_of(p).is_some());
+                if seen {
                     continue;
                 }
-                let disc = o.elements.iter().find_map(|e| match *e {
-                    SensedElement::Arc { center, radius_m, .. } => Some((center, radius_m)),
-                    SensedElement::Segment { .. } => None,
-                });
-                let Some((center, other_radius)) = disc else { continue };
-                seen.push(&o.name);
                 let other_end = center + braking_reach(o.velocity, amax, period_s);
                 let (c1, c2) = closest_points(Vec2::ZERO, own_end, center, other_end);
                 let gap = c2 - c1;
@@ -186,7 +192,7 @@ impl Guard {
                     let now = segment_element_distance(Vec2::ZERO, own_end, e);
                     let required_m = (radius_m + gap_m).min(now);
                     let out_of_reach = e.distance() > reach + required_m + 1e-6;
-                    statics.push(GuardStatic { element: e.clone(), required_m, out_of_reach });
+                    statics.push(GuardStatic { element: *e, required_m, out_of_reach });
                 }
             }
         }

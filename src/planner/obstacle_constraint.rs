@@ -65,18 +65,15 @@ impl ExactCone {
     }
 
     /// The lines through the two boundary rays (none when the cone is every direction).
-    pub fn lines(&self) -> Vec<DecisionLine> {
-        if self.half_width_rad >= PI {
-            return Vec::new();
-        }
-        let apex = self.apex();
-        [self.center_rad + self.half_width_rad, self.center_rad - self.half_width_rad]
-            .iter()
-            .map(|&a| {
+    pub fn lines(&self) -> impl Iterator<Item = DecisionLine> {
+        let edges = (self.half_width_rad < PI).then(|| {
+            let apex = self.apex();
+            [self.center_rad + self.half_width_rad, self.center_rad - self.half_width_rad].map(|a| {
                 let normal = perp(unit(a));
                 DecisionLine { normal, offset: normal.dot(apex) }
             })
-            .collect()
+        });
+        edges.into_iter().flatten()
     }
 }
 

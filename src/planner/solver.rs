@@ -9,6 +9,7 @@ use super::constraint::{circle_crossings, FeasibleSet};
 use super::decision_line::DecisionLine;
 use super::objective::Objective;
 use super::obstacle_constraint::ObstacleConstraint;
+use crate::scratch::ScratchVec;
 use crate::Vec2;
 use serde::{Deserialize, Serialize};
 
@@ -58,7 +59,7 @@ fn line_crossing(l1: &DecisionLine, l2: &DecisionLine) -> Option<Vec2> {
 /// the circle's centre, where [`circle_stationary_points`] applies to the shifted target.
 fn speed_circle_stationary_points(objective: &Objective, centre: Vec2, radius: f64, out: &mut Vec<Vec2>) {
     let shifted = Objective { target: objective.target - centre, ..*objective };
-    out.extend(circle_stationary_points(&shifted, radius).into_iter().map(|q| q + centre));
+    out.extend(circle_stationary_points(&shifted, radius).iter().map(|&q| q + centre));
 }
 
 /// The crossings of a line with the circle `|p - centre| = radius`.
@@ -99,9 +100,9 @@ pub(super) fn better(a: (f64, Vec2), b: (f64, Vec2)) -> bool {
 /// Every point that can be the minimiser of J over a piece of Ωfea cut by the constraints'
 /// boundary lines (see [`solve`]), in the enumeration's fixed order, kept where finite and
 /// inside Ωfea.
-fn enumerate(objective: &Objective, omega: &FeasibleSet, constraints: &[ObstacleConstraint]) -> Vec<Vec2> {
+fn enumerate(objective: &Objective, omega: &FeasibleSet, constraints: &[ObstacleConstraint]) -> ScratchVec<Vec2> {
     let r = omega.radius;
-    let mut lines = Vec::with_capacity(3 * constraints.len() + 1);
+    let mut lines: ScratchVec<DecisionLine> = ScratchVec::new();
     if let Some(cap_x) = omega.speed_cap_x() {
         lines.push(DecisionLine { normal: Vec2::X, offset: cap_x });
     }
@@ -111,9 +112,9 @@ fn enumerate(objective: &Objective, omega: &FeasibleSet, constraints: &[Obstacle
     // A line that misses the constraint disc holds no feasible candidate.
     lines.retain(|l| l.offset.abs() <= r * (1.0 + 1e-9));
 
-    let mut points = Vec::with_capacity(8 + lines.len() * (lines.len() + 3));
+    let mut points = ScratchVec::new();
     points.push(objective.target);
-    points.extend(circle_stationary_points(objective, r));
+    points.extend(circle_stationary_points(objective, r).iter().copied());
     for (i, l) in lines.iter().enumerate() {
         points.push(project_on_line(objective, l));
         line_circle_crossings(l, r, &mut points);
@@ -132,10 +133,10 @@ fn enumerate(objective: &Objective, omega: &FeasibleSet, constraints: &[Obstacle
     let speed_circle = omega.speed_disc().filter(|(c, radius)| (radius + c.x).abs() <= r * (1.0 + 1e-9));
     if let Some((centre, speed_radius)) = speed_circle {
         speed_circle_stationary_points(objective, centre, speed_radius, &mut points);
-        for l in &lines {
+        for l in lines.iter() {
             line_shifted_circle_crossings(l, centre, speed_radius, &mut points);
         }
-        points.extend(circle_crossings(r, -centre.x, speed_radius));
+        points.extend(circle_crossings(r, -centre.x, speed_radius).iter().copied());
         points.push(Vec2::new(-r, 0.0));
     }
     points.retain(|p| p.is_finite() && omega.contains(*p));
@@ -166,7 +167,7 @@ pub fn solve_by_full_enumeration(
     let mut best_avoid: Option<(f64, Vec2)> = None;
     let mut best_safe: Option<(f64, Vec2)> = None;
     let mut candidates = Vec::new();
-    for p in enumerate(objective, omega, constraints) {
+    for &p in enumerate(objective, omega, constraints).iter() {
         let j = objective.eval(p);
         let class = classify(constraints, p);
         let slot = match class {
@@ -204,13 +205,15 @@ enum Known {
 /// most of a step's cost).
 #[derive(Debug, Clone)]
 pub struct Candidates<'a> {
-    points: Vec<Vec2>,
-    costs: Vec<f64>,
-    known: Vec<Known>,
+    points: ScratchVec<Vec2>,
+    costs: ScratchVec<f64>,
+    known: ScratchVec<Known>,
     /// The indices in order of (J, y, index).
-    order: Vec<u32>,
+    order: ScratchVec<u32>,
     constraints: &'a [ObstacleConstraint],
 }
+
+crate::pooled!(Known, Key, DecisionLine);
 
 /// A candidate's place in the order of (J, y, index).
 #[derive(Debug, Clone, Copy)]
@@ -247,13 +250,15 @@ fn within_tie_window(top: f64, j: f64) -> bool {
 }
 
 impl<'a> Candidates<'a> {
-    fn new(objective: &Objective, points: Vec<Vec2>, constraints: &'a [ObstacleConstraint]) -> Self {
-        let costs: Vec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
-        let mut keys: Vec<Key> =
+    fn new(objective: &Objective, points: ScratchVec<Vec2>, constraints: &'a [ObstacleConstraint]) -> Self {
+        let costs: ScratchVec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
+        let mut keys: ScratchVec<Key> =
             (0..points.len()).map(|i| Key { cost: costs[i], y: points[i].y, index: i as u32 }).collect();
         keys.sort_unstable();
         let order = keys.iter().map(|k| k.index).collect();
-        Candidates { known: vec![Known::Nothing; points.len()], points, costs, order, constraints }
+        let mut known = ScratchVec::new();
+        known.resize(points.len(), Known::Nothing);
+        Candidates { known, points, costs, order, constraints }
     }
 
     /// The `k`-th candidate in order of (J, y, index) (`None`: fewer than `k + 1`).
@@ -331,7 +336,7 @@ impl<'a> Candidates<'a> {
     /// meet one another in enumeration order, as in the scan of `K` alone that this function
     /// runs last. So both scans end on the same candidate.
     pub fn best(&mut self, mut admits: impl FnMut(&mut Self, usize) -> bool) -> Option<usize> {
-        let mut members: Vec<usize> = Vec::new();
+        let mut members: ScratchVec<usize> = ScratchVec::new();
         let mut top: Option<f64> = None;
         let mut k = 0;
         while let Some(i) = self.nth_by_cost(k) {
@@ -347,7 +352,7 @@ impl<'a> Candidates<'a> {
         }
         members.sort_unstable();
         let mut kept: Option<usize> = None;
-        for i in members {
+        for &i in members.iter() {
             if kept.is_none_or(|b| better((self.costs[i], self.points[i]), (self.costs[b], self.points[b]))) {
                 kept = Some(i);
             }

@@ -181,6 +181,34 @@ pub(crate) fn map_in_order<T: Send>(pool: &Pool, count: usize, f: &(dyn Fn(usize
     parts.into_iter().flat_map(|p| p.1).collect()
 }
 
+/// Calls `f(i, &mut items[i])` for every item, on the pool's threads in chunks of [`CHUNK`]
+/// taken in turn (each chunk by one thread), so that each item is refilled in place.
+pub(crate) fn fill_in_order<T: Send>(pool: &Pool, items: &mut [T], f: &(dyn Fn(usize, &mut T) + Sync)) {
+    struct Items<T>(*mut T);
+    // SAFETY: each chunk of the slice is handed to exactly one thread (below).
+    unsafe impl<T: Send> Sync for Items<T> {}
+    let count = items.len();
+    let base = Items(items.as_mut_ptr());
+    let base = &base;
+    let next = AtomicUsize::new(0);
+    let job = || loop {
+        let chunk = next.fetch_add(1, Ordering::Relaxed);
+        let start = chunk * CHUNK;
+        if start >= count {
+            break;
+        }
+        let end = (start + CHUNK).min(count);
+        // SAFETY: `start..end` lies in the slice, and the atomic counter gives each chunk index
+        // to one thread only, so no two threads ever hold the same item; `items` stays borrowed
+        // mutably until `run` has returned, after every thread's last use.
+        let part = unsafe { std::slice::from_raw_parts_mut(base.0.add(start), end - start) };
+        for (k, item) in part.iter_mut().enumerate() {
+            f(start + k, item);
+        }
+    };
+    pool.run(&job);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -192,6 +220,18 @@ mod tests {
             for count in [0, 1, CHUNK - 1, CHUNK, 10 * CHUNK + 3] {
                 let out = map_in_order(&pool, count, &|i| i * i);
                 assert_eq!(out, (0..count).map(|i| i * i).collect::<Vec<_>>(), "{threads} threads, {count}");
+            }
+        }
+    }
+
+    #[test]
+    fn fill_in_order_refills_every_item_once() {
+        for threads in [1, 2, 3] {
+            let pool = Pool::new(threads);
+            for count in [0, 1, CHUNK + 1, 20 * CHUNK + 5] {
+                let mut items = vec![0usize; count];
+                fill_in_order(&pool, &mut items, &|i, x| *x += i * 3 + 1);
+                assert_eq!(items, (0..count).map(|i| i * 3 + 1).collect::<Vec<_>>(), "{threads} threads, {count}");
             }
         }
     }

@@ -7,6 +7,7 @@ use super::state::{ObstacleInstance, RobotState};
 use crate::dynamics::{computed_torque, reference_at, tracking_control, PlantState, Reference};
 use crate::planner::{Decision, DecisionSet, Detail};
 use crate::scenario::Scenario;
+use crate::scratch::ScratchVec;
 use crate::sensing::{perceive_into, ObstacleView, PerceptionBuffer, RobotView, SceneView, SpatialGrid};
 use crate::Vec2;
 use std::cell::RefCell;
@@ -44,10 +45,12 @@ pub struct PeriodOutput {
     /// Time at the period's start.
     pub time_s: f64,
     /// Each robot's position and velocity at the period's start, in scene order.
-    pub start_states: Vec<PlantState>,
+    pub start_states: ScratchVec<PlantState>,
     /// One decision per robot, in scene order.
-    pub decisions: Vec<Decision>,
+    pub decisions: ScratchVec<Decision>,
 }
+
+crate::pooled!(PlantState, Decision, (Decision, f64), (Vec2, Vec2), Reference, RobotBody, crate::model::PlannerKind);
 
 #[derive(Debug, Clone, Default)]
 struct Accumulator {
@@ -94,9 +97,18 @@ pub struct Simulation {
     pool: Option<super::pool::Pool>,
     /// How much of each decision record is filled in.
     detail: Detail,
+    /// Kept from period to period and refilled in place (their lists reused): the robots as
+    /// the planners see them, the spatial indexes, and each robot's neighbours.
+    views: Vec<RobotView>,
+    robot_index: SpatialGrid,
+    obstacle_index: SpatialGrid,
+    near: Vec<(Vec<usize>, Vec<usize>)>,
 }
 
 const ROBOT_ID_BASE: u64 = 1 << 40;
+
+/// Neighbours a robot's lists have room for from the start.
+const NEAR_ROOM: usize = 64;
 
 /// Crowds at least this large are planned on several threads.
 const PARALLEL_MIN_ROBOTS: usize = 64;
@@ -120,8 +132,12 @@ impl Simulation {
             threads: std::thread::available_parallelism().map_or(1, |n| n.get()).min(8),
             pool: None,
             detail: Detail::Full,
+            views: Vec::new(),
+            robot_index: SpatialGrid::default(),
+            obstacle_index: SpatialGrid::default(),
+            near: Vec::new(),
         };
-        let states = sim.obstacle_states(0.0);
+        let states = sim.states_at(0.0);
         sim.measure(0.0, &states, None, None);
         sim
     }
@@ -176,15 +192,21 @@ impl Simulation {
 
     /// Obstacle positions and velocities at `t_s`.
     pub fn obstacle_states(&self, t_s: f64) -> Vec<(Vec2, Vec2)> {
+        self.states_at(t_s).into_vec()
+    }
+
+    /// [`Simulation::obstacle_states`] in a reused buffer.
+    fn states_at(&self, t_s: f64) -> ScratchVec<(Vec2, Vec2)> {
         self.obstacles.iter().map(|o| o.motion.state_at(t_s)).collect()
     }
 
-    fn robot_views(&self) -> Vec<RobotView> {
-        self.robots
-            .iter()
-            .enumerate()
-            .map(|(i, r)| RobotView {
-                name: r.name.clone(),
+    /// Refills `self.views` with the robots as the planners see them now (names copied only
+    /// when they are first needed).
+    fn refresh_views(&mut self) {
+        self.views.truncate(self.robots.len());
+        for (i, r) in self.robots.iter().enumerate() {
+            let view = RobotView {
+                name: String::new(),
                 position: r.state.position,
                 velocity: r.state.velocity,
                 radius_m: r.radius_m,
@@ -192,31 +214,41 @@ impl Simulation {
                 max_speed_mps: r.max_speed_mps,
                 max_accel_mps2: r.max_accel_mps2,
                 halted: self.halted[i],
-            })
-            .collect()
+            };
+            match self.views.get_mut(i) {
+                Some(v) => {
+                    let name = std::mem::take(&mut v.name);
+                    *v = RobotView { name, ..view };
+                    if v.name != r.name {
+                        v.name.clone_from(&r.name);
+                    }
+                }
+                None => self.views.push(RobotView { name: r.name.clone(), ..view }),
+            }
+        }
     }
 
-    fn robot_grid(&self) -> SpatialGrid {
-        SpatialGrid::build(
+    /// Rebuilds the spatial indexes in place: robots now, obstacles at `states`.
+    fn refresh_indexes(&mut self, states: &[(Vec2, Vec2)]) {
+        self.robot_index.rebuild(
             self.grid_cell_m,
             self.robots.iter().enumerate().map(|(i, r)| {
                 let e = Vec2::splat(r.radius_m);
                 (i, (r.state.position - e, r.state.position + e))
             }),
-        )
-    }
-
-    fn obstacle_grid(&self, states: &[(Vec2, Vec2)]) -> SpatialGrid {
-        SpatialGrid::build(
+        );
+        self.obstacle_index.rebuild(
             self.grid_cell_m,
             self.obstacles.iter().zip(states).enumerate().map(|(i, (o, s))| (i, o.shape.bounds(s.0))),
-        )
+        );
     }
 
     /// Senses and plans for every robot at the current time, without advancing.
     pub fn plan(&mut self) -> PeriodOutput {
         let t0 = self.time_s();
-        let states = self.obstacle_states(t0);
+        let states = self.states_at(t0);
+        self.refresh_views();
+        self.refresh_indexes(&states);
         let views: Vec<ObstacleView<'_>> = self
             .obstacles
             .iter()
@@ -229,21 +261,18 @@ impl Simulation {
                 is_static: o.motion.is_static(),
             })
             .collect();
-        let robots = self.robot_views();
-        let robot_grid = self.robot_grid();
-        let obstacle_grid = self.obstacle_grid(&states);
         let scene = SceneView {
             time_s: t0,
-            robots: &robots,
+            robots: &self.views,
             obstacles: &views,
-            robot_grid: &robot_grid,
-            obstacle_grid: &obstacle_grid,
+            robot_grid: &self.robot_index,
+            obstacle_grid: &self.obstacle_index,
         };
         let params = &self.scenario.planner;
         let sensor = &self.scenario.sensor;
         let (range, margin, occlusion) = (sensor.range_m, params.margin_m, sensor.occlusion);
         let detail = self.detail;
-        let kinds: Vec<_> = self.robots.iter().map(|r| r.planner.unwrap_or(params.kind)).collect();
+        let kinds: ScratchVec<_> = self.robots.iter().map(|r| r.planner.unwrap_or(params.kind)).collect();
         let plan_one = |i: usize| {
             PERCEPTION.with_borrow_mut(|buffer| {
                 let perception = perceive_into(&scene, i, range, margin, occlusion, buffer);
@@ -255,17 +284,19 @@ impl Simulation {
         // Each robot's plan depends only on the scene at the period's start, so large crowds are
         // planned by a persistent pool of threads; the results are gathered in scene order,
         // bit-identical to a single thread (`super::pool`).
-        let count = robots.len();
-        let results: Vec<(Decision, f64)> = if count >= PARALLEL_MIN_ROBOTS && self.threads > 1 {
+        let count = self.views.len();
+        let mut decisions = ScratchVec::new();
+        if count >= PARALLEL_MIN_ROBOTS && self.threads > 1 {
             let pool = self.pool.get_or_insert_with(|| super::pool::Pool::new(self.threads));
-            super::pool::map_in_order(pool, count, &plan_one)
+            for (d, us) in super::pool::map_in_order(pool, count, &plan_one) {
+                self.decide_us.add(us);
+                decisions.push(d);
+            }
         } else {
-            (0..count).map(plan_one).collect()
-        };
-        let mut decisions = Vec::with_capacity(results.len());
-        for (d, us) in results {
-            self.decide_us.add(us);
-            decisions.push(d);
+            for (d, us) in (0..count).map(plan_one) {
+                self.decide_us.add(us);
+                decisions.push(d);
+            }
         }
         PeriodOutput { time_s: t0, start_states: self.robots.iter().map(|r| r.state).collect(), decisions }
     }
@@ -317,17 +348,18 @@ impl Simulation {
             a.last_accel = Some(d.acceleration);
             a.turn_signs.observe(d.record.decision[1], d.record.constraint_radius);
         }
-        let references: Vec<Reference> =
+        let references: ScratchVec<Reference> =
             self.robots.iter().map(|r| Reference { start: r.state, acceleration: r.planned_accel }).collect();
-        let neighbours = self.neighbours();
+        self.refresh_neighbours();
+        let neighbours = std::mem::take(&mut self.near);
         let n = self.scenario.control.substeps;
         let dt = t1 / f64::from(n);
         let (k2, k3) = (self.scenario.control.velocity_gain_per_s, self.scenario.control.position_gain_per_s2);
         // Obstacle states at the ends of each control step, each computed once.
-        let mut states_a = self.obstacle_states(t0);
+        let mut states_a = self.states_at(t0);
         for k in 0..n {
             let tau_s = f64::from(k) * dt;
-            let mut before = Vec::with_capacity(self.robots.len());
+            let mut before: ScratchVec<PlantState> = ScratchVec::new();
             for ((r, reference), &halted) in self.robots.iter_mut().zip(&references).zip(&self.halted) {
                 before.push(r.state);
                 if halted {
@@ -340,14 +372,16 @@ impl Simulation {
                 r.state = r.plant.step(r.state, torque, dt);
             }
             let t = t0 + f64::from(k + 1) * dt;
-            let states_b = self.obstacle_states(t);
+            let states_b = self.states_at(t);
             self.resolve_contacts(&before, (t - dt, &states_a), (t, &states_b), &neighbours);
             if let Some((what, i)) = self.non_finite() {
+                self.near = neighbours;
                 return Err(self.fail(what, i, t));
             }
             self.measure(t, &states_b, Some((&before, dt)), Some(&neighbours));
             states_a = states_b;
         }
+        self.near = neighbours;
         self.periods += 1;
         Ok(out)
     }
@@ -374,7 +408,7 @@ impl Simulation {
                 is_static: o.motion.is_static(),
             })
             .collect();
-        let mut bodies: Vec<RobotBody> = self
+        let mut bodies: ScratchVec<RobotBody> = self
             .robots
             .iter()
             .zip(before)
@@ -424,29 +458,32 @@ impl Simulation {
         }
     }
 
-    /// For each robot, the obstacles and other robots that can come within sensor range of it
-    /// during the next period (queried once a period, used at every control step).
-    fn neighbours(&self) -> Vec<(Vec<usize>, Vec<usize>)> {
+    /// Refills `self.near`: for each robot, the obstacles and other robots that can come within
+    /// sensor range of it during the next period (queried once a period, used at every control
+    /// step).
+    fn refresh_neighbours(&mut self) {
         let t = self.time_s();
-        let states = self.obstacle_states(t);
-        let obstacle_grid = self.obstacle_grid(&states);
-        let robot_grid = self.robot_grid();
+        let states = self.states_at(t);
+        self.refresh_indexes(&states);
         // Anything closing at up to twice the fastest speed in the scene within one period.
         let fastest = self.robots.iter().map(|r| r.max_speed_mps).fold(0.0, f64::max)
             + states.iter().map(|s| s.1.length()).fold(0.0, f64::max);
         let reach = self.scenario.sensor.range_m + 2.0 * fastest * self.scenario.planner.period_s;
-        let near = |i: usize| {
-            let p = self.robots[i].state.position;
-            let mut others = robot_grid.query(p, reach);
+        let (robots, robot_grid, obstacle_grid) = (&self.robots, &self.robot_index, &self.obstacle_index);
+        let near = |i: usize, (obstacles, others): &mut (Vec<usize>, Vec<usize>)| {
+            let p = robots[i].state.position;
+            robot_grid.query_into(p, reach, others);
             others.retain(|&j| j != i);
-            (obstacle_grid.query(p, reach), others)
+            obstacle_grid.query_into(p, reach, obstacles);
         };
+        // Room for a dense crowd from the start, so that the lists seldom grow later.
+        self.near.resize_with(robots.len(), || (Vec::with_capacity(NEAR_ROOM), Vec::with_capacity(NEAR_ROOM)));
         // Per robot and pure: on the planning threads where the crowd has them.
         match &self.pool {
-            Some(pool) if self.robots.len() >= PARALLEL_MIN_ROBOTS => {
-                super::pool::map_in_order(pool, self.robots.len(), &near)
+            Some(pool) if robots.len() >= PARALLEL_MIN_ROBOTS => {
+                super::pool::fill_in_order(pool, &mut self.near, &near)
             }
-            _ => (0..self.robots.len()).map(near).collect(),
+            _ => self.near.iter_mut().enumerate().for_each(|(i, n)| near(i, n)),
         }
     }
 
@@ -464,7 +501,8 @@ impl Simulation {
         let neighbours = match neighbours {
             Some(n) => n,
             None => {
-                queried = self.neighbours();
+                self.refresh_neighbours();
+                queried = std::mem::take(&mut self.near);
                 &queried
             }
         };
