@@ -215,33 +215,20 @@ pub struct Candidates<'a> {
 
 crate::pooled!(Known, Key, DecisionLine);
 
-/// A candidate's place in the order of (J, y, index).
-#[derive(Debug, Clone, Copy)]
+/// A candidate's place in the order of (J, y, index): J and y as the integers whose order is
+/// [`f64::total_cmp`]'s ([`total_order_key`]), so that a comparison is one of integers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 struct Key {
-    cost: f64,
-    y: f64,
+    cost: i64,
+    y: i64,
     index: u32,
 }
 
-impl Ord for Key {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.cost.total_cmp(&other.cost).then(self.y.total_cmp(&other.y)).then(self.index.cmp(&other.index))
-    }
+/// The integer that orders `x` as [`f64::total_cmp`] does (the same transformation of the bits).
+fn total_order_key(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ ((((bits >> 63) as u64) >> 1) as i64)
 }
-
-impl PartialOrd for Key {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl PartialEq for Key {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == std::cmp::Ordering::Equal
-    }
-}
-
-impl Eq for Key {}
 
 /// `J` within the tie tolerance of [`better`], widened twice over so that rounding in the
 /// comparison can never leave out a candidate the scan could keep (see [`Candidates::best`]).
@@ -252,8 +239,9 @@ fn within_tie_window(top: f64, j: f64) -> bool {
 impl<'a> Candidates<'a> {
     fn new(objective: &Objective, points: ScratchVec<Vec2>, constraints: &'a [ObstacleConstraint]) -> Self {
         let costs: ScratchVec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
-        let mut keys: ScratchVec<Key> =
-            (0..points.len()).map(|i| Key { cost: costs[i], y: points[i].y, index: i as u32 }).collect();
+        let mut keys: ScratchVec<Key> = (0..points.len())
+            .map(|i| Key { cost: total_order_key(costs[i]), y: total_order_key(points[i].y), index: i as u32 })
+            .collect();
         keys.sort_unstable();
         let order = keys.iter().map(|k| k.index).collect();
         let mut known = ScratchVec::new();
@@ -411,6 +399,33 @@ mod tests {
 
     fn obj(target: Vec2) -> Objective {
         Objective { weight_x: 0.8, weight_y: 1.0, target }
+    }
+
+    #[test]
+    fn the_integer_key_orders_as_total_cmp() {
+        let xs = [
+            f64::NEG_INFINITY,
+            -1e300,
+            -2.5,
+            -1.0,
+            -f64::MIN_POSITIVE,
+            -0.0,
+            0.0,
+            f64::MIN_POSITIVE,
+            1e-300,
+            0.1,
+            1.0,
+            2.5,
+            1e300,
+            f64::INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
+        for &a in &xs {
+            for &b in &xs {
+                assert_eq!(total_order_key(a).cmp(&total_order_key(b)), a.total_cmp(&b), "{a} vs {b}");
+            }
+        }
     }
 
     #[test]
