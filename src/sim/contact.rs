@@ -64,6 +64,7 @@ impl RobotBody {
 }
 
 /// An obstacle during one control step: its origin moves from `from` to `to`.
+#[derive(Clone, Copy)]
 pub(super) struct ObstacleBody<'a> {
     pub shape: &'a Shape,
     pub from: Vec2,
@@ -143,31 +144,64 @@ pub(super) fn earliest_contact(
             best = Some(e);
         }
     };
-    for (i, (near_obstacles, near_robots)) in near.iter().enumerate() {
+    for i in 0..near.len() {
         let r = &robots[i];
-        for &k in near_obstacles {
-            let o = &obstacles[k];
-            // A halted robot is met only by what moves, unless something pushed it into a
-            // static obstacle (a mover, or another pushed robot): then it is pushed out again.
-            if obstacle_gap(r, o, 1.0).0 < 0.0 {
-                offer(ContactEvent {
-                    robot: i,
-                    other: Other::Obstacle(k),
-                    s: first_touch(|s| obstacle_gap(r, o, s).0),
-                });
-            }
-        }
-        for &j in near_robots {
-            let q = &robots[j];
-            if j <= i && near.get(j).is_some_and(|n| n.1.contains(&i)) {
-                continue;
-            }
-            if robot_gap(r, q, 1.0).0 < 0.0 {
-                offer(ContactEvent { robot: i, other: Other::Robot(j), s: first_touch(|s| robot_gap(r, q, s).0) });
+        overlaps_at_end(
+            i,
+            r,
+            |k| obstacles[k],
+            |j| robots[j],
+            near,
+            |other| {
+                let s = match other {
+                    Other::Obstacle(k) => first_touch(|s| obstacle_gap(r, &obstacles[k], s).0),
+                    Other::Robot(j) => first_touch(|s| robot_gap(r, &robots[j], s).0),
+                };
+                offer(ContactEvent { robot: i, other, s });
+                true
+            },
+        );
+    }
+    best
+}
+
+/// The candidates of robot `i` (its body `r`) that overlap it at the end of the step, as
+/// [`earliest_contact`] tests them from robot `i`'s side (each pair of robots once), handed
+/// to `found` in order until it returns `false`; whether any was found. Bodies are given by
+/// index (`obstacle(k)`, `robot(j)`), so that a caller can test a step without building them
+/// all.
+pub(super) fn overlaps_at_end<'a>(
+    i: usize,
+    r: &RobotBody,
+    obstacle: impl Fn(usize) -> ObstacleBody<'a>,
+    robot: impl Fn(usize) -> RobotBody,
+    near: &[(Vec<usize>, Vec<usize>)],
+    mut found: impl FnMut(Other) -> bool,
+) -> bool {
+    let (near_obstacles, near_robots) = &near[i];
+    let mut any = false;
+    for &k in near_obstacles {
+        // A halted robot is met only by what moves, unless something pushed it into a static
+        // obstacle (a mover, or another pushed robot): then it is pushed out again.
+        if obstacle_gap(r, &obstacle(k), 1.0).0 < 0.0 {
+            any = true;
+            if !found(Other::Obstacle(k)) {
+                return true;
             }
         }
     }
-    best
+    for &j in near_robots {
+        if j <= i && near.get(j).is_some_and(|n| n.1.contains(&i)) {
+            continue;
+        }
+        if robot_gap(r, &robot(j), 1.0).0 < 0.0 {
+            any = true;
+            if !found(Other::Robot(j)) {
+                return true;
+            }
+        }
+    }
+    any
 }
 
 /// What resolving one event did to each robot involved: `(robot, first contact if new)`.

@@ -1,7 +1,7 @@
 //! The simulation loop: every period each robot senses, plans (BDMP) and then tracks its
 //! plan at the control rate; obstacles move; clearances are measured on the true shapes.
 
-use super::contact::{earliest_contact, resolve, Contact, ObstacleBody, Other, RobotBody, TOUCH_M};
+use super::contact::{earliest_contact, overlaps_at_end, resolve, Contact, ObstacleBody, Other, RobotBody, TOUCH_M};
 use super::metrics::{Metrics, RobotMetrics, TimingHistogram};
 use super::state::{ObstacleInstance, RobotState};
 use crate::dynamics::{computed_torque, reference_at, tracking_control, PlantState, Reference};
@@ -103,6 +103,10 @@ pub struct Simulation {
     robot_index: SpatialGrid,
     obstacle_index: SpatialGrid,
     near: Vec<(Vec<usize>, Vec<usize>)>,
+    /// Each robot's states over the period's control steps ([`Simulation::track_ahead`]).
+    tracks: Vec<Vec<PlantState>>,
+    /// Each robot's first control step that the loop must take itself.
+    first_stop: Vec<u32>,
 }
 
 const ROBOT_ID_BASE: u64 = 1 << 40;
@@ -136,6 +140,8 @@ impl Simulation {
             robot_index: SpatialGrid::default(),
             obstacle_index: SpatialGrid::default(),
             near: Vec::new(),
+            tracks: Vec::new(),
+            first_stop: Vec::new(),
         };
         let states = sim.states_at(0.0);
         sim.measure(0.0, &states, None, None);
@@ -356,8 +362,13 @@ impl Simulation {
         let dt = t1 / f64::from(n);
         let (k2, k3) = (self.scenario.control.velocity_gain_per_s, self.scenario.control.position_gain_per_s2);
         // Obstacle states at the ends of each control step, each computed once.
-        let mut states_a = self.states_at(t0);
-        for k in 0..n {
+        let mut timeline: ScratchVec<(Vec2, Vec2)> = ScratchVec::new();
+        for k in 0..=n {
+            timeline.extend(self.states_at(t0 + f64::from(k) * dt).iter().copied());
+        }
+        let ahead = self.track_ahead(&references, &neighbours, t0, dt, &timeline);
+        let mut states_a = self.states_at(t0 + f64::from(ahead) * dt);
+        for k in ahead..n {
             let tau_s = f64::from(k) * dt;
             let mut before: ScratchVec<PlantState> = ScratchVec::new();
             for ((r, reference), &halted) in self.robots.iter_mut().zip(&references).zip(&self.halted) {
@@ -384,6 +395,95 @@ impl Simulation {
         self.near = neighbours;
         self.periods += 1;
         Ok(out)
+    }
+
+    /// The period's control steps run ahead robot by robot, as far as they are certainly the
+    /// steps [`Simulation::step_period`]'s loop would take: each robot's own steps depend only on
+    /// its reference and its state as long as no contact changes them. Three passes, each on the
+    /// planning threads where the crowd has them: every robot's `n` control steps; the first
+    /// step at which a robot overlaps a candidate at the step's end (exactly when the contact
+    /// search would find one: [`overlaps_at_end`]) or its state is not finite; the metrics of
+    /// every step before the first such step of any robot. The robots are left at that step,
+    /// and its number is returned (`n`: the whole period), from which the loop goes on one step
+    /// at a time. The same operations on the same numbers as the loop: bit-identical.
+    fn track_ahead(
+        &mut self,
+        references: &[Reference],
+        neighbours: &[(Vec<usize>, Vec<usize>)],
+        t0: f64,
+        dt: f64,
+        timeline: &[(Vec2, Vec2)],
+    ) -> u32 {
+        let n = self.scenario.control.substeps;
+        let (k2, k3) = (self.scenario.control.velocity_gain_per_s, self.scenario.control.position_gain_per_s2);
+        let count = self.robots.len();
+        let m = self.obstacles.len();
+        let pool = self.pool.as_ref().filter(|_| count >= PARALLEL_MIN_ROBOTS && self.threads > 1);
+        let (robots, halted, obstacles) = (&self.robots, &self.halted, &self.obstacles);
+        self.tracks.resize_with(count, Vec::new);
+        let integrate = |i: usize, track: &mut Vec<PlantState>| {
+            let (r, reference) = (&robots[i], &references[i]);
+            let mut state = r.state;
+            track.clear();
+            track.push(state);
+            for k in 0..n {
+                if halted[i] {
+                    state.velocity = Vec2::ZERO;
+                } else {
+                    let desired = reference_at(reference, f64::from(k) * dt);
+                    let u = tracking_control(reference, &desired, &state, k2, k3);
+                    let torque = computed_torque(&r.estimate, u, state.velocity);
+                    state = r.plant.step(state, torque, dt);
+                }
+                track.push(state);
+            }
+        };
+        for_each_robot(pool, &mut self.tracks, &integrate);
+        let tracks = &self.tracks;
+        let body = |j: usize, k: usize| RobotBody {
+            from: tracks[j][k].position,
+            to: tracks[j][k + 1].position,
+            velocity: tracks[j][k + 1].velocity,
+            radius_m: robots[j].radius_m,
+            halted: halted[j],
+        };
+        let detect = |i: usize, first: &mut u32| {
+            *first = n;
+            for k in 0..n as usize {
+                let now = tracks[i][k + 1];
+                let obstacle = |o: usize| ObstacleBody {
+                    shape: &obstacles[o].shape,
+                    from: timeline[k * m + o].0,
+                    to: timeline[(k + 1) * m + o].0,
+                    velocity: timeline[(k + 1) * m + o].1,
+                    is_static: obstacles[o].motion.is_static(),
+                };
+                if !now.position.is_finite()
+                    || !now.velocity.is_finite()
+                    || overlaps_at_end(i, &body(i, k), obstacle, |j| body(j, k), neighbours, |_| false)
+                {
+                    *first = k as u32;
+                    return;
+                }
+            }
+        };
+        self.first_stop.resize(count, n);
+        for_each_robot(pool, &mut self.first_stop, &detect);
+        let ahead = self.first_stop.iter().copied().min().unwrap_or(n);
+        let gauge = Gauge { scenario: &self.scenario, robots, obstacles };
+        let measure = |i: usize, a: &mut Accumulator| {
+            for k in 0..ahead as usize {
+                let t = t0 + f64::from(k as u32 + 1) * dt;
+                let states = &timeline[(k + 1) * m..(k + 2) * m];
+                let step = Some((tracks[i][k], dt, false));
+                gauge.measure(i, a, &neighbours[i], t, states, step, |j| tracks[j][k + 1]);
+            }
+        };
+        for_each_robot(pool, &mut self.acc, &measure);
+        for (r, track) in self.robots.iter_mut().zip(tracks) {
+            r.state = track[ahead as usize];
+        }
+        ahead
     }
 
     /// Finds and resolves every penetration of the control step from `before` (at `t_a`, the
@@ -488,8 +588,8 @@ impl Simulation {
     }
 
     /// Updates the metrics at time `t_s`, the obstacles at `states` (after a control step from
-    /// `before` of length `dt`), against the candidates of [`Simulation::neighbours`] (`None`:
-    /// query now).
+    /// `before` of length `dt`), against the candidates of [`Simulation::refresh_neighbours`]
+    /// (`None`: query now).
     fn measure(
         &mut self,
         t_s: f64,
@@ -506,61 +606,10 @@ impl Simulation {
                 &queried
             }
         };
-        let range = self.scenario.sensor.range_m;
-        let tol = self.scenario.goal_tolerance_m;
-        for (i, (near_obstacles, near_robots)) in neighbours.iter().enumerate() {
-            let r = &self.robots[i];
-            let p = r.state.position;
-            let mut touching = Vec::new();
-            let mut min_c: Option<f64> = None;
-            for &k in near_obstacles {
-                let o = &self.obstacles[k];
-                let sd = o.shape.signed_distance(states[k].0, p);
-                if sd > range {
-                    continue;
-                }
-                let c = sd - r.radius_m;
-                min_c = Some(min_c.map_or(c, |m| m.min(c)));
-                if c < TOUCH_M {
-                    touching.push(k as u64);
-                }
-            }
-            for &j in near_robots {
-                let other = &self.robots[j];
-                let d = (other.state.position - p).length();
-                if d > range + other.radius_m {
-                    continue;
-                }
-                let c = d - r.radius_m - other.radius_m;
-                min_c = Some(min_c.map_or(c, |m| m.min(c)));
-                if c < TOUCH_M {
-                    touching.push(ROBOT_ID_BASE + j as u64);
-                }
-            }
-            let a = &mut self.acc[i];
-            if let Some(c) = min_c {
-                a.min_clearance_m = Some(a.min_clearance_m.map_or(c, |m| m.min(c)));
-            }
-            a.collisions += touching.iter().filter(|id| a.touching.binary_search(id).is_err()).count() as u32;
-            a.touching = touching;
-            let speed = r.state.velocity.length();
-            a.max_speed_mps = a.max_speed_mps.max(speed);
-            if let Some((before, dt)) = step {
-                let b = before[i];
-                if !self.struck[i] {
-                    a.max_accel_mps2 = a.max_accel_mps2.max((r.state.velocity - b.velocity).length() / dt);
-                }
-                a.path_length_m += (r.state.position - b.position).length();
-            }
-            // At the goal means within the tolerance now; the arrival that counts is the last.
-            if (r.goal - p).length() <= tol {
-                if a.arrived_at_s.is_none() {
-                    a.arrived_at_s = Some(t_s);
-                    a.path_at_arrival_m = a.path_length_m;
-                }
-            } else {
-                a.arrived_at_s = None;
-            }
+        let gauge = Gauge { scenario: &self.scenario, robots: &self.robots, obstacles: &self.obstacles };
+        for (i, near) in neighbours.iter().enumerate() {
+            let step = step.map(|(before, dt)| (before[i], dt, self.struck[i]));
+            gauge.measure(i, &mut self.acc[i], near, t_s, states, step, |j| self.robots[j].state);
         }
     }
 
@@ -591,6 +640,92 @@ impl Simulation {
                 })
                 .collect(),
             decide_time_us: self.decide_us.timing(),
+        }
+    }
+}
+
+/// `f(i, &mut items[i])` for every robot `i`: on the pool's threads where there is one.
+fn for_each_robot<T: Send>(pool: Option<&super::pool::Pool>, items: &mut [T], f: &(dyn Fn(usize, &mut T) + Sync)) {
+    match pool {
+        Some(pool) => super::pool::fill_in_order(pool, items, f),
+        None => items.iter_mut().enumerate().for_each(|(i, x)| f(i, x)),
+    }
+}
+
+/// What the metrics of one robot at one control step are measured against.
+struct Gauge<'a> {
+    scenario: &'a Scenario,
+    robots: &'a [RobotState],
+    obstacles: &'a [ObstacleInstance],
+}
+
+impl Gauge<'_> {
+    /// Updates robot `i`'s metrics `a` at time `t_s`: its state and the others' are
+    /// `state_of(j)`, the obstacles are at `states`, its candidates are `near`; `step`: the state
+    /// before the control step, its length, and whether a contact changed the robot's motion.
+    #[allow(clippy::too_many_arguments)]
+    fn measure(
+        &self,
+        i: usize,
+        a: &mut Accumulator,
+        (near_obstacles, near_robots): &(Vec<usize>, Vec<usize>),
+        t_s: f64,
+        states: &[(Vec2, Vec2)],
+        step: Option<(PlantState, f64, bool)>,
+        state_of: impl Fn(usize) -> PlantState,
+    ) {
+        let range = self.scenario.sensor.range_m;
+        let tol = self.scenario.goal_tolerance_m;
+        let r = &self.robots[i];
+        let now = state_of(i);
+        let p = now.position;
+        let mut touching = Vec::new();
+        let mut min_c: Option<f64> = None;
+        for &k in near_obstacles {
+            let o = &self.obstacles[k];
+            let sd = o.shape.signed_distance(states[k].0, p);
+            if sd > range {
+                continue;
+            }
+            let c = sd - r.radius_m;
+            min_c = Some(min_c.map_or(c, |m| m.min(c)));
+            if c < TOUCH_M {
+                touching.push(k as u64);
+            }
+        }
+        for &j in near_robots {
+            let other = &self.robots[j];
+            let d = (state_of(j).position - p).length();
+            if d > range + other.radius_m {
+                continue;
+            }
+            let c = d - r.radius_m - other.radius_m;
+            min_c = Some(min_c.map_or(c, |m| m.min(c)));
+            if c < TOUCH_M {
+                touching.push(ROBOT_ID_BASE + j as u64);
+            }
+        }
+        if let Some(c) = min_c {
+            a.min_clearance_m = Some(a.min_clearance_m.map_or(c, |m| m.min(c)));
+        }
+        a.collisions += touching.iter().filter(|id| a.touching.binary_search(id).is_err()).count() as u32;
+        a.touching = touching;
+        let speed = now.velocity.length();
+        a.max_speed_mps = a.max_speed_mps.max(speed);
+        if let Some((b, dt, struck)) = step {
+            if !struck {
+                a.max_accel_mps2 = a.max_accel_mps2.max((now.velocity - b.velocity).length() / dt);
+            }
+            a.path_length_m += (p - b.position).length();
+        }
+        // At the goal means within the tolerance now; the arrival that counts is the last.
+        if (r.goal - p).length() <= tol {
+            if a.arrived_at_s.is_none() {
+                a.arrived_at_s = Some(t_s);
+                a.path_at_arrival_m = a.path_length_m;
+            }
+        } else {
+            a.arrived_at_s = None;
         }
     }
 }
