@@ -2,6 +2,7 @@
 //! planning threads, nor on how much of the decision records is filled in.
 
 use bdmp::bench::ring_crowd;
+use bdmp::model::{GuardMode, OnContact};
 use bdmp::planner::Detail;
 use bdmp::scenario::{load_file, Scenario};
 use bdmp::sim::Simulation;
@@ -51,5 +52,50 @@ fn lean_records_give_the_trajectories_of_full_ones() {
         let s = load_file(&path).unwrap_or_else(|e| panic!("{e}"));
         let periods = (s.duration_s / s.planner.period_s) as usize;
         assert!(states(&s, 1, periods) == states_with(&s, 1, periods, Detail::Lean), "{name}: lean differs");
+    }
+}
+
+/// Final states and metrics (timings left out) of `s` on `threads`, its control steps run ahead
+/// or one at a time.
+fn outcome(s: &Scenario, threads: usize, run_ahead: bool) -> (Vec<[u64; 4]>, String) {
+    let mut sim = Simulation::new(s);
+    sim.set_threads(threads);
+    sim.set_run_ahead(run_ahead);
+    while !sim.is_done() {
+        sim.step_period().expect("finite");
+    }
+    let mut metrics = sim.metrics();
+    metrics.decide_time_us = bdmp::sim::DecideTiming { median: 0.0, p99: 0.0 };
+    let states = sim
+        .robots
+        .iter()
+        .map(|r| {
+            let (p, v) = (r.state.position, r.state.velocity);
+            [p.x.to_bits(), p.y.to_bits(), v.x.to_bits(), v.y.to_bits()]
+        })
+        .collect();
+    (states, format!("{metrics:?}"))
+}
+
+#[test]
+fn control_steps_run_ahead_equal_the_step_by_step_loop_with_contacts() {
+    // Without the guard these crowds touch (contacts in the middle of periods), halted robots
+    // (stop) and robots pushed back to the surface (slide) included.
+    for name in ["ring_64_s1p5", "blocks_4x9"] {
+        for mode in [OnContact::Stop, OnContact::Slide] {
+            let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/crowd").join(format!("{name}.toml"));
+            let mut s = load_file(&path).unwrap_or_else(|e| panic!("{e}"));
+            s.planner.guard = GuardMode::None;
+            s.sim.on_contact = mode;
+            s.duration_s = s.duration_s.min(40.0);
+            let reference = outcome(&s, 1, false);
+            assert!(reference.1.contains("contact: Some"), "{name} {mode:?}: the control has contacts");
+            for threads in [1, 2] {
+                assert!(
+                    outcome(&s, threads, true) == reference,
+                    "{name} {mode:?}, {threads} threads: run ahead differs"
+                );
+            }
+        }
     }
 }

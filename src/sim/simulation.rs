@@ -107,6 +107,8 @@ pub struct Simulation {
     tracks: Vec<Vec<PlantState>>,
     /// Each robot's first control step that the loop must take itself.
     first_stop: Vec<u32>,
+    /// Whether the control steps run ahead ([`Simulation::track_ahead`]; else one at a time).
+    run_ahead: bool,
 }
 
 const ROBOT_ID_BASE: u64 = 1 << 40;
@@ -142,6 +144,7 @@ impl Simulation {
             near: Vec::new(),
             tracks: Vec::new(),
             first_stop: Vec::new(),
+            run_ahead: true,
         };
         let states = sim.states_at(0.0);
         sim.measure(0.0, &states, None, None);
@@ -162,6 +165,13 @@ impl Simulation {
     /// simulation itself reads; the trajectories are the same).
     pub fn set_detail(&mut self, detail: Detail) {
         self.detail = detail;
+    }
+
+    /// Whether a period's control steps run ahead robot by robot, on the planning threads
+    /// (`true`, the default), or all robots one control step at a time on the calling thread
+    /// (the reference the first is checked against: the trajectories are the same).
+    pub fn set_run_ahead(&mut self, run_ahead: bool) {
+        self.run_ahead = run_ahead;
     }
 
     /// The threads that plan a period.
@@ -366,7 +376,7 @@ impl Simulation {
         for k in 0..=n {
             timeline.extend(self.states_at(t0 + f64::from(k) * dt).iter().copied());
         }
-        let ahead = self.track_ahead(&references, &neighbours, t0, dt, &timeline);
+        let ahead = if self.run_ahead { self.track_ahead(&references, &neighbours, t0, dt, &timeline) } else { 0 };
         let mut states_a = self.states_at(t0 + f64::from(ahead) * dt);
         for k in ahead..n {
             let tau_s = f64::from(k) * dt;
