@@ -28,8 +28,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate a scenario and write metrics.json, trajectory.csv, obstacles.csv, figure.png
-    /// (or figure.svg, figure.pdf: --figure-format).
+    /// Simulate a scenario and write metrics.json, trajectory.csv, obstacles.csv, scenario.toml
+    /// (the scenario as it ran), figure.png (or figure.svg, figure.pdf: --figure-format).
     Run {
         /// The scenario file (TOML).
         scenario: PathBuf,
@@ -492,7 +492,11 @@ struct RunCommand {
 
 /// `bdmp run`: simulate, write the data files and the pictures, print one line per robot.
 fn run_command(scenario: &Path, o: RunCommand, progress_style: ProgressStyle) -> Result<()> {
-    let s = load_file(scenario)?;
+    // Read once: the text that ran is the one saved as scenario.toml (for `bdmp view RUN_DIR`).
+    let bytes = std::fs::read(scenario)
+        .map_err(|source| bdmp::scenario::ScenarioError::Read { file: scenario.to_path_buf(), source })?;
+    let s = bdmp::scenario::parse_bytes(&bytes, scenario)?;
+    let text = String::from_utf8(bytes).context("the scenario file is not UTF-8")?;
     let dir = o.out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
     let mut sim = Simulation::new(&s);
     if let Some(t) = o.threads {
@@ -537,7 +541,8 @@ fn run_command(scenario: &Path, o: RunCommand, progress_style: ProgressStyle) ->
     let total = (s.duration_s / s.planner.period_s - 1e-9).ceil().max(0.0) as u64;
     let mut progress = progress_style.start("simulation", "periods", Some(total));
     let mut periods = 0;
-    let result = run_to_files(sim, &dir, RunOptions { decisions: o.decisions }, |sim, period| {
+    let options = RunOptions { decisions: o.decisions, scenario_text: Some(&text) };
+    let result = run_to_files(sim, &dir, options, |sim, period| {
         periods += 1;
         progress.set_position(periods);
         if let Some(p) = pictures.as_mut() {

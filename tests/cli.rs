@@ -58,6 +58,9 @@ fn run_writes_every_output_file() {
     assert_eq!(r["reached_goal"], serde_json::Value::Bool(true), "goal reached");
     assert!(metrics["decide_time_us"]["median"].as_f64().is_some_and(|m| m > 0.0), "timing measured");
 
+    let saved = std::fs::read_to_string(dir.join("scenario.toml")).expect("scenario.toml (for bdmp view RUN_DIR)");
+    assert_eq!(saved, std::fs::read_to_string(scene("crossing_mover")).expect("scenario"), "the text that ran");
+
     let decisions = std::fs::read_to_string(dir.join("decisions.jsonl")).expect("decisions.jsonl");
     assert_eq!(
         decisions.lines().count(),

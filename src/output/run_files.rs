@@ -8,9 +8,12 @@ use std::path::Path;
 
 /// What `bdmp run` writes.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct RunOptions {
+pub struct RunOptions<'a> {
     /// Also write `decisions.jsonl`.
     pub decisions: bool,
+    /// The scenario file's text as it ran, written as `scenario.toml` (what `bdmp view RUN_DIR`
+    /// reads the static obstacles and the robots' bodies from); `None`: not written.
+    pub scenario_text: Option<&'a str>,
 }
 
 /// The end of a run.
@@ -39,12 +42,12 @@ fn obstacle_rows(sim: &Simulation, t_s: f64, out: &mut String) {
 }
 
 /// Runs `sim` to its end, writing `trajectory.csv`, `obstacles.csv` (when anything moves),
-/// `metrics.json` and optionally `decisions.jsonl` into `dir`. `on_period` sees each period.
+/// `metrics.json` and optionally `decisions.jsonl` and `scenario.toml` into `dir`. `on_period` sees each period.
 /// Stops with [`OutputError::Interrupted`] once [`crate::interrupt::requested`].
 pub fn run_to_files(
     mut sim: Simulation,
     dir: &Path,
-    options: RunOptions,
+    options: RunOptions<'_>,
     mut on_period: impl FnMut(&Simulation, &crate::sim::PeriodOutput),
 ) -> Result<RunSummary, OutputError> {
     std::fs::create_dir_all(dir).map_err(|source| OutputError::CreateDir { path: dir.to_path_buf(), source })?;
@@ -110,6 +113,9 @@ pub fn run_to_files(
     }
     if let Some(f) = decisions {
         f.commit()?;
+    }
+    if let Some(text) = options.scenario_text {
+        super::atomic::write_atomic(&dir.join("scenario.toml"), text.as_bytes())?;
     }
     super::atomic::write_atomic(&dir.join("metrics.json"), json.as_bytes())?;
     Ok(RunSummary { metrics, digest: digest.value() })
