@@ -150,12 +150,14 @@ enum Command {
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
     },
-    /// Open a window that plays a scenario: the world and decision panels of `run --frames`,
-    /// space play/pause, arrows step, click a robot to focus it, `h` lists the keys (needs a
-    /// build with `--features viewer` and a display).
+    /// Open a window that plays a scenario, or replays a run folder of `bdmp run`: the world and
+    /// decision panels of `run --frames`, space play/pause, arrows step, click a robot to focus
+    /// it, `h` lists the keys (needs a build with `--features viewer` and a display).
     View {
-        /// The scenario file (TOML).
-        scenario: PathBuf,
+        /// A scenario file (TOML; run first, then played), or a run folder written by `bdmp run
+        /// SCENARIO --out DIR` (replayed from its files; `--decisions` for the decision panel).
+        #[arg(value_name = "SCENARIO|RUN_DIR")]
+        target: PathBuf,
         /// The panels' size WIDTHxHEIGHT (the window is 28 px taller for the time slider;
         /// default: the [render] size's aspect, at most 1200 wide).
         #[arg(long, value_parser = size_arg)]
@@ -167,7 +169,8 @@ enum Command {
         #[arg(long, value_parser = backend_arg)]
         backend: Option<BackendChoice>,
         /// Run the viewer script FILE once the window shows (one command a line: step N,
-        /// goto N|end, focus NAME, play, pause, speed X, wait MS, help, save FILE, quit).
+        /// goto N|end, focus NAME, play, pause, speed X, wait MS, help, save FILE, quit; input
+        /// events: key NAME, click X Y, drag X1 Y1 X2 Y2, wheel X Y LINES, move X Y, resize W H).
         #[arg(long, value_name = "FILE")]
         script: Option<PathBuf>,
         /// Scripted: step N periods once the window shows (after --script).
@@ -433,8 +436,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Video { frames_dir, output, fps, period } => {
             video_command(&frames_dir, &output, fps, period, progress_style)
         }
-        Command::View { scenario, size, focus, backend, script, step, screenshot, quit } => {
-            view_command(scenario, size, focus, backend, (script, step, screenshot, quit))
+        Command::View { target, size, focus, backend, script, step, screenshot, quit } => {
+            view_command(target, size, focus, backend, (script, step, screenshot, quit))
         }
     }
 }
@@ -442,7 +445,7 @@ fn run(cli: Cli) -> Result<()> {
 /// `bdmp view`: the viewer window (feature `viewer`).
 #[cfg(feature = "viewer")]
 fn view_command(
-    scenario: PathBuf,
+    target: PathBuf,
     size: Option<(u32, u32)>,
     focus: Option<String>,
     backend: Option<BackendChoice>,
@@ -458,13 +461,13 @@ fn view_command(
     if quit {
         actions.push(Action::Quit);
     }
-    viewer::view(viewer::ViewOptions { target: scenario, size, focus, backend, script: actions })
+    viewer::view(viewer::ViewOptions { target, size, focus, backend, script: actions })
 }
 
 /// `bdmp view` in a build without the viewer: says how to get it.
 #[cfg(not(feature = "viewer"))]
 fn view_command(
-    _scenario: PathBuf,
+    _target: PathBuf,
     _size: Option<(u32, u32)>,
     _focus: Option<String>,
     _backend: Option<BackendChoice>,

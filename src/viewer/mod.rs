@@ -1,7 +1,11 @@
-//! `bdmp view` (feature `viewer`): a window that plays a scenario with the same two panels as
-//! `bdmp run --frames`, drawn by the same renderer (off-screen, then copied into the window's
-//! surface by [`WindowPresenter`]), with player keys, focus by click, zoom and pan, a time
-//! slider, a help overlay, and scripted sessions for tests.
+//! `bdmp view` (feature `viewer`): a window that plays a scenario, or replays a run folder of
+//! `bdmp run` from its files ([`replay`]), with the same two panels as `bdmp run --frames`,
+//! drawn by the same renderer (off-screen, then copied into the window's surface by
+//! [`WindowPresenter`]), with player keys, focus by click, zoom and pan, a time slider, a help
+//! overlay, and scripted sessions for tests. Keys, mouse and resizes reach one handler
+//! (`App::input`) as [`Input`] events, from the window or from a script.
+mod input;
+mod replay;
 mod script;
 mod timeline;
 
@@ -17,11 +21,12 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
-use winit::event::{ElementState, KeyEvent, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
+use input::Input;
 pub(crate) use script::{read as read_script, Action};
 use timeline::Timeline;
 
@@ -31,11 +36,13 @@ const SLIDER_PX: u32 = 28;
 const SPEEDS: [f64; 7] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0];
 /// Index of 1x in [`SPEEDS`].
 const REAL_TIME: usize = 2;
+/// How long a scripted `resize` waits for the window to take its new size.
+const RESIZE_WAIT: Duration = Duration::from_secs(5);
 
 /// What `bdmp view` was asked to do.
 #[derive(Debug)]
 pub(crate) struct ViewOptions {
-    /// A scenario file.
+    /// A scenario file, or a run folder of `bdmp run` to replay.
     pub(crate) target: PathBuf,
     /// The panels' size (the window is [`SLIDER_PX`] taller), px.
     pub(crate) size: Option<(u32, u32)>,
@@ -68,16 +75,19 @@ pub(crate) fn view(options: ViewOptions) -> Result<()> {
     if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
         bail!(no_display("neither DISPLAY nor WAYLAND_DISPLAY is set"));
     }
-    if options.target.is_dir() {
-        bail!(
-            "{} is a folder: replaying a saved run is not supported yet; fix: give the scenario file \
-             (`bdmp view SCENARIO.toml`), the viewer runs it again (runs are deterministic)",
-            options.target.display()
-        );
-    }
-    let scenario = bdmp::scenario::load_file(&options.target)?;
+    let (scenario, timeline) = if options.target.is_dir() {
+        // A saved run: its files, nothing simulated.
+        let run = replay::read_run(&options.target)?;
+        for line in &run.notes {
+            note!("note: {line}");
+        }
+        (run.scenario.clone(), Timeline::from_saved(run))
+    } else {
+        let scenario = bdmp::scenario::load_file(&options.target)?;
+        let timeline = Timeline::from_scenario(&scenario)?;
+        (scenario, timeline)
+    };
     let focus = bdmp::render::run::resolve_focus(&scenario, options.focus.as_deref())?;
-    let timeline = Timeline::from_scenario(&scenario)?;
     let (w, h) = options.size.unwrap_or_else(|| {
         let [w, h] = scenario.render.size;
         // A window that fits a laptop screen, with the scenario's aspect.
@@ -111,6 +121,8 @@ pub(crate) fn view(options: ViewOptions) -> Result<()> {
         press: None,
         script: options.script.into(),
         wait_until: None,
+        resizing: None,
+        window_size: None,
         shown: false,
         error: None,
         saved: 0,
@@ -184,7 +196,7 @@ impl Player {
     /// The scene the window shows: the frame of `w x h`, the slider under it, and the help
     /// overlay when `help`.
     fn scene(&self, w: u32, h: u32, help: bool) -> Result<Scene> {
-        let mut scene = frame_scene(&self.frame(), w, h)?;
+        let mut scene = self.panels(w, h)?;
         scene.height_px = h + SLIDER_PX;
         let mut slider = Panel::new((0.0, h as f32, w as f32, SLIDER_PX as f32), (0.0, 1.0, 0.0, 1.0));
         slider.background = Some(Rgba::rgb(235, 235, 235));
@@ -222,6 +234,34 @@ impl Player {
                 }
             }
             scene.panels.push(panel);
+        }
+        Ok(scene)
+    }
+
+    /// The two panels of `w x h`: the frame `bdmp run --frames` draws, or, for a saved run
+    /// without decision records, the world panel and a note where the decision panel would be.
+    fn panels(&self, w: u32, h: u32) -> Result<Scene> {
+        let mut scene = frame_scene(&self.frame(), w, h)?;
+        if !self.timeline.has_records() {
+            let half = (w / 2) as f32;
+            let mut note = Panel::new((half, 0.0, w as f32 - half, h as f32), (0.0, 1.0, 0.0, 1.0));
+            note.background = Some(Rgba::rgb(245, 245, 245));
+            let lines = [
+                ("No decision records in this saved run:", 15.0),
+                ("the decision panel needs a run written", 13.0),
+                ("with `bdmp run SCENARIO --decisions`.", 13.0),
+            ];
+            for (i, (text, size_px)) in lines.into_iter().enumerate() {
+                note.items.push(Item::Text {
+                    pos: TextPos::Px([half + (w as f32 - half) / 2.0, h as f32 / 2.0 + 22.0 * (i as f32 - 1.0)]),
+                    text: text.to_string(),
+                    size_px,
+                    color: Rgba::rgb(60, 60, 60),
+                    anchor: Anchor::CENTER,
+                });
+            }
+            scene.panels.truncate(1);
+            scene.panels.push(note);
         }
         Ok(scene)
     }
@@ -286,6 +326,10 @@ struct App {
     press: Option<Press>,
     script: VecDeque<Action>,
     wait_until: Option<Instant>,
+    /// A scripted `resize`: the size asked for and until when to wait for it.
+    resizing: Option<(PhysicalSize<u32>, Instant)>,
+    /// The window's inner size as its last `Resized` event gave it (at first: as created).
+    window_size: Option<PhysicalSize<u32>>,
     /// A frame has been presented (scripts start after the first).
     shown: bool,
     error: Option<anyhow::Error>,
@@ -320,6 +364,7 @@ impl App {
         note!("viewer: renderer {}", renderer.adapter_info());
         let size = window.inner_size();
         presenter.resize(&renderer, size.width, size.height)?;
+        self.window_size = Some(size);
         self.gpu = Some(Gpu { window, renderer, presenter });
         self.dirty = true;
         if let Some(gpu) = &self.gpu {
@@ -355,8 +400,9 @@ impl App {
         let Some(drawn) = self.drawn.as_ref() else { bail!("nothing drawn yet to save") };
         let (w, h) = drawn.size;
         let image = if drawn.help {
+            let scene = self.player.panels(w, h)?;
             let Some(gpu) = self.gpu.as_mut() else { bail!("no window") };
-            gpu.renderer.render(&frame_scene(&self.player.frame(), w, h)?)?
+            gpu.renderer.render(&scene)?
         } else {
             let row = w as usize * 4;
             RgbaImage { width: w, height: h, pixels: drawn.image.pixels[..row * h as usize].to_vec() }
@@ -365,7 +411,8 @@ impl App {
             std::fs::create_dir_all(dir).with_context(|| format!("cannot create folder {}", dir.display()))?;
         }
         write_png_atomic(path, &image, png::Compression::Fast)?;
-        say!("saved {} (period {}, {}x{})", path.display(), self.player.period, w, h);
+        let focus = self.player.names.get(self.player.focus).map_or("-", String::as_str);
+        say!("saved {} (period {}, focus {focus}, {}x{})", path.display(), self.player.period, w, h);
         Ok(())
     }
 
@@ -385,11 +432,8 @@ impl App {
         self.changed();
     }
 
-    fn key(&mut self, event_loop: &ActiveEventLoop, event: &KeyEvent) -> Result<()> {
-        if event.state != ElementState::Pressed {
-            return Ok(());
-        }
-        match &event.logical_key {
+    fn key(&mut self, event_loop: &ActiveEventLoop, key: &Key) -> Result<()> {
+        match key {
             Key::Named(NamedKey::Space) => self.set_playing(!self.player.playing),
             Key::Named(NamedKey::ArrowRight) => {
                 self.player.step(1);
@@ -495,6 +539,22 @@ impl App {
             }
             self.wait_until = None;
         }
+        if let Some((size, deadline)) = self.resizing {
+            if self.window_size == Some(size) {
+                self.resizing = None;
+            } else if Instant::now() < deadline {
+                return Ok(());
+            } else {
+                let now = self.window_size.map_or("?".into(), |s| format!("{}x{}", s.width, s.height));
+                bail!(
+                    "script: the window did not take the size {}x{} within {} s (it is {now}): the window manager \
+                     refused or changed it; fix: ask for a size that fits the screen (under Xvfb: its -screen size)",
+                    size.width,
+                    size.height,
+                    RESIZE_WAIT.as_secs()
+                );
+            }
+        }
         while let Some(action) = self.script.pop_front() {
             match action {
                 Action::Step(n) => self.player.step(n),
@@ -522,6 +582,34 @@ impl App {
                     self.wait_until = Some(Instant::now() + Duration::from_millis(ms));
                     return Ok(());
                 }
+                Action::Input(input) => {
+                    if input.is_pointer() {
+                        // The mouse acts on what the window shows: bring it up to date first,
+                        // as it is between a person's events.
+                        self.redraw()?;
+                    }
+                    self.input(event_loop, input)?;
+                    if event_loop.exiting() {
+                        return Ok(());
+                    }
+                    continue;
+                }
+                Action::Resize(w, h) => {
+                    let size = PhysicalSize::new(w, h);
+                    let Some(gpu) = self.gpu.as_ref() else { bail!("script: resize before the window opened") };
+                    if self.window_size == Some(size) {
+                        continue;
+                    }
+                    match gpu.window.request_inner_size(size) {
+                        // Applied at once (some platforms): no Resized event may follow.
+                        Some(now) => self.input(event_loop, Input::Resized(now))?,
+                        // Asked of the display server (X11): the Resized event brings it.
+                        None => {
+                            self.resizing = Some((size, Instant::now() + RESIZE_WAIT));
+                            return Ok(());
+                        }
+                    }
+                }
             }
             self.dirty = true;
         }
@@ -529,22 +617,20 @@ impl App {
         Ok(())
     }
 
-    fn handle(&mut self, event_loop: &ActiveEventLoop, event: WindowEvent) -> Result<()> {
-        match event {
-            WindowEvent::CloseRequested => event_loop.exit(),
-            WindowEvent::Resized(size) => {
+    /// One input event, from the window ([`Input::from_window_event`]) or from a script: the
+    /// one place keys, the mouse and resizes act.
+    fn input(&mut self, event_loop: &ActiveEventLoop, input: Input) -> Result<()> {
+        match input {
+            Input::CloseRequested => event_loop.exit(),
+            Input::Resized(size) => {
+                self.window_size = Some(size);
                 if let Some(gpu) = self.gpu.as_mut() {
                     gpu.presenter.resize(&gpu.renderer, size.width, size.height)?;
                 }
                 self.changed();
             }
-            WindowEvent::RedrawRequested => {
-                let shown = self.redraw()? == Presented::Shown;
-                self.shown |= shown;
-            }
-            WindowEvent::KeyboardInput { event, .. } => self.key(event_loop, &event)?,
-            WindowEvent::CursorMoved { position, .. } => {
-                let (x, y) = (position.x, position.y);
+            Input::Key(key) => self.key(event_loop, &key)?,
+            Input::CursorMoved(x, y) => {
                 let (dx, dy) = (x - self.cursor.0, y - self.cursor.1);
                 self.cursor = (x, y);
                 match self.press {
@@ -567,36 +653,39 @@ impl App {
                     _ => {}
                 }
             }
-            WindowEvent::MouseInput { state, button: MouseButton::Left, .. } => match state {
-                ElementState::Pressed => {
-                    self.press = Some(if let Some(p) = self.slider_at(self.cursor) {
-                        self.player.period = p;
-                        self.changed();
-                        Press::Slider
-                    } else if self.world_at(self.cursor).is_some() {
-                        Press::World { at: self.cursor, dragged: false }
-                    } else {
-                        Press::Other
-                    });
+            Input::LeftButton(true) => {
+                self.press = Some(if let Some(p) = self.slider_at(self.cursor) {
+                    self.player.period = p;
+                    self.changed();
+                    Press::Slider
+                } else if self.world_at(self.cursor).is_some() {
+                    Press::World { at: self.cursor, dragged: false }
+                } else {
+                    Press::Other
+                });
+            }
+            Input::LeftButton(false) => {
+                if let Some(Press::World { dragged: false, .. }) = self.press {
+                    self.click(self.cursor);
                 }
-                ElementState::Released => {
-                    if let Some(Press::World { dragged: false, .. }) = self.press {
-                        self.click(self.cursor);
-                    }
-                    self.press = None;
-                }
-            },
-            WindowEvent::MouseWheel { delta, .. } => {
-                let lines = match delta {
-                    MouseScrollDelta::LineDelta(_, y) => f64::from(y),
-                    MouseScrollDelta::PixelDelta(p) => p.y / 40.0,
-                };
+                self.press = None;
+            }
+            Input::Wheel(lines) => {
                 if let Some(at) = self.world_at(self.cursor) {
                     self.player.zoom(0.85_f64.powf(lines), at);
                     self.changed();
                 }
             }
-            _ => {}
+        }
+        Ok(())
+    }
+
+    fn handle(&mut self, event_loop: &ActiveEventLoop, event: WindowEvent) -> Result<()> {
+        if let WindowEvent::RedrawRequested = event {
+            let shown = self.redraw()? == Presented::Shown;
+            self.shown |= shown;
+        } else if let Some(input) = Input::from_window_event(&event) {
+            self.input(event_loop, input)?;
         }
         Ok(())
     }
