@@ -13,6 +13,8 @@ use std::path::Path;
 
 /// A body's saved state: position and velocity, world frame.
 pub(crate) type State = ([f64; 2], [f64; 2]);
+/// A robot's first contact: when (s) and the touching point.
+pub(crate) type Contact = (f64, [f64; 2]);
 
 /// The header of `trajectory.csv` (src/output/run_files.rs writes it).
 const TRAJECTORY_HEADER: &str = "t_s,robot,x_m,y_m,vx_mps,vy_mps,ax_mps2,ay_mps2";
@@ -33,7 +35,7 @@ pub(crate) struct SavedRun {
     /// `records[period][robot]`, when the run was written with `--decisions`.
     pub(crate) records: Option<Vec<Vec<DecisionRecord>>>,
     /// Each robot's first contact, `(time_s, touching point)`, from `metrics.json`.
-    pub(crate) contacts: Vec<Option<(f64, [f64; 2])>>,
+    pub(crate) contacts: Vec<Option<Contact>>,
     /// Notes for the user (what is missing and what it costs).
     pub(crate) notes: Vec<String>,
 }
@@ -209,7 +211,7 @@ fn read_rows(
         }
         rows += 1;
     }
-    if rows % names.len() != 0 {
+    if !rows.is_multiple_of(names.len()) {
         bail!(
             "{file} ends in the middle of the rows of t_s = {} ({} of {} {what}s): the file was cut short; fix: write \
              it again with `bdmp run`",
@@ -323,7 +325,7 @@ pub(crate) fn read_decisions(
 }
 
 /// Each robot's first contact from `metrics.json`: `(time_s, touching point)`.
-pub(crate) fn read_contacts(text: &str, file: &str, names: &[String]) -> Result<Vec<Option<(f64, [f64; 2])>>> {
+pub(crate) fn read_contacts(text: &str, file: &str, names: &[String]) -> Result<Vec<Option<Contact>>> {
     let bad = |why: String| anyhow!("{file}: {why}; fix: write the folder again with `bdmp run`");
     let metrics: serde_json::Value = serde_json::from_str(text).map_err(|e| bad(format!("not JSON ({e})")))?;
     let robots = metrics.get("robots").and_then(|r| r.as_array()).ok_or_else(|| bad("no `robots` list".into()))?;
