@@ -160,5 +160,9 @@ fn figures_draws_every_scene_and_needs_an_adapter_unless_no_render() {
     assert!(out.status.success() || err.contains("claims failed"), "--no-render needs no adapter: {err}");
     assert!(!err.contains("no graphics adapter"), "--no-render needs no adapter: {err}");
     assert!(dir.join("SUMMARY.md").exists() && !dir.join("fig08.png").exists(), "data only");
+    // Each scene folder keeps its scenario file as read, so that `bdmp view` can replay it.
+    let source = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper/fig11_multi_robot.toml"))
+        .expect("fig11's scenario");
+    assert_eq!(std::fs::read(dir.join("fig11/scenario.toml")).ok(), Some(source), "fig11/scenario.toml is the file");
     std::fs::remove_dir_all(&dir).expect("clean up");
 }

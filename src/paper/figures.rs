@@ -6,10 +6,10 @@ use super::claim::ClaimResult;
 use super::error::PaperError;
 use super::evaluate::evaluate_scene;
 use super::render_hook::{decision_snapshots, FigureDrawer, FigureInputs};
-use super::scene_run::{run_scene_to_files, run_scene_to_files_with, scene_focus};
+use super::scene_run::{run_scene_to_files_with, scene_focus};
 use super::summary::{summary_markdown, SceneOutcome};
 use crate::output::write_atomic;
-use crate::scenario::load_file;
+use crate::scenario::{parse_bytes, ScenarioError};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -34,7 +34,8 @@ impl FiguresReport {
 }
 
 /// Runs every scene of [`SCENES`] from `scenarios_dir`, writing into `out_dir`: per scene a
-/// folder `<id>/` with `metrics.json`, `trajectory.csv` (and `obstacles.csv` where something
+/// folder `<id>/` with `scenario.toml` (the file as read, for `bdmp view`), `metrics.json`,
+/// `trajectory.csv` (and `obstacles.csv` where something
 /// moves); with a `drawer`, the pictures of the renderer hook (`<id>.png`, ...) and videos in
 /// `out_dir`; finally `SUMMARY.md`. `progress` gets one line per scene.
 pub fn run_figures(
@@ -47,17 +48,23 @@ pub fn run_figures(
     let mut outcomes = Vec::with_capacity(SCENES.len());
     let mut pictures = Vec::new();
     for (n, entry) in SCENES.iter().enumerate() {
-        let scenario = load_file(&scenarios_dir.join(entry.file))?;
+        let path = scenarios_dir.join(entry.file);
+        let text = std::fs::read(&path).map_err(|source| ScenarioError::Read { file: path.clone(), source })?;
+        let scenario = parse_bytes(&text, &path)?;
+        // `parse_bytes` accepted the bytes, so they are UTF-8.
+        let text = String::from_utf8_lossy(&text);
         let data_dir = out_dir.join(entry.id);
         let (run, figure) = match drawer.as_deref_mut() {
             Some(d) => {
                 let mut recorder = d.start_scene(entry, &scenario, scene_focus(&scenario), out_dir)?;
-                let run = run_scene_to_files_with(&scenario, &data_dir, |sim, out| recorder.on_period(sim, out))?;
+                let run = run_scene_to_files_with(&scenario, Some(&text), &data_dir, |sim, out| {
+                    recorder.on_period(sim, out)
+                })?;
                 let (figure, video) = recorder.finish()?;
                 pictures.extend(video);
                 (run, Some(figure))
             }
-            None => (run_scene_to_files(&scenario, &data_dir)?, None),
+            None => (run_scene_to_files_with(&scenario, Some(&text), &data_dir, |_, _| {})?, None),
         };
         let claims = evaluate_scene(entry, &run);
         if let (Some(d), Some(figure), Some(snapshots)) = (drawer.as_deref_mut(), &figure, decision_snapshots(&run)) {

@@ -283,7 +283,7 @@ pub fn run_scene(scenario: &Scenario) -> Result<SceneRun, SimError> {
 /// As [`run_scene`], also writing the run's data files (`metrics.json`, `trajectory.csv`,
 /// `obstacles.csv`) into `dir` through [`run_to_files`]: the same simulation, bit for bit.
 pub fn run_scene_to_files(scenario: &Scenario, dir: &Path) -> Result<SceneRun, OutputError> {
-    run_scene_to_files_with(scenario, dir, |_, _| {})
+    run_scene_to_files_with(scenario, None, dir, |_, _| {})
 }
 
 /// The focus robot of a scene's records and pictures: `render.focus`, default the first.
@@ -291,17 +291,21 @@ pub fn scene_focus(scenario: &Scenario) -> usize {
     scenario.render.focus.as_ref().and_then(|f| scenario.robots.iter().position(|r| &r.name == f)).unwrap_or(0)
 }
 
-/// As [`run_scene_to_files`], also handing every period to `on_period` (`sim` at the
-/// period's end), e.g. to draw the run's video as it goes.
+/// As [`run_scene_to_files`], also saving `scenario_text` (the scenario file the scene was
+/// read from) as `scenario.toml`, so that `bdmp view` can replay the folder, and handing
+/// every period to `on_period` (`sim` at the period's end), e.g. to draw the run's video as it
+/// goes.
 pub fn run_scene_to_files_with(
     scenario: &Scenario,
+    scenario_text: Option<&str>,
     dir: &Path,
     mut on_period: impl FnMut(&Simulation, &PeriodOutput),
 ) -> Result<SceneRun, OutputError> {
     let started = Instant::now();
     let sim = Simulation::new(scenario);
     let mut recorder = Recorder::new(&sim);
-    let summary = run_to_files(sim, dir, RunOptions::default(), |sim, out| {
+    let options = RunOptions { decisions: false, scenario_text };
+    let summary = run_to_files(sim, dir, options, |sim, out| {
         recorder.observe(sim, out);
         on_period(sim, out);
     })?;
