@@ -5,13 +5,50 @@ use std::f64::consts::PI;
 
 /// Wraps an angle to (-π, π].
 pub fn wrap_angle(angle_rad: f64) -> f64 {
-    let mut a = angle_rad % (2.0 * PI);
+    // `x % 2π` is `x` itself for |x| < 2π (fmod is exact), the common case: no call.
+    let mut a = if angle_rad.abs() < 2.0 * PI { angle_rad } else { angle_rad % (2.0 * PI) };
     if a <= -PI {
         a += 2.0 * PI;
     } else if a > PI {
         a -= 2.0 * PI;
     }
     a
+}
+
+/// `x.rem_euclid(2π)` (in [0, 2π)), without a call for |x| < 2π, where `x % 2π` is `x`.
+pub fn rem_euclid_tau(x: f64) -> f64 {
+    if x.abs() < 2.0 * PI {
+        if x < 0.0 {
+            x + 2.0 * PI
+        } else {
+            x
+        }
+    } else {
+        x.rem_euclid(2.0 * PI)
+    }
+}
+
+/// `x.floor()`, without a call for 0 < x < 2^52 (truncation is the floor there).
+pub fn floor_non_negative(x: f64) -> f64 {
+    if x > 0.0 && x < 4.5e15 {
+        (x as u64) as f64
+    } else {
+        x.floor()
+    }
+}
+
+/// `x.floor()` as an integer clamped to ±1e9 (`NaN`: 0), without a call for |x| < 1e9.
+pub fn floor_clamped(x: f64) -> i64 {
+    if x.abs() < 1e9 {
+        let t = x as i64;
+        if (t as f64) > x {
+            t - 1
+        } else {
+            t
+        }
+    } else {
+        x.floor().clamp(-1e9, 1e9) as i64
+    }
 }
 
 /// The angle of a vector from the x axis, in (-π, π].
@@ -93,6 +130,33 @@ pub fn segment_circle_crossings(a: Vec2, b: Vec2, center: Vec2, radius: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_paths_equal_the_library_functions() {
+        let tau = 2.0 * PI;
+        let mut xs = vec![0.0, -0.0, 1e-300, -1e-300, PI, -PI, tau, -tau, 0.5, -0.5, 1e9, -1e9, 4.5e15, f64::NAN];
+        xs.extend([f64::INFINITY, f64::NEG_INFINITY, 999_999_999.5, -999_999_999.5, 2.0f64.powi(52) + 0.5]);
+        xs.extend((-2000..2000).map(|i| f64::from(i) * 0.0137));
+        xs.extend([tau - f64::EPSILON * 4.0, -(tau - f64::EPSILON * 4.0), tau.next_down(), -tau.next_down()]);
+        for &x in &xs {
+            let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+            let wrapped = {
+                let mut a = x % tau;
+                if a <= -PI {
+                    a += tau;
+                } else if a > PI {
+                    a -= tau;
+                }
+                a
+            };
+            assert!(same(wrap_angle(x), wrapped), "wrap_angle({x})");
+            assert!(same(rem_euclid_tau(x), x.rem_euclid(tau)), "rem_euclid_tau({x})");
+            if x >= 0.0 || x.is_nan() {
+                assert!(same(floor_non_negative(x), x.floor()), "floor_non_negative({x})");
+            }
+            assert_eq!(floor_clamped(x), x.floor().clamp(-1e9, 1e9) as i64, "floor_clamped({x})");
+        }
+    }
 
     #[test]
     fn wrap_angle_maps_into_half_open_interval() {

@@ -53,7 +53,7 @@ pub fn braking_distance(speed: f64, max_accel_mps2: f64, period_s: f64) -> f64 {
         return 0.0;
     }
     let step = max_accel_mps2 * period_s;
-    let k = (speed / step).floor();
+    let k = crate::geometry::floor_non_negative(speed / step);
     let rest = speed - k * step;
     k * period_s * speed - 0.5 * step * period_s * k * k + 0.5 * rest * period_s
 }

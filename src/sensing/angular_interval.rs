@@ -1,5 +1,6 @@
 //! Unions of arcs of directions on the circle, keeping track of which inputs form each union.
 
+use crate::geometry::rem_euclid_tau;
 use crate::scratch::ScratchVec;
 use std::f64::consts::TAU;
 
@@ -53,7 +54,7 @@ pub fn merge_circular_into(arcs: &[(f64, f64)], merged: &mut Vec<MergedArc>, mem
     merged.clear();
     members.clear();
     let n = arcs.len();
-    let item = |i: usize| (arcs[i].0.rem_euclid(TAU), arcs[i].1.clamp(0.0, TAU));
+    let item = |i: usize| (rem_euclid_tau(arcs[i].0), arcs[i].1.clamp(0.0, TAU));
     // The inputs by (start, index): the order of the sweep.
     let mut sweep: ScratchVec<usize> = ScratchVec::from_iter_in(0..n);
     let starts: ScratchVec<f64> = ScratchVec::from_iter_in((0..n).map(|i| item(i).0));

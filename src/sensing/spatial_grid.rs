@@ -53,7 +53,7 @@ impl SpatialGrid {
     }
 
     fn cell_of(&self, p: Vec2) -> (i64, i64) {
-        let c = |v: f64| (v / self.cell_m).floor().clamp(-1e9, 1e9) as i64;
+        let c = |v: f64| crate::geometry::floor_clamped(v / self.cell_m);
         (c(p.x), c(p.y))
     }
 
