@@ -36,11 +36,11 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-#[test]
-fn allocations_per_robot_period_in_steady_state() {
+/// Allocations and bytes per robot-period over 300 periods after 50 of warm-up.
+fn per_robot_period(threads: usize) -> (f64, f64, u64) {
     let n = 200;
     let mut sim = Simulation::new(&ring_crowd(n));
-    sim.set_threads(1);
+    sim.set_threads(threads);
     sim.set_detail(Detail::Lean);
     for _ in 0..50 {
         sim.step_period().expect("finite");
@@ -50,13 +50,20 @@ fn allocations_per_robot_period_in_steady_state() {
     for _ in 0..periods {
         sim.step_period().expect("finite");
     }
+    let count = ALLOCATIONS.load(Ordering::Relaxed) - a0;
     let per = |x: u64| x as f64 / (periods * n) as f64;
-    let allocations = per(ALLOCATIONS.load(Ordering::Relaxed) - a0);
-    let bytes = per(BYTES.load(Ordering::Relaxed) - b0);
-    println!(
-        "{allocations:.4} allocations, {bytes:.1} bytes per robot-period ({} allocations in {periods} periods)",
-        ALLOCATIONS.load(Ordering::Relaxed) - a0
-    );
-    assert!(allocations <= 0.02, "{allocations:.4} allocations per robot-period, more than the 0.0085 measured");
-    assert!(bytes <= 40.0, "{bytes:.1} bytes per robot-period, more than the 16.8 measured");
+    (per(count), per(BYTES.load(Ordering::Relaxed) - b0), count)
+}
+
+#[test]
+fn allocations_per_robot_period_in_steady_state() {
+    // One test, so that no other test allocates meanwhile.
+    for threads in [1, 2] {
+        let (allocations, bytes, count) = per_robot_period(threads);
+        println!(
+            "{threads} thread(s): {allocations:.4} allocations, {bytes:.1} bytes per robot-period ({count} in 300 periods)"
+        );
+        assert!(allocations <= 0.02, "{threads} thread(s): {allocations:.4} allocations per robot-period");
+        assert!(bytes <= 40.0, "{threads} thread(s): {bytes:.1} bytes per robot-period");
+    }
 }

@@ -5,8 +5,8 @@
 //! robots are cut into chunks of [`CHUNK`] and every thread takes the next chunk from an atomic
 //! counter until none is left. A thread that the machine holds up (a busy core) takes fewer
 //! chunks, so the period waits at most for the chunk that thread holds, not for a fixed half of
-//! the crowd. Results are put back in scene order by chunk index, so the trajectories are
-//! bit-identical for every thread count: a robot's plan depends only on the scene at the
+//! the crowd. Each robot's result goes to its own slot ([`fill_in_order`]), so the trajectories
+//! are bit-identical for every thread count: a robot's plan depends only on the scene at the
 //! period's start, never on which thread computed it or when.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -161,26 +161,6 @@ impl Drop for Pool {
     }
 }
 
-/// `f(0..count)` in order, computed by the pool's threads in chunks of [`CHUNK`] taken in
-/// turn; the results are in index order whatever thread computed them.
-pub(crate) fn map_in_order<T: Send>(pool: &Pool, count: usize, f: &(dyn Fn(usize) -> T + Sync)) -> Vec<T> {
-    let next = AtomicUsize::new(0);
-    let parts: Mutex<Vec<(usize, Vec<T>)>> = Mutex::new(Vec::new());
-    let job = || loop {
-        let chunk = next.fetch_add(1, Ordering::Relaxed);
-        let start = chunk * CHUNK;
-        if start >= count {
-            break;
-        }
-        let part: Vec<T> = (start..(start + CHUNK).min(count)).map(f).collect();
-        parts.lock().unwrap_or_else(PoisonError::into_inner).push((chunk, part));
-    };
-    pool.run(&job);
-    let mut parts = parts.into_inner().unwrap_or_else(PoisonError::into_inner);
-    parts.sort_unstable_by_key(|p| p.0);
-    parts.into_iter().flat_map(|p| p.1).collect()
-}
-
 /// Calls `f(i, &mut items[i])` for every item, on the pool's threads in chunks of [`CHUNK`]
 /// taken in turn (each chunk by one thread), so that each item is refilled in place.
 pub(crate) fn fill_in_order<T: Send>(pool: &Pool, items: &mut [T], f: &(dyn Fn(usize, &mut T) + Sync)) {
@@ -214,17 +194,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn results_come_back_in_order_for_any_thread_count() {
-        for threads in [1, 2, 3, 5] {
-            let pool = Pool::new(threads);
-            for count in [0, 1, CHUNK - 1, CHUNK, 10 * CHUNK + 3] {
-                let out = map_in_order(&pool, count, &|i| i * i);
-                assert_eq!(out, (0..count).map(|i| i * i).collect::<Vec<_>>(), "{threads} threads, {count}");
-            }
-        }
-    }
-
-    #[test]
     fn fill_in_order_refills_every_item_once() {
         for threads in [1, 2, 3] {
             let pool = Pool::new(threads);
@@ -239,11 +208,12 @@ mod tests {
     #[test]
     fn the_workers_take_part() {
         let pool = Pool::new(2);
-        let ids = map_in_order(&pool, 400 * CHUNK, &|_| {
-            std::thread::sleep(std::time::Duration::from_micros(20));
-            std::thread::current().id()
-        });
         let caller = std::thread::current().id();
+        let mut ids = vec![caller; 400 * CHUNK];
+        fill_in_order(&pool, &mut ids, &|_, id| {
+            std::thread::sleep(std::time::Duration::from_micros(20));
+            *id = std::thread::current().id();
+        });
         assert!(ids.iter().any(|&id| id != caller), "a worker planned some chunks");
     }
 
@@ -252,15 +222,18 @@ mod tests {
         let pool = Pool::new(2);
         let caller = std::thread::current().id();
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            map_in_order(&pool, 64 * CHUNK, &|i| {
+            let mut items = vec![0usize; 64 * CHUNK];
+            fill_in_order(&pool, &mut items, &|i, x| {
                 std::thread::sleep(std::time::Duration::from_micros(50));
                 if std::thread::current().id() != caller {
                     panic!("worker fails on {i}");
                 }
-                i
+                *x = i;
             })
         }));
         assert!(r.is_err(), "the panic is raised in the caller");
-        assert_eq!(map_in_order(&pool, 5, &|i| i + 1), vec![1, 2, 3, 4, 5], "still usable");
+        let mut items = vec![0usize; 5];
+        fill_in_order(&pool, &mut items, &|i, x| *x = i + 1);
+        assert_eq!(items, vec![1, 2, 3, 4, 5], "still usable");
     }
 }

@@ -50,7 +50,15 @@ pub struct PeriodOutput {
     pub decisions: ScratchVec<Decision>,
 }
 
-crate::pooled!(PlantState, Decision, (Decision, f64), (Vec2, Vec2), Reference, RobotBody, crate::model::PlannerKind);
+crate::pooled!(
+    PlantState,
+    Decision,
+    Option<(Decision, f64)>,
+    (Vec2, Vec2),
+    Reference,
+    RobotBody,
+    crate::model::PlannerKind
+);
 
 #[derive(Debug, Clone, Default)]
 struct Accumulator {
@@ -304,7 +312,11 @@ impl Simulation {
         let mut decisions = ScratchVec::new();
         if count >= PARALLEL_MIN_ROBOTS && self.threads > 1 {
             let pool = self.pool.get_or_insert_with(|| super::pool::Pool::new(self.threads));
-            for (d, us) in super::pool::map_in_order(pool, count, &plan_one) {
+            // Each robot's plan into its own slot, in place: nothing allocated per chunk.
+            let mut planned: ScratchVec<Option<(Decision, f64)>> = ScratchVec::new();
+            planned.resize_with(count, || None);
+            super::pool::fill_in_order(pool, &mut planned, &|i, slot| *slot = Some(plan_one(i)));
+            for (d, us) in planned.iter_mut().filter_map(Option::take) {
                 self.decide_us.add(us);
                 decisions.push(d);
             }
