@@ -38,7 +38,7 @@ macro_rules! pooled {
     };
 }
 
-pooled!(usize, u32, f64, bool, [f64; 2], crate::Vec2);
+pooled!(usize, u32, u64, f64, bool, [f64; 2], crate::Vec2);
 
 /// An empty buffer from this thread's pool (new where the pool is empty or gone).
 pub fn take<T: Pooled>() -> Vec<T> {

@@ -701,7 +701,7 @@ impl Gauge<'_> {
         let r = &self.robots[i];
         let now = state_of(i);
         let p = now.position;
-        let mut touching = Vec::new();
+        let mut touching: ScratchVec<u64> = ScratchVec::new();
         let mut min_c: Option<f64> = None;
         for &k in near_obstacles {
             let o = &self.obstacles[k];
@@ -731,7 +731,8 @@ impl Gauge<'_> {
             a.min_clearance_m = Some(a.min_clearance_m.map_or(c, |m| m.min(c)));
         }
         a.collisions += touching.iter().filter(|id| a.touching.binary_search(id).is_err()).count() as u32;
-        a.touching = touching;
+        a.touching.clear();
+        a.touching.extend_from_slice(&touching);
         let speed = now.velocity.length();
         a.max_speed_mps = a.max_speed_mps.max(speed);
         if let Some((b, dt, struck)) = step {
