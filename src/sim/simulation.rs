@@ -378,7 +378,8 @@ impl Simulation {
         }
         let references: ScratchVec<Reference> =
             self.robots.iter().map(|r| Reference { start: r.state, acceleration: r.planned_accel }).collect();
-        self.refresh_neighbours();
+        // `plan` indexed the scene of now.
+        self.refresh_neighbours(true);
         let neighbours = std::mem::take(&mut self.near);
         let n = self.scenario.control.substeps;
         let dt = t1 / f64::from(n);
@@ -582,11 +583,14 @@ impl Simulation {
 
     /// Refills `self.near`: for each robot, the obstacles and other robots that can come within
     /// sensor range of it during the next period (queried once a period, used at every control
-    /// step).
-    fn refresh_neighbours(&mut self) {
+    /// step). `indexed`: the spatial indexes already hold the robots and obstacles of now (the
+    /// period's planning built them, and nothing has moved since).
+    fn refresh_neighbours(&mut self, indexed: bool) {
         let t = self.time_s();
         let states = self.states_at(t);
-        self.refresh_indexes(&states);
+        if !indexed {
+            self.refresh_indexes(&states);
+        }
         // Anything closing at up to twice the fastest speed in the scene within one period.
         let fastest = self.robots.iter().map(|r| r.max_speed_mps).fold(0.0, f64::max)
             + states.iter().map(|s| s.1.length()).fold(0.0, f64::max);
@@ -623,7 +627,7 @@ impl Simulation {
         let neighbours = match neighbours {
             Some(n) => n,
             None => {
-                self.refresh_neighbours();
+                self.refresh_neighbours(false);
                 queried = std::mem::take(&mut self.near);
                 &queried
             }
