@@ -261,3 +261,8 @@ pub fn fallback_point(
     }
     best.map_or(braking, |b| b.3)
 }
+
+#[cfg(test)]
+mod reference;
+#[cfg(test)]
+mod tests;
