@@ -19,15 +19,75 @@
 //! a fixed polar lattice of Ωfea (radius 0, 1/4 ... 4/4 of `T1 amax` at 32 directions), so the
 //! choice is deterministic and the same on every machine. It is a fallback: exactness of the
 //! maximin is not claimed, only that the chosen point is the best of those compared.
+//!
+//! # The comparison, and how it is computed
+//!
+//! A point's *key* is `(Fq, Mq)`: `Fq = floor(F / 1e-9)`, `F` the least static clearance
+//! capped at 0, and `Mq = floor(M / 1e-3)`, `M` the least other clearance capped at the margin
+//! (each clearance the least over the path's samples, [`Manoeuvre::path`] or
+//! [`super::MutualStop::least_distance`]). The points are taken in their order (the solver's,
+//! braking, the lattice; a repeat of an earlier point dropped) and a point replaces the best
+//! so far when its key is greater (lexicographically), or equal with J lower by more than a
+//! relative 1e-9, or equal with J within that and a lower `y`.
+//!
+//! **Lemma.** Let `K*` be the greatest key of all points. The chosen point is the one that
+//! sequence of replacements picks among only the points of key `K*`, in their order.
+//! *Proof.* Until the first point of key `K*` the best has a lesser key, and that point's
+//! greater key replaces it. From then on the best has key `K*`: a point of lesser key never
+//! replaces it (the key decides first), a point of key `K*` is compared by J and `y` exactly as
+//! in the sequence restricted to those points. ∎ (The tie rule is not transitive, so the order
+//! of the tied points matters; it is kept. The order in which keys are *computed* does not.)
+//!
+//! So [`fallback_point`] only has to find `K*` and the points that have it, which is a
+//! branch and bound: with `L` the greatest key found so far, a point is dropped as soon as an
+//! upper bound on its key is below `L` (then its key is below `L <= K*`, so it is not a point
+//! of key `K*`); a point not dropped has its key computed exactly, and raises `L`. Every point
+//! of key `K*` survives (its key is never below `L`), so at the end `L = K*` and the survivors
+//! of key `L` are exactly the points of key `K*`; J is evaluated for those only.
+//!
+//! Bounds, and why they are sound (floating point included):
+//! - *Which hazards count.* A clearance that is certainly at least its cap (its start clearance
+//!   less the path's reach clears the cap by [`BOUND_MARGIN_M`], far above rounding) cannot
+//!   change a capped minimum, so such a hazard is not evaluated: for the point (as before), or
+//!   for every point at once where a bound on the reach of every compared point clears it.
+//! - *Distances.* Along a sampled path the distance to a piece of boundary is the exact
+//!   function's value (`SensedElement::distance_from`: atan2 and sin_cos for a point of an
+//!   arc) only where it must be. Elsewhere it is bracketed: for a whole circle, or a point
+//!   seen within an arc's span, the distance is `||q - c| - r|`, which the exact function
+//!   computes to within a few units of rounding of `|q - c| + r` (atan2, sin_cos and the
+//!   products each within an ulp); the bracket is `±1e-13 (|q - c| + r)`, more than 20 times
+//!   that. A point outside an arc's span is at the nearer of its ends, computed by the exact
+//!   function's own operations (the same bits); a point within `1e-9` (as a sine) of an
+//!   end's direction, where the exact test of the span could go either way, gets the exact
+//!   function. Segments always get it (no angles). Rounding is monotone, so the least of the
+//!   brackets less the enlargement brackets the exact clearance: `c_lo <= c <= c_hi`.
+//! - *Dropping a point.* A point whose running upper bound on a static clearance is below
+//!   `(Lf - 1/2) 1e-9` has `Fq < Lf`; one whose static part is known to be at most `Lf` and
+//!   whose upper bound on another clearance is below `(Lm - 1/2) 1e-3` has `Mq < Lm` (a floor
+//!   is monotone and the half step keeps the division's rounding away from the boundary).
+//!   Either ranks it below `L`. A robot's clearance is the exact one (its path has no angles),
+//!   segment by segment, the least of which is `least_distance` in any order.
+//! - *A point's exact key.* Where `floor(c_lo / step)` and `floor(c_hi / step)` of the least
+//!   bracket agree, that is the key; otherwise the clearances are computed exactly: only the
+//!   samples whose lower bound is not above the least upper bound can hold the least exact
+//!   distance, and the exact function is evaluated there (the least of a set is the least of
+//!   any part holding it).
+//!
+//! Which points and hazards are tried first changes only the time: the hazard that last
+//! dropped a point is tried first, and of a hazard's samples the one that was least (or
+//! dropped the point) last time.
 
 use super::constraint::FeasibleSet;
-use super::mutual_stop::{MutualStop, BOUND_MARGIN_M};
+use super::mutual_stop::{MutualStop, RelativePath, BOUND_MARGIN_M};
 use super::objective::Objective;
-use crate::model::PerceivedObstacle;
+use crate::model::{PerceivedObstacle, SensedElement};
 use crate::Vec2;
+use std::sync::OnceLock;
 
 /// Samples of the braking phase.
 const SAMPLES: usize = 12;
+/// Points of a sampled path: the start, the period's middle and end, the braking samples.
+const PATH_POINTS: usize = SAMPLES + 3;
 /// Directions of the polar lattice.
 const LATTICE_DIRECTIONS: usize = 32;
 /// Rings of the polar lattice (plus the centre).
@@ -41,6 +101,12 @@ const STATIC_STEP_M: f64 = 1e-9;
 /// claim of the paper's scenes pass (with 1 cm the robots of fig11 and circle_8 collide: the
 /// step must stay well below the margin).
 const MOVING_STEP_M: f64 = 1e-3;
+/// The bracket on the exact function's distance to a circle, relative to `|q - c| + r`: more
+/// than 20 times its rounding (a few ulps: atan2, sin_cos, a product, a sum and a length).
+const CIRCLE_ROUNDING: f64 = 1e-13;
+/// Directions from an arc's centre within this of an end's direction (as a sine) get the exact
+/// function: there its test of the span (angles, to about 1e-14 rad) could go either way.
+const ARC_END_BAND: f64 = 1e-9;
 
 /// One considered obstacle as the fallback sees it.
 #[derive(Debug, Clone, Copy)]
@@ -49,6 +115,13 @@ pub struct Hazard<'a> {
     pub obstacle: &'a PerceivedObstacle,
     /// For another robot avoided reciprocally: its mutual-braking test.
     pub mutual: Option<MutualStop>,
+}
+
+impl Hazard<'_> {
+    /// Whether it counts towards the static clearance (else the moving one).
+    fn is_fixed(&self) -> bool {
+        self.mutual.is_none() && self.obstacle.is_static
+    }
 }
 
 /// The robot's motion model for the fallback, in the decision frame.
@@ -66,6 +139,44 @@ pub struct Manoeuvre {
     pub axes: (Vec2, Vec2),
 }
 
+/// The sampled relative path of one decision ([`Manoeuvre::path`]): its `len` points (the
+/// start, the period's middle and end, then the braking samples), each computed on demand by
+/// the operations of the full computation, so with the same bits.
+#[derive(Clone, Copy)]
+struct Path {
+    mid: Vec2,
+    end: Vec2,
+    after: Vec2,
+    /// `after / |after|`.
+    direction: Vec2,
+    speed: f64,
+    stop_s: f64,
+    a: f64,
+    len: usize,
+}
+
+impl Path {
+    fn point(&self, k: usize) -> Vec2 {
+        match k {
+            0 => Vec2::ZERO,
+            1 => self.mid,
+            2 => self.end,
+            _ => {
+                let t = self.stop_s * (k - 2) as f64 / SAMPLES as f64;
+                self.end + self.after * t - self.direction * (0.5 * self.a * t * t)
+            }
+        }
+    }
+
+    /// The corners of a polyline that holds every sample (up to rounding): the origin, the
+    /// period's middle and end, and where braking ends. (The braking samples lie on the
+    /// segment from `end` along `after` of length `|after|² / 2 amax`.)
+    fn corners(&self) -> [Vec2; 4] {
+        let rest = if self.len > 3 { self.end + self.direction * (0.5 * self.speed * self.stop_s) } else { self.end };
+        [Vec2::ZERO, self.mid, self.end, rest]
+    }
+}
+
 impl Manoeuvre {
     fn world(&self, p: Vec2) -> Vec2 {
         self.axes.0 * p.x + self.axes.1 * p.y
@@ -74,150 +185,539 @@ impl Manoeuvre {
     /// The robot's displacement relative to a body moving at `other` (world frame), at the
     /// sample times of the manoeuvre with decision `p`: the period, then braking of the
     /// relative velocity at amax to zero (for a static body: braking to rest along v).
-    fn path(&self, p: Vec2, other: Vec2) -> Vec<Vec2> {
+    ///
+    /// The samples, with `end = (now + after) T1 / 2`: the origin, `(3 now + after) T1 / 8`,
+    /// `end`, then for `t = k stop / SAMPLES`, `stop = |after| / amax`, `end + after t - after
+    /// / |after| (amax t² / 2)` (none where `|after|` is 0).
+    fn path(&self, p: Vec2, other: Vec2) -> Path {
         let t1 = self.period_s;
         let a = self.max_accel_mps2;
         let now = self.world(self.velocity_now) - other;
         let after = self.world(self.planning_velocity + p) - other;
-        let mut out = Vec::with_capacity(SAMPLES + 3);
-        out.push(Vec2::ZERO);
-        out.push((now * 0.75 + after * 0.25) * (0.5 * t1));
-        let end = (now + after) * (0.5 * t1);
-        out.push(end);
-        let speed = after.length();
-        if speed > 0.0 {
-            let stop_s = speed / a;
-            for k in 1..=SAMPLES {
-                let t = stop_s * k as f64 / SAMPLES as f64;
-                out.push(end + after * t - after / speed * (0.5 * a * t * t));
-            }
-        }
-        out
-    }
-}
-
-impl Manoeuvre {
-    /// A bound on how far from the start the relative path of [`Manoeuvre::path`] goes: the
-    /// period's two points as they are, and braking covers at most `|after|² / 2 amax`.
-    fn reach(&self, p: Vec2, other: Vec2) -> f64 {
-        let t1 = self.period_s;
-        let now = self.world(self.velocity_now) - other;
-        let after = self.world(self.planning_velocity + p) - other;
         let mid = (now * 0.75 + after * 0.25) * (0.5 * t1);
         let end = (now + after) * (0.5 * t1);
-        mid.length().max(end.length() + after.length_squared() / (2.0 * self.max_accel_mps2))
+        let speed = after.length();
+        let len = if speed > 0.0 { PATH_POINTS } else { 3 };
+        Path { mid, end, after, direction: after / speed, speed, stop_s: speed / a, a, len }
+    }
+
+    /// A bound on how far from the start the relative path of [`Manoeuvre::path`] goes, for
+    /// every decision with `|p.x| |e| + |p.y| |n| <= pw` (then `|after| <= |world(planning) -
+    /// other| + pw`; the period's points are within `(|now| + |after|) T1 / 2`, and braking
+    /// covers at most `|after|² / 2 amax`), with room for rounding.
+    fn reach_of_all(&self, pw: f64, other: Vec2) -> f64 {
+        let t1 = self.period_s;
+        let now = (self.world(self.velocity_now) - other).length();
+        let after = (self.world(self.planning_velocity) - other).length() + pw;
+        ((now + after) * (0.5 * t1) + after * after / (2.0 * self.max_accel_mps2)) * (1.0 + 1e-9)
     }
 }
 
-/// For each hazard, its clearance where the manoeuvre starts: a point's clearance along the
-/// manoeuvre is at least this less the path's reach (distances are 1-Lipschitz).
-fn start_clearances(hazards: &[Hazard<'_>]) -> Vec<f64> {
-    hazards
-        .iter()
-        .map(|h| match h.mutual {
-            Some(mutual) => mutual.center.length() - mutual.keep_m,
-            None => distance_to(h.obstacle, Vec2::ZERO) - h.obstacle.enlarge_m,
-        })
-        .collect()
+/// A bound on [`MutualStop::reach`] for every decision with `|p| <= pmax`, with room for
+/// rounding: `|after| <= |planning| + pmax`, and each braking covers at most its stopping
+/// distance.
+fn mutual_reach_of_all(m: &MutualStop, pmax: f64) -> f64 {
+    let t1 = m.period_s;
+    let after = m.planning_velocity.length() + pmax;
+    let (now, other) = (m.velocity_now.length(), m.other_velocity.length());
+    let braking = (after * after + other * other) / (2.0 * m.max_accel_mps2);
+    ((now + after) * (0.5 * t1) + other * t1 + braking) * (1.0 + 1e-9)
 }
 
-/// Whether hazard `h`'s clearance along the manoeuvre of `p` is certainly at least `cap`
-/// (by [`BOUND_MARGIN_M`], far above rounding), so that the capped minimum cannot change.
-fn certainly_at_least(p: Vec2, h: &Hazard<'_>, start: f64, m: &Manoeuvre, cap: f64) -> bool {
-    let reach = match h.mutual {
-        Some(mutual) => mutual.reach(p),
-        None => m.reach(p, h.obstacle.velocity),
-    };
-    start - reach >= cap + BOUND_MARGIN_M
+/// One sensed piece, ready for bounds on its distance from a point.
+#[derive(Clone, Copy)]
+enum Piece<'a> {
+    /// Measured by the exact function (a segment: no angles).
+    Exact(&'a SensedElement),
+    /// A whole circle.
+    Circle { center: Vec2, radius: f64 },
+    /// Part of a circle: the unit vectors of its ends as the exact function computes them,
+    /// and whether it spans more than half the circle.
+    Arc { center: Vec2, radius: f64, from: Vec2, to: Vec2, wide: bool, element: &'a SensedElement },
 }
 
-fn distance_to(obstacle: &PerceivedObstacle, q: Vec2) -> f64 {
-    obstacle.elements.iter().map(|e| e.distance_from(q)).fold(f64::INFINITY, f64::min)
+/// The least distance between the circle `(c, r)` and the segment `[a, b]`.
+fn circle_segment_distance(c: Vec2, r: f64, a: Vec2, b: Vec2) -> f64 {
+    let near = crate::geometry::distance_to_segment(c, a, b);
+    if near >= r {
+        return near - r;
+    }
+    let far = (a - c).length().max((b - c).length());
+    if far <= r {
+        r - far
+    } else {
+        0.0
+    }
+}
+
+/// The least distance between the segments `[a, b]` and `[p, q]`: 0 where they may cross, else
+/// the least distance of an end to the other segment.
+fn segment_segment_distance(a: Vec2, b: Vec2, p: Vec2, q: Vec2) -> f64 {
+    let side = |u: Vec2, v: Vec2, w: Vec2| (v - u).perp_dot(w - u);
+    let straddles = |s: f64, t: f64| !(s > 0.0 && t > 0.0 || s < 0.0 && t < 0.0);
+    if straddles(side(a, b, p), side(a, b, q)) && straddles(side(p, q, a), side(p, q, b)) {
+        return 0.0;
+    }
+    let d = crate::geometry::distance_to_segment;
+    d(a, p, q).min(d(b, p, q)).min(d(p, a, b)).min(d(q, a, b))
+}
+
+/// The bracket on the exact function's value at radial distance `n` from a circle of `radius`.
+fn radial(n: f64, radius: f64) -> (f64, f64) {
+    let d = (n - radius).abs();
+    let err = CIRCLE_ROUNDING * (n + radius);
+    (d - err, d + err)
+}
+
+impl<'a> Piece<'a> {
+    fn new(e: &'a SensedElement) -> Self {
+        match *e {
+            SensedElement::Segment { .. } => Piece::Exact(e),
+            SensedElement::Arc { center, radius_m, span_rad, .. } if span_rad >= std::f64::consts::TAU => {
+                Piece::Circle { center, radius: radius_m }
+            }
+            SensedElement::Arc { center, radius_m, start_rad, span_rad } => Piece::Arc {
+                center,
+                radius: radius_m,
+                from: crate::geometry::unit(start_rad),
+                to: crate::geometry::unit(start_rad + span_rad),
+                wide: span_rad > std::f64::consts::PI,
+                element: e,
+            },
+        }
+    }
+
+    /// A lower bound on the distance from any point of segment `[a, b]` to the piece (for a
+    /// part of a circle: to the whole circle), in exact arithmetic.
+    fn distance_from_segment(&self, a: Vec2, b: Vec2) -> f64 {
+        match *self {
+            Piece::Exact(e) => match *e {
+                SensedElement::Segment { a: p, b: q } => segment_segment_distance(a, b, p, q),
+                SensedElement::Arc { center, radius_m, .. } => circle_segment_distance(center, radius_m, a, b),
+            },
+            Piece::Circle { center, radius } | Piece::Arc { center, radius, .. } => {
+                circle_segment_distance(center, radius, a, b)
+            }
+        }
+    }
+
+    /// `(lo, hi)` with `lo <= e.distance_from(q) <= hi` (see the module doc).
+    fn bounds(&self, q: Vec2) -> (f64, f64) {
+        match *self {
+            Piece::Exact(e) => {
+                let d = e.distance_from(q);
+                (d, d)
+            }
+            Piece::Circle { center, radius } => radial((q - center).length(), radius),
+            Piece::Arc { center, radius, from, to, wide, element } => {
+                let v = q - center;
+                let n = v.length();
+                let (cf, ct) = (from.perp_dot(v), to.perp_dot(v));
+                let band = ARC_END_BAND * n;
+                // Near an end's direction (or at the centre, or not finite): the exact function.
+                if !(cf.abs() > band && ct.abs() > band) {
+                    let d = element.distance_from(q);
+                    return (d, d);
+                }
+                let inside = if wide { !(ct > 0.0 && cf < 0.0) } else { cf > 0.0 && ct < 0.0 };
+                if inside {
+                    radial(n, radius)
+                } else {
+                    // The nearer end, by the exact function's operations.
+                    let w = center + (-q);
+                    let (e0, e1) = (w + from * radius, w + to * radius);
+                    let d = if e0.length_squared() <= e1.length_squared() { e0.length() } else { e1.length() };
+                    (d, d)
+                }
+            }
+        }
+    }
+}
+
+/// A hazard prepared for one call.
+struct Prepared {
+    /// Counts towards the static clearance.
+    fixed: bool,
+    /// 0 for a static hazard, the margin for the others.
+    cap: f64,
+    /// Bounds on the exact distance at the path's first point (the origin), the same for all.
+    at_origin: (f64, f64),
+    /// Its pieces in [`Search::pieces`].
+    pieces: std::ops::Range<usize>,
+    /// Its relative path is not the static one (its velocity is not exactly `+0`).
+    own_path: bool,
+    /// Certainly at least its cap for every compared point.
+    clear: bool,
+    /// The sample (for a robot: the segment) to try first.
+    hint: usize,
+}
+
+/// How many hazards that dropped points lately are probed first.
+const PROBES: usize = 3;
+
+/// The state of one call: the hazards prepared, the hazards that dropped points lately.
+struct Search<'h, 'a> {
+    hazards: &'h [Hazard<'a>],
+    prepared: Vec<Prepared>,
+    pieces: Vec<Piece<'a>>,
+    manoeuvre: &'h Manoeuvre,
+    margin_m: f64,
+    /// The hazards not certainly clear for every compared point.
+    active: Vec<usize>,
+    /// The hazards that last dropped a point, the latest first.
+    recent: [Option<usize>; PROBES],
+    /// Per point: the active hazards not certainly clear, with a lower bound on the clearance.
+    order: Vec<(f64, usize)>,
+}
+
+/// Whether key `a` ranks below key `b`.
+fn below(a: (f64, f64), b: (f64, f64)) -> bool {
+    if a.0 != b.0 {
+        a.0 < b.0
+    } else {
+        a.1 < b.1
+    }
+}
+
+fn static_step(c: f64) -> f64 {
+    (c / STATIC_STEP_M).floor()
+}
+
+fn moving_step(c: f64) -> f64 {
+    (c / MOVING_STEP_M).floor()
+}
+
+/// How one hazard's evaluation for a point ended.
+enum Outcome {
+    /// The point ranks below the best so far.
+    Below,
+    /// Bounds on the clearance.
+    Clearance(f64, f64),
+}
+
+/// The relative paths of one point: the static one (computed once, on demand) and the point.
+struct Paths {
+    p: Vec2,
+    fixed: Option<Path>,
+}
+
+impl<'h, 'a> Search<'h, 'a> {
+    /// `pw` bounds `|p.x| |e| + |p.y| |n|` and `pmax` bounds `|p|` over the compared points
+    /// (infinite: no hazard is clear for all of them).
+    fn new(hazards: &'h [Hazard<'a>], manoeuvre: &'h Manoeuvre, margin_m: f64, pw: f64, pmax: f64) -> Self {
+        let mut pieces = Vec::new();
+        let mut prepared = Vec::with_capacity(hazards.len());
+        for h in hazards {
+            let fixed = h.is_fixed();
+            let cap = if fixed { 0.0 } else { margin_m };
+            let first = pieces.len();
+            let (start, at_origin, own_path, reach) = match h.mutual {
+                Some(m) => (m.center.length() - m.keep_m, (0.0, 0.0), true, mutual_reach_of_all(&m, pmax)),
+                None => {
+                    let o = h.obstacle;
+                    pieces.extend(o.elements.iter().map(Piece::new));
+                    let at_origin = pieces[first..]
+                        .iter()
+                        .map(|piece| piece.bounds(Vec2::ZERO))
+                        .fold((f64::INFINITY, f64::INFINITY), |(lo, hi), (l, u)| (lo.min(l), hi.min(u)));
+                    let own_path = o.velocity.x.to_bits() != 0 || o.velocity.y.to_bits() != 0;
+                    (at_origin.0 - o.enlarge_m, at_origin, own_path, manoeuvre.reach_of_all(pw, o.velocity))
+                }
+            };
+            prepared.push(Prepared {
+                fixed,
+                cap,
+                at_origin,
+                pieces: first..pieces.len(),
+                own_path,
+                clear: start - reach >= cap + BOUND_MARGIN_M,
+                hint: PATH_POINTS - 1,
+            });
+        }
+        let active: Vec<usize> = (0..hazards.len()).filter(|&i| !prepared[i].clear).collect();
+        let order = Vec::with_capacity(active.len());
+        Search { hazards, prepared, pieces, manoeuvre, margin_m, active, recent: [None; PROBES], order }
+    }
+
+    /// Bounds on the exact distance from hazard `i`'s pieces (not a robot) to `q`.
+    fn bounds(&self, i: usize, q: Vec2) -> (f64, f64) {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::INFINITY;
+        for piece in &self.pieces[self.prepared[i].pieces.clone()] {
+            let (l, u) = piece.bounds(q);
+            lo = lo.min(l);
+            hi = hi.min(u);
+        }
+        (lo, hi)
+    }
+
+    /// Hazard `i`'s relative path (not a robot) for the point of `paths`.
+    fn path(&self, i: usize, paths: &mut Paths) -> Path {
+        let m = self.manoeuvre;
+        if self.prepared[i].own_path {
+            m.path(paths.p, self.hazards[i].obstacle.velocity)
+        } else {
+            *paths.fixed.get_or_insert_with(|| m.path(paths.p, Vec2::ZERO))
+        }
+    }
+
+    /// A lower bound on hazard `i`'s exact clearance along the manoeuvre of the point of
+    /// `paths`, less [`BOUND_MARGIN_M`] (far above the rounding of the sampled path): for a
+    /// robot, the period's two segments as they are and the braking samples within `(|after|² +
+    /// |v_other|²) / 2a` of the period's end; otherwise the distance of each piece from the
+    /// polyline that holds the samples ([`Path::corners`]).
+    fn lower_bound(&self, i: usize, paths: &mut Paths) -> f64 {
+        let h = self.hazards[i];
+        if let Some(mutual) = h.mutual {
+            let path = mutual.relative_path(paths.p);
+            let (mid, start) = (path.point(1), path.point(2));
+            let braking = path.braking_reach();
+            let least = mutual
+                .segment_distance(Vec2::ZERO, mid)
+                .min(mutual.segment_distance(mid, start))
+                .min((start - mutual.center).length() - braking);
+            return least - mutual.keep_m - BOUND_MARGIN_M;
+        }
+        let corners = self.path(i, paths).corners();
+        let mut least = f64::INFINITY;
+        for piece in &self.pieces[self.prepared[i].pieces.clone()] {
+            for w in corners.windows(2) {
+                least = least.min(piece.distance_from_segment(w[0], w[1]));
+            }
+        }
+        least - h.obstacle.enlarge_m - BOUND_MARGIN_M
+    }
+
+    /// Marks hazard `i` as the latest to drop a point.
+    fn dropped_by(&mut self, i: usize) {
+        let at = self.recent.iter().position(|&r| r == Some(i)).unwrap_or(PROBES - 1);
+        self.recent.copy_within(0..at, 1);
+        self.recent[0] = Some(i);
+    }
+
+    /// Whether hazard `i`'s upper bound at its hint sample (for a robot: segment) is below
+    /// `floor`: a quick test that the point ranks below the best.
+    fn probe(&self, i: usize, paths: &mut Paths, floor: f64) -> bool {
+        let h = self.hazards[i];
+        let hint = self.prepared[i].hint;
+        if let Some(mutual) = h.mutual {
+            let path = mutual.relative_path(paths.p);
+            let k = hint.min(RelativePath::POINTS - 2);
+            return mutual.segment_distance(path.point(k), path.point(k + 1)) - mutual.keep_m < floor;
+        }
+        let path = self.path(i, paths);
+        let k = hint.min(path.len - 1);
+        let u = if k == 0 { self.prepared[i].at_origin.1 } else { self.bounds(i, path.point(k)).1 };
+        u - h.obstacle.enlarge_m < floor
+    }
+
+    /// Bounds on hazard `i`'s clearance along the manoeuvre of the point of `paths`, or
+    /// [`Outcome::Below`] as soon as one sample's upper bound is below `floor`.
+    fn evaluate(&mut self, i: usize, paths: &mut Paths, floor: Option<f64>) -> Outcome {
+        let h = self.hazards[i];
+        let below = |c: f64| floor.is_some_and(|f| c < f);
+        if let Some(mutual) = h.mutual {
+            let path = mutual.relative_path(paths.p);
+            let keep = mutual.keep_m;
+            let mut least = f64::INFINITY;
+            let mut arg = 0;
+            let mut last = Vec2::ZERO;
+            for k in 1..RelativePath::POINTS {
+                let point = path.point(k);
+                let d = mutual.segment_distance(last, point);
+                if below(d - keep) {
+                    self.prepared[i].hint = k - 1;
+                    return Outcome::Below;
+                }
+                if d < least {
+                    least = d;
+                    arg = k - 1;
+                }
+                last = point;
+            }
+            self.prepared[i].hint = arg;
+            let c = least - keep;
+            return Outcome::Clearance(c, c);
+        }
+        let path = self.path(i, paths);
+        let enlarge = h.obstacle.enlarge_m;
+        let (mut lo, mut hi) = self.prepared[i].at_origin;
+        let mut arg = 0;
+        for k in 1..path.len {
+            let (l, u) = self.bounds(i, path.point(k));
+            if below(u - enlarge) {
+                self.prepared[i].hint = k;
+                return Outcome::Below;
+            }
+            lo = lo.min(l);
+            if u < hi {
+                hi = u;
+                arg = k;
+            }
+        }
+        self.prepared[i].hint = arg;
+        Outcome::Clearance(lo - enlarge, hi - enlarge)
+    }
+
+    /// Hazard `i`'s exact clearance along the manoeuvre of `p`: the least exact distance over
+    /// the samples whose lower bound is not above the least upper bound, less the enlargement.
+    fn exact_clearance(&self, i: usize, p: Vec2) -> f64 {
+        let h = &self.hazards[i];
+        if let Some(mutual) = h.mutual {
+            return mutual.least_distance(p) - mutual.keep_m;
+        }
+        let o = h.obstacle;
+        let path = self.manoeuvre.path(p, o.velocity);
+        let mut bounds = [(0.0, 0.0); PATH_POINTS];
+        bounds[0] = self.prepared[i].at_origin;
+        for (k, b) in bounds.iter_mut().enumerate().take(path.len).skip(1) {
+            *b = self.bounds(i, path.point(k));
+        }
+        let bounds = &bounds[..path.len];
+        let least_hi = bounds.iter().map(|b| b.1).fold(f64::INFINITY, f64::min);
+        let exact = |q: Vec2| o.elements.iter().map(|e| e.distance_from(q)).fold(f64::INFINITY, f64::min);
+        let least = (0..path.len)
+            .filter(|&k| bounds[k].0 <= least_hi || bounds[k].0.is_nan())
+            .map(|k| exact(path.point(k)))
+            .fold(f64::INFINITY, f64::min);
+        least - o.enlarge_m
+    }
+
+    /// The exact clearances at `p` of the classes asked for, each capped:
+    /// `(static, moving)`; a class not asked for is its cap. The hazards in order of their lower
+    /// bounds, each left out where its lower bound is not below the least so far (it cannot
+    /// lower it).
+    fn exact(&mut self, p: Vec2, want: (bool, bool)) -> (f64, f64) {
+        let mut paths = Paths { p, fixed: None };
+        self.sort_hazards(&mut paths);
+        let (mut fixed, mut moving) = (0.0_f64, self.margin_m);
+        for k in 0..self.order.len() {
+            let (lower, i) = self.order[k];
+            let (wanted, least) = if self.prepared[i].fixed { (want.0, &mut fixed) } else { (want.1, &mut moving) };
+            if wanted && lower < *least {
+                *least = least.min(self.exact_clearance(i, p));
+            }
+        }
+        (fixed, moving)
+    }
+
+    /// Fills [`Search::order`] with the active hazards whose lower bound is below the cap, by
+    /// increasing lower bound.
+    fn sort_hazards(&mut self, paths: &mut Paths) {
+        let mut order = std::mem::take(&mut self.order);
+        order.clear();
+        for &i in &self.active {
+            let lower = self.lower_bound(i, paths);
+            if lower < self.prepared[i].cap {
+                order.push((lower, i));
+            }
+        }
+        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        self.order = order;
+    }
+
+    /// The key of `p`, or `None` where it certainly ranks below `best`.
+    fn key_unless_below(&mut self, p: Vec2, best: Option<(f64, f64)>) -> Option<(f64, f64)> {
+        let mut paths = Paths { p, fixed: None };
+        let static_floor = best.map(|b| (b.0 - 0.5) * STATIC_STEP_M);
+        let moving_floor = best.map(|b| (b.1 - 0.5) * MOVING_STEP_M);
+        // Probes: before any static clearance is known the static part is only known to be at
+        // most 0, so a moving clearance drops the point only where the best's is 0.
+        let probe_floor = |fixed: bool| {
+            if fixed {
+                static_floor
+            } else {
+                moving_floor.filter(|_| best.is_some_and(|b| b.0 >= 0.0))
+            }
+        };
+        for r in 0..PROBES {
+            let Some(i) = self.recent[r] else { break };
+            if probe_floor(self.prepared[i].fixed).is_some_and(|floor| self.probe(i, &mut paths, floor)) {
+                self.dropped_by(i);
+                return None;
+            }
+        }
+        self.sort_hazards(&mut paths);
+        let (mut f_lo, mut f_hi, mut m_lo, mut m_hi) = (0.0_f64, 0.0_f64, self.margin_m, self.margin_m);
+        for k in 0..self.order.len() {
+            let (lower, i) = self.order[k];
+            let fixed = self.prepared[i].fixed;
+            // Not below the least upper bound so far of its class: it cannot lower the least.
+            if lower >= if fixed { f_hi } else { m_hi } {
+                continue;
+            }
+            // A moving clearance ranks the point below `best` only where the static part is
+            // certainly not above the best's.
+            let floor = if fixed {
+                static_floor
+            } else {
+                moving_floor.filter(|_| best.is_some_and(|b| static_step(f_hi) <= b.0))
+            };
+            match self.evaluate(i, &mut paths, floor) {
+                Outcome::Below => {
+                    self.dropped_by(i);
+                    return None;
+                }
+                Outcome::Clearance(lo, hi) if fixed => {
+                    f_lo = f_lo.min(lo);
+                    f_hi = f_hi.min(hi);
+                }
+                Outcome::Clearance(lo, hi) => {
+                    m_lo = m_lo.min(lo);
+                    m_hi = m_hi.min(hi);
+                }
+            }
+        }
+        if best.is_some_and(|b| below((static_step(f_hi), moving_step(m_hi)), b)) {
+            return None;
+        }
+        let want = (static_step(f_lo) != static_step(f_hi), moving_step(m_lo) != moving_step(m_hi));
+        let (mut fixed, mut moving) = (f_hi, m_hi);
+        if want.0 || want.1 {
+            let exact = self.exact(p, want);
+            if want.0 {
+                fixed = exact.0;
+            }
+            if want.1 {
+                moving = exact.1;
+            }
+        }
+        Some((static_step(fixed), moving_step(moving)))
+    }
 }
 
 /// `(static clearance capped at 0, moving clearance capped at the margin)` of decision `p`.
-pub fn predicted_clearances(p: Vec2, hazards: &[Hazard<'_>], m: &Manoeuvre, margin_m: f64) -> (f64, f64) {
-    let mut fixed = 0.0_f64;
-    let mut moving = margin_m;
-    for h in hazards {
-        let c = hazard_clearance(p, h, m);
-        if h.mutual.is_none() && h.obstacle.is_static {
-            fixed = fixed.min(c);
-        } else {
-            moving = moving.min(c);
-        }
-    }
-    (fixed, moving)
-}
-
-/// One hazard's least clearance along the manoeuvre of `p` (another robot: by mutual braking).
-fn hazard_clearance(p: Vec2, h: &Hazard<'_>, m: &Manoeuvre) -> f64 {
-    let o = h.obstacle;
-    match h.mutual {
-        Some(mutual) => mutual.least_distance(p) - mutual.keep_m,
-        None => m.path(p, o.velocity).iter().map(|&q| distance_to(o, q)).fold(f64::INFINITY, f64::min) - o.enlarge_m,
-    }
-}
-
-/// [`predicted_clearances`] compared in steps (`(floor(static / STATIC_STEP_M), floor(moving /
-/// MOVING_STEP_M))`), or `None` as soon as they are certain to rank below `best`: the static
-/// part first, then the moving one, each a running minimum that only falls. Skipping such a
-/// point never changes the choice of [`fallback_point`], which only takes a point that ranks
-/// above the best so far.
 ///
-/// A hazard whose clearance is certainly at least its cap (0 for a static one, the margin for
-/// the others; [`certainly_at_least`]) is not evaluated: it could not lower the running minimum,
-/// and every test on that minimum was already passed.
-fn stepped_clearances_unless_below(
-    p: Vec2,
-    (hazards, starts): (&[Hazard<'_>], &[f64]),
-    m: &Manoeuvre,
-    margin_m: f64,
-    best: Option<(f64, f64)>,
-) -> Option<(f64, f64)> {
-    let mut fixed = 0.0_f64;
-    let is_fixed = |h: &Hazard<'_>| h.mutual.is_none() && h.obstacle.is_static;
-    for (h, &start) in hazards.iter().zip(starts).filter(|(h, _)| is_fixed(h)) {
-        if certainly_at_least(p, h, start, m, 0.0) {
-            continue;
-        }
-        fixed = fixed.min(hazard_clearance(p, h, m));
-        if best.is_some_and(|(bf, _)| (fixed / STATIC_STEP_M).floor() < bf) {
-            return None;
-        }
-    }
-    let fixed = (fixed / STATIC_STEP_M).floor();
-    let mut moving = margin_m;
-    for (h, &start) in hazards.iter().zip(starts).filter(|(h, _)| !is_fixed(h)) {
-        if certainly_at_least(p, h, start, m, margin_m) {
-            continue;
-        }
-        moving = moving.min(hazard_clearance(p, h, m));
-        if best.is_some_and(|(bf, bm)| fixed == bf && (moving / MOVING_STEP_M).floor() < bm) {
-            return None;
-        }
-    }
-    Some((fixed, (moving / MOVING_STEP_M).floor()))
+/// The hazards in order of a lower bound on their clearance, each left out where that bound
+/// is not below the least so far (or the cap), the others evaluated exactly (see the module
+/// doc): the same bits as evaluating every sample of every hazard.
+pub fn predicted_clearances(p: Vec2, hazards: &[Hazard<'_>], m: &Manoeuvre, margin_m: f64) -> (f64, f64) {
+    Search::new(hazards, m, margin_m, f64::INFINITY, f64::INFINITY).exact(p, (true, true))
+}
+
+/// The unit vectors of the lattice's directions, computed once.
+fn lattice_directions() -> &'static [Vec2; LATTICE_DIRECTIONS] {
+    static DIRECTIONS: OnceLock<[Vec2; LATTICE_DIRECTIONS]> = OnceLock::new();
+    DIRECTIONS.get_or_init(|| {
+        std::array::from_fn(|k| {
+            let a = std::f64::consts::TAU * k as f64 / LATTICE_DIRECTIONS as f64;
+            Vec2::new(a.cos(), a.sin())
+        })
+    })
 }
 
 /// The candidate points: `extra` (the solver's candidates inside Ωfea), full braking, and the
-/// polar lattice, kept where feasible.
+/// polar lattice, kept where feasible (repeats included: see [`fallback_point`]).
 fn candidates(omega: &FeasibleSet, braking: Vec2, extra: &[Vec2]) -> Vec<Vec2> {
-    let mut out: Vec<Vec2> = extra.to_vec();
+    let mut out: Vec<Vec2> = Vec::with_capacity(extra.len() + 2 + LATTICE_RINGS * LATTICE_DIRECTIONS);
+    out.extend_from_slice(extra);
     out.push(braking);
     out.push(Vec2::ZERO);
     for ring in 1..=LATTICE_RINGS {
         let r = omega.radius * ring as f64 / LATTICE_RINGS as f64;
-        for k in 0..LATTICE_DIRECTIONS {
-            let a = std::f64::consts::TAU * k as f64 / LATTICE_DIRECTIONS as f64;
-            out.push(Vec2::new(a.cos(), a.sin()) * r);
-        }
+        out.extend(lattice_directions().iter().map(|&u| u * r));
     }
     out.retain(|p| p.is_finite() && omega.contains(*p));
-    // The solver proposes many points twice (a crossing of two lines is also an end of each);
-    // a repeat can never beat its first occurrence, so only the first is evaluated.
-    let mut seen = std::collections::HashSet::with_capacity(out.len());
-    out.retain(|p| seen.insert((p.x.to_bits(), p.y.to_bits())));
     out
 }
 
@@ -232,23 +732,49 @@ pub fn fallback_point(
     braking: Vec2,
     extra: &[Vec2],
 ) -> Vec2 {
-    let mut best: Option<(f64, f64, f64, Vec2)> = None;
-    let starts = start_clearances(hazards);
-    for p in candidates(omega, braking, extra) {
-        let bound = best.map(|b| (b.0, b.1));
-        let Some((fixed, moving)) = stepped_clearances_unless_below(p, (hazards, &starts), manoeuvre, margin_m, bound)
-        else {
+    let points = candidates(omega, braking, extra);
+    let (e, n) = (manoeuvre.axes.0.length(), manoeuvre.axes.1.length());
+    let pw = points.iter().map(|p| p.x.abs() * e + p.y.abs() * n).fold(0.0, f64::max) * (1.0 + 1e-9);
+    let pmax = points.iter().map(|p| p.length()).fold(0.0, f64::max) * (1.0 + 1e-9);
+    let mut f = Search::new(hazards, manoeuvre, margin_m, pw, pmax);
+    // Branch and bound: every point of the greatest key keeps its key here.
+    let mut keys: Vec<Option<(f64, f64)>> = Vec::with_capacity(points.len());
+    let mut top: Option<(f64, f64)> = None;
+    for &p in &points {
+        let key = f.key_unless_below(p, top);
+        if let Some(k) = key {
+            if top.is_none_or(|t| below(t, k)) {
+                top = Some(k);
+            }
+        }
+        keys.push(key);
+    }
+    let Some(top) = top else { return braking };
+    // The replacements among the points of the greatest key, in order (the Lemma), each
+    // repeat of an earlier point left out (a repeat has the same key).
+    let tied: Vec<usize> = (0..points.len()).filter(|&i| keys[i] == Some(top)).collect();
+    let bits = |p: Vec2| (p.x.to_bits(), p.y.to_bits());
+    let mut repeat = vec![false; tied.len()];
+    if tied.len() > 1 {
+        let mut order: Vec<usize> = (0..tied.len()).collect();
+        order.sort_by_key(|&k| (bits(points[tied[k]]), k));
+        for w in order.windows(2) {
+            if bits(points[tied[w[0]]]) == bits(points[tied[w[1]]]) {
+                repeat[w[1]] = true;
+            }
+        }
+    }
+    let mut best: Option<(f64, Vec2)> = None;
+    for (k, &i) in tied.iter().enumerate() {
+        if repeat[k] {
             continue;
-        };
+        }
+        let p = points[i];
         let j = objective.eval(p);
         let better = match best {
             None => true,
-            Some((bf, bm, bj, bp)) => {
-                if fixed != bf {
-                    fixed > bf
-                } else if moving != bm {
-                    moving > bm
-                } else if (j - bj).abs() > 1e-9 * j.abs().max(bj.abs()) + 1e-18 {
+            Some((bj, bp)) => {
+                if (j - bj).abs() > 1e-9 * j.abs().max(bj.abs()) + 1e-18 {
                     j < bj
                 } else {
                     p.y < bp.y
@@ -256,10 +782,10 @@ pub fn fallback_point(
             }
         };
         if better {
-            best = Some((fixed, moving, j, p));
+            best = Some((j, p));
         }
     }
-    best.map_or(braking, |b| b.3)
+    best.map_or(braking, |b| b.1)
 }
 
 #[cfg(test)]

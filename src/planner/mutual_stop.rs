@@ -71,6 +71,40 @@ impl Braking {
     }
 }
 
+/// The relative path of one decision ([`MutualStop::relative_path`]).
+#[derive(Clone, Copy)]
+pub(super) struct RelativePath {
+    mid: Vec2,
+    start: Vec2,
+    own: Braking,
+    other: Braking,
+    duration: f64,
+}
+
+impl RelativePath {
+    /// Points on the path.
+    pub(super) const POINTS: usize = BRAKING_SAMPLES + 3;
+
+    /// A bound on how far a braking sample lies from the period's end: each robot's braking
+    /// displacement is at most its stopping distance `|v|² / 2a` (in exact arithmetic).
+    pub(super) fn braking_reach(&self) -> f64 {
+        (self.own.speed * self.own.speed + self.other.speed * self.other.speed) / (2.0 * self.own.a)
+    }
+
+    /// Point `k` (`k < POINTS`): the origin, the period's middle and end, braking sample `k - 2`.
+    pub(super) fn point(&self, k: usize) -> Vec2 {
+        match k {
+            0 => Vec2::ZERO,
+            1 => self.mid,
+            2 => self.start,
+            _ => {
+                let t = self.duration * (k - 2) as f64 / BRAKING_SAMPLES as f64;
+                self.start + self.own.at(t) - self.other.at(t)
+            }
+        }
+    }
+}
+
 /// Margin (m) by which the quick bound of [`MutualStop::allows`] must clear `keep_m` before it
 /// decides alone: far above the rounding of the sampled path (about 1e-15 m at these sizes).
 pub(super) const BOUND_MARGIN_M: f64 = 1e-9;
@@ -114,6 +148,29 @@ impl MutualStop {
             last = point;
         }
         least
+    }
+
+    /// The relative path of decision `p` whose points [`MutualStop::least_distance`] joins by
+    /// segments (the start, the period's middle and end, then the braking samples), each point
+    /// computed on demand by the same operations, so that the least
+    /// [`MutualStop::segment_distance`] of consecutive points is `least_distance(p)` bit for
+    /// bit, in any order of the segments.
+    pub(super) fn relative_path(&self, p: Vec2) -> RelativePath {
+        let t1 = self.period_s;
+        let a = self.max_accel_mps2;
+        let after = self.planning_velocity + p;
+        let own_period = (self.velocity_now + after) * (0.5 * t1);
+        let other_period = self.other_velocity * t1;
+        let mid = (self.velocity_now * 0.75 + after * 0.25) * (0.5 * t1) - self.other_velocity * (0.5 * t1);
+        let start = own_period - other_period;
+        let (own, other) = (Braking::new(after, a), Braking::new(self.other_velocity, a));
+        let duration = (after.length().max(self.other_velocity.length())) / a;
+        RelativePath { mid, start, own, other, duration }
+    }
+
+    /// The distance from the other's centre to the segment `[a, b]` of the relative path.
+    pub(super) fn segment_distance(&self, a: Vec2, b: Vec2) -> f64 {
+        segment_distance(self.center, a, b)
     }
 
     /// Whether decision `p` is passively safe against this robot: `least_distance(p) >= keep_m`.
@@ -180,6 +237,20 @@ mod tests {
         assert!(!converging(path - 0.002).allows(Vec2::ZERO), "2 mm short");
         // The paper's stopping distance Vi² / 2 amax would claim 0.038 m enough.
         assert!(rel_speed * rel_speed / (2.0 * 0.5) < 0.04 && path > 0.11);
+    }
+
+    #[test]
+    fn the_relative_path_gives_the_least_distance_bit_for_bit() {
+        for gap in [-0.05, 0.0, 0.03, 0.11, 0.4] {
+            let m = converging(gap);
+            for p in [Vec2::ZERO, Vec2::new(-0.05, 0.0), Vec2::new(0.01, 0.03), Vec2::new(-0.4, -0.02)] {
+                let path = m.relative_path(p);
+                let least = (1..RelativePath::POINTS)
+                    .map(|k| m.segment_distance(path.point(k - 1), path.point(k)))
+                    .fold(f64::INFINITY, f64::min);
+                assert_eq!(least.to_bits(), m.least_distance(p).to_bits(), "gap {gap}, p {p}");
+            }
+        }
     }
 
     #[test]
