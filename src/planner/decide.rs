@@ -5,7 +5,7 @@ use super::collision_condition::on_collision_course;
 use super::constraint::{constraint_circle_radius, FeasibleSet};
 use super::dead_band::dead_band;
 use super::decision_line::DangerousBand;
-use super::fallback::{fallback_point, predicted_clearances, Hazard, Manoeuvre};
+use super::fallback::{FallbackSearch, Hazard, Manoeuvre};
 use super::guard::Guard;
 use super::mutual_stop::MutualStop;
 use super::objective::{goal_guidance, GoalTerms, Objective};
@@ -356,7 +356,9 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
         };
         let mut extra: Vec<Vec2> = solution.candidates.points().to_vec();
         extra.extend(guard_outcome.iter().flat_map(|g| g.added.iter().map(|a| a.0)));
-        choice.point = fallback_point(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
+        let fallback =
+            FallbackSearch::new(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
+        choice.point = fallback.point();
         if let (Some(view), Some(r)) = (&guard_view, guard_outcome.as_mut()) {
             if !view.guard.allows(view.change_of(choice.point)) {
                 choice.point = view.braking_point();
@@ -364,7 +366,7 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
             }
         }
         choice.cost = objective.eval(choice.point);
-        let (fixed, moving) = predicted_clearances(choice.point, &hazards, &manoeuvre, params.margin_m);
+        let (fixed, moving) = fallback.clearances(choice.point);
         fallback_clearance = Some([fixed, moving]);
     }
     let mut rest_start = None;
@@ -835,6 +837,7 @@ impl RestContext<'_> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::fallback::predicted_clearances;
     use super::*;
     use crate::model::SpeedLimit;
     use crate::planner::PerceivedObstacle;

@@ -24,7 +24,7 @@
 //!
 //! A point's *key* is `(Fq, Mq)`: `Fq = floor(F / 1e-9)`, `F` the least static clearance
 //! capped at 0, and `Mq = floor(M / 1e-3)`, `M` the least other clearance capped at the margin
-//! (each clearance the least over the path's samples, [`Manoeuvre::path`] or
+//! (each clearance the least over the path's samples, [`Manoeuvre::path_from`] or
 //! [`super::MutualStop::least_distance`]). The points are taken in their order (the solver's,
 //! braking, the lattice; a repeat of an earlier point dropped) and a point replaces the best
 //! so far when its key is greater (lexicographically), or equal with J lower by more than a
@@ -45,11 +45,22 @@
 //! of key `K*` survives (its key is never below `L`), so at the end `L = K*` and the survivors
 //! of key `L` are exactly the points of key `K*`; J is evaluated for those only.
 //!
-//! Bounds, and why they are sound (floating point included):
-//! - *Which hazards count.* A clearance that is certainly at least its cap (its start clearance
-//!   less the path's reach clears the cap by [`BOUND_MARGIN_M`], far above rounding) cannot
-//!   change a capped minimum, so such a hazard is not evaluated: for the point (as before), or
-//!   for every point at once where a bound on the reach of every compared point clears it.
+//! Bounds, and why they are sound (floating point included). Throughout, "exact" is the
+//! value the full evaluation computes (every sample of every hazard, as the implementation
+//! before this one did, kept in `fallback/reference.rs`); a bound is sound when it bounds that
+//! value, rounding included.
+//! - *Which hazards count.* A hazard whose clearance is certainly at least the least so far
+//!   of its class (at first: its cap) cannot change that class's capped minimum, so it is
+//!   not evaluated. "Certainly" means a lower bound clears it by [`BOUND_MARGIN_M`] (1e-9 m,
+//!   far above the rounding of a sampled path, about 1e-15 m at these sizes). The bounds, the
+//!   cheapest first ([`Search::clears`]): the start clearance less the path's reach
+//!   (distances are 1-Lipschitz; for every compared point at once with a bound on every
+//!   point's reach, else for the point); for a piece of boundary, its distance from the
+//!   polyline that holds the samples (the origin, the period's middle and end, and the
+//!   straight braking segment); for another robot, the period's two segments as they are and
+//!   the braking samples within the two stopping distances of the period's end, then inside
+//!   the parallelogram of the two braking displacements. Skipping a hazard whose clearance is
+//!   not below the least upper bound so far leaves the exact least, hence the key, as it is.
 //! - *Distances.* Along a sampled path the distance to a piece of boundary is the exact
 //!   function's value (`SensedElement::distance_from`: atan2 and sin_cos for a point of an
 //!   arc) only where it must be. Elsewhere it is bracketed: for a whole circle, or a point
@@ -60,25 +71,34 @@
 //!   function's own operations (the same bits); a point within `1e-9` (as a sine) of an
 //!   end's direction, where the exact test of the span could go either way, gets the exact
 //!   function. Segments always get it (no angles). Rounding is monotone, so the least of the
-//!   brackets less the enlargement brackets the exact clearance: `c_lo <= c <= c_hi`.
-//! - *Dropping a point.* A point whose running upper bound on a static clearance is below
-//!   `(Lf - 1/2) 1e-9` has `Fq < Lf`; one whose static part is known to be at most `Lf` and
-//!   whose upper bound on another clearance is below `(Lm - 1/2) 1e-3` has `Mq < Lm` (a floor
-//!   is monotone and the half step keeps the division's rounding away from the boundary).
-//!   Either ranks it below `L`. A robot's clearance is the exact one (its path has no angles),
-//!   segment by segment, the least of which is `least_distance` in any order.
+//!   brackets less the enlargement brackets the exact clearance: `c_lo <= c <= c_hi`. A
+//!   robot's clearance is the exact one (its path has no angles), segment by segment, the
+//!   least of which is `least_distance` in any order.
+//! - *Dropping a point.* An upper bound on a static clearance below `(Lf - 1/2) 1e-9` gives
+//!   `Fq < Lf`; with the static part known to be at most `Lf`, an upper bound on another
+//!   clearance below `(Lm - 1/2) 1e-3` gives `Mq < Lm` (a floor is monotone and the half step
+//!   keeps the division's rounding away from the boundary). Either ranks the point below `L`.
+//!   The upper bounds, the cheapest first: an *anchor*, a point dropped lately by one sample
+//!   of one hazard: that sample's position is Lipschitz in the decision, so a point within a
+//!   radius of the anchor is below the same floor without evaluating anything
+//!   ([`Search::anchor_slope`] derives the constants); a *probe*, the sample (for a robot: the
+//!   end of the segment, which is no nearer than the segment, plus [`BOUND_MARGIN_M`]) of a
+//!   hazard that dropped a point lately; then each sample as a hazard is evaluated in full.
 //! - *A point's exact key.* Where `floor(c_lo / step)` and `floor(c_hi / step)` of the least
 //!   bracket agree, that is the key; otherwise the clearances are computed exactly: only the
 //!   samples whose lower bound is not above the least upper bound can hold the least exact
 //!   distance, and the exact function is evaluated there (the least of a set is the least of
-//!   any part holding it).
+//!   any part holding it). [`predicted_clearances`] computes the exact least of each class
+//!   the same way.
 //!
-//! Which points and hazards are tried first changes only the time: the hazard that last
-//! dropped a point is tried first, and of a hazard's samples the one that was least (or
-//! dropped the point) last time.
+//! What is tried first changes only the time: the hazards that held the least at the last
+//! point evaluated in full, then the others by increasing start clearance; the hazards that
+//! dropped points lately, each at the sample that did. The property tests in
+//! `fallback/tests.rs` check the choice and the clearances against the reference, and each
+//! bound (brackets, lower bounds, anchors) against the exact values.
 
 use super::constraint::FeasibleSet;
-use super::mutual_stop::{MutualStop, RelativePath, BOUND_MARGIN_M};
+use super::mutual_stop::{MutualStop, OtherBraking, RelativePath, BOUND_MARGIN_M};
 use super::objective::Objective;
 use crate::model::{PerceivedObstacle, SensedElement};
 use crate::Vec2;
@@ -139,7 +159,7 @@ pub struct Manoeuvre {
     pub axes: (Vec2, Vec2),
 }
 
-/// The sampled relative path of one decision ([`Manoeuvre::path`]): its `len` points (the
+/// The sampled relative path of one decision ([`Manoeuvre::path_from`]): its `len` points (the
 /// start, the period's middle and end, then the braking samples), each computed on demand by
 /// the operations of the full computation, so with the same bits.
 #[derive(Clone, Copy)]
@@ -189,11 +209,13 @@ impl Manoeuvre {
     /// The samples, with `end = (now + after) T1 / 2`: the origin, `(3 now + after) T1 / 8`,
     /// `end`, then for `t = k stop / SAMPLES`, `stop = |after| / amax`, `end + after t - after
     /// / |after| (amax t² / 2)` (none where `|after|` is 0).
-    fn path(&self, p: Vec2, other: Vec2) -> Path {
+    ///
+    /// Given `now = world(velocity_now) - other` and `planned = world(planning_velocity + p)`,
+    /// each computed once for many paths.
+    fn path_from(&self, now: Vec2, planned: Vec2, other: Vec2) -> Path {
         let t1 = self.period_s;
         let a = self.max_accel_mps2;
-        let now = self.world(self.velocity_now) - other;
-        let after = self.world(self.planning_velocity + p) - other;
+        let after = planned - other;
         let mid = (now * 0.75 + after * 0.25) * (0.5 * t1);
         let end = (now + after) * (0.5 * t1);
         let speed = after.length();
@@ -201,7 +223,7 @@ impl Manoeuvre {
         Path { mid, end, after, direction: after / speed, speed, stop_s: speed / a, a, len }
     }
 
-    /// A bound on how far from the start the relative path of [`Manoeuvre::path`] goes, for
+    /// A bound on how far from the start the relative path of [`Manoeuvre::path_from`] goes, for
     /// every decision with `|p.x| |e| + |p.y| |n| <= pw` (then `|after| <= |world(planning) -
     /// other| + pw`; the period's points are within `(|now| + |after|) T1 / 2`, and braking
     /// covers at most `|after|² / 2 amax`), with room for rounding.
@@ -301,6 +323,15 @@ impl<'a> Piece<'a> {
         }
     }
 
+    /// A lower bound on `e.distance_from(0)`, cheap: for a part of a circle, the distance to
+    /// the whole circle (less its bracket).
+    fn start_bound(e: &SensedElement) -> f64 {
+        match *e {
+            SensedElement::Segment { .. } => e.distance_from(Vec2::ZERO),
+            SensedElement::Arc { center, radius_m, .. } => radial(center.length(), radius_m).0,
+        }
+    }
+
     /// `(lo, hi)` with `lo <= e.distance_from(q) <= hi` (see the module doc).
     fn bounds(&self, q: Vec2) -> (f64, f64) {
         match *self {
@@ -338,14 +369,18 @@ impl<'a> Piece<'a> {
 struct Prepared {
     /// Counts towards the static clearance.
     fixed: bool,
-    /// 0 for a static hazard, the margin for the others.
-    cap: f64,
+    /// A lower bound on the clearance at the start (exact for a robot).
+    start: f64,
     /// Bounds on the exact distance at the path's first point (the origin), the same for all.
     at_origin: (f64, f64),
     /// Its pieces in [`Search::pieces`].
     pieces: std::ops::Range<usize>,
     /// Its relative path is not the static one (its velocity is not exactly `+0`).
     own_path: bool,
+    /// `world(velocity_now) - velocity`, the same for every point (not a robot).
+    now: Vec2,
+    /// A robot's braking, the same for every point.
+    other: Option<OtherBraking>,
     /// Certainly at least its cap for every compared point.
     clear: bool,
     /// The sample (for a robot: the segment) to try first.
@@ -354,6 +389,24 @@ struct Prepared {
 
 /// How many hazards that dropped points lately are probed first.
 const PROBES: usize = 3;
+/// How many points dropped lately are kept as anchors.
+const ANCHORS: usize = 4;
+
+/// A point dropped by one sample (for a robot: segment) of one hazard. The sample's position
+/// is Lipschitz in the decision, so the clearance there of a nearby point is at most `upper`
+/// plus a Lipschitz constant times the distance ([`Search::anchor_slope`]): a point within
+/// `radius` of `p` is dropped by the same floor.
+#[derive(Clone, Copy)]
+struct Anchor {
+    p: Vec2,
+    hazard: usize,
+    /// An upper bound on the hazard's clearance at the sample, for `p`.
+    upper: f64,
+    /// `|after|` for `p` (the relative velocity after the period).
+    speed: f64,
+    /// Points whose distance `Δ` from `p` is below this are below `floor`.
+    radius: f64,
+}
 
 /// The state of one call: the hazards prepared, the hazards that dropped points lately.
 struct Search<'h, 'a> {
@@ -362,12 +415,24 @@ struct Search<'h, 'a> {
     pieces: Vec<Piece<'a>>,
     manoeuvre: &'h Manoeuvre,
     margin_m: f64,
-    /// The hazards not certainly clear for every compared point.
+    /// Bounds on `|p.x| |e| + |p.y| |n|` and `|p|` over the compared points.
+    extent: (f64, f64),
+    /// `(|e|, |n|)`.
+    axes_length: (f64, f64),
+    /// The hazards not certainly clear for every compared point, by increasing start
+    /// clearance (the nearest are the likeliest to hold the least).
     active: Vec<usize>,
     /// The hazards that last dropped a point, the latest first.
     recent: [Option<usize>; PROBES],
-    /// Per point: the active hazards not certainly clear, with a lower bound on the clearance.
-    order: Vec<(f64, usize)>,
+    /// Points dropped lately (the first `anchor_count`), the oldest replaced first.
+    anchors: [Anchor; ANCHORS],
+    anchor_count: usize,
+    next_anchor: usize,
+    /// The floors the anchors' radii are for: `(static, moving)`.
+    anchor_floors: (Option<f64>, Option<f64>),
+    /// The hazards that held the least upper bound of each class (static, moving) at the
+    /// last point evaluated in full: tried first.
+    binding: [Option<usize>; 2],
 }
 
 /// Whether key `a` ranks below key `b`.
@@ -389,54 +454,91 @@ fn moving_step(c: f64) -> f64 {
 
 /// How one hazard's evaluation for a point ended.
 enum Outcome {
-    /// The point ranks below the best so far.
-    Below,
-    /// Bounds on the clearance.
-    Clearance(f64, f64),
+    /// The point ranks below the best so far (at this sample or segment).
+    Below(usize),
+    /// Bounds on the clearance, and the sample or segment where the least upper bound is.
+    Clearance(f64, f64, usize),
 }
 
-/// The relative paths of one point: the static one (computed once, on demand) and the point.
+/// One point, what its relative paths share (`world(planning_velocity + p)`), and its static
+/// path (each computed once, on demand).
 struct Paths {
     p: Vec2,
+    planned: Option<Vec2>,
     fixed: Option<Path>,
 }
 
+impl Paths {
+    fn new(p: Vec2) -> Self {
+        Paths { p, planned: None, fixed: None }
+    }
+}
+
+/// The bound `|q| <= reach` on the samples of a path, up to rounding.
+fn reach(path: &Path) -> f64 {
+    let braking = if path.len > 3 { 0.5 * path.speed * path.stop_s } else { 0.0 };
+    path.mid.length().max(path.end.length() + braking)
+}
+
 impl<'h, 'a> Search<'h, 'a> {
-    /// `pw` bounds `|p.x| |e| + |p.y| |n|` and `pmax` bounds `|p|` over the compared points
-    /// (infinite: no hazard is clear for all of them).
-    fn new(hazards: &'h [Hazard<'a>], manoeuvre: &'h Manoeuvre, margin_m: f64, pw: f64, pmax: f64) -> Self {
+    /// `extent` bounds `|p.x| |e| + |p.y| |n|` and `|p|` over the compared points (infinite: no
+    /// hazard is clear for all of them).
+    fn new(hazards: &'h [Hazard<'a>], manoeuvre: &'h Manoeuvre, margin_m: f64, extent: (f64, f64)) -> Self {
         let mut pieces = Vec::new();
         let mut prepared = Vec::with_capacity(hazards.len());
+        let now = manoeuvre.world(manoeuvre.velocity_now);
         for h in hazards {
             let fixed = h.is_fixed();
             let cap = if fixed { 0.0 } else { margin_m };
-            let first = pieces.len();
-            let (start, at_origin, own_path, reach) = match h.mutual {
-                Some(m) => (m.center.length() - m.keep_m, (0.0, 0.0), true, mutual_reach_of_all(&m, pmax)),
+            let o = h.obstacle;
+            let (start, reach) = match &h.mutual {
+                Some(m) => (m.center.length() - m.keep_m, mutual_reach_of_all(m, extent.1)),
                 None => {
-                    let o = h.obstacle;
-                    pieces.extend(o.elements.iter().map(Piece::new));
-                    let at_origin = pieces[first..]
-                        .iter()
-                        .map(|piece| piece.bounds(Vec2::ZERO))
-                        .fold((f64::INFINITY, f64::INFINITY), |(lo, hi), (l, u)| (lo.min(l), hi.min(u)));
-                    let own_path = o.velocity.x.to_bits() != 0 || o.velocity.y.to_bits() != 0;
-                    (at_origin.0 - o.enlarge_m, at_origin, own_path, manoeuvre.reach_of_all(pw, o.velocity))
+                    let near = o.elements.iter().map(Piece::start_bound).fold(f64::INFINITY, f64::min);
+                    (near - o.enlarge_m, manoeuvre.reach_of_all(extent.0, o.velocity))
                 }
             };
+            let clear = start - reach >= cap + BOUND_MARGIN_M;
+            // The pieces of a hazard clear for every compared point are never looked at.
+            let first = pieces.len();
+            let mut at_origin = (0.0, 0.0);
+            if h.mutual.is_none() && !clear {
+                pieces.extend(o.elements.iter().map(Piece::new));
+                at_origin = pieces[first..]
+                    .iter()
+                    .map(|piece| piece.bounds(Vec2::ZERO))
+                    .fold((f64::INFINITY, f64::INFINITY), |(lo, hi), (l, u)| (lo.min(l), hi.min(u)));
+            }
             prepared.push(Prepared {
                 fixed,
-                cap,
+                start: if h.mutual.is_none() && !clear { at_origin.0 - o.enlarge_m } else { start },
                 at_origin,
                 pieces: first..pieces.len(),
-                own_path,
-                clear: start - reach >= cap + BOUND_MARGIN_M,
+                own_path: o.velocity.x.to_bits() != 0 || o.velocity.y.to_bits() != 0,
+                now: now - o.velocity,
+                other: h.mutual.as_ref().filter(|_| !clear).map(MutualStop::other_braking),
+                clear,
                 hint: PATH_POINTS - 1,
             });
         }
-        let active: Vec<usize> = (0..hazards.len()).filter(|&i| !prepared[i].clear).collect();
-        let order = Vec::with_capacity(active.len());
-        Search { hazards, prepared, pieces, manoeuvre, margin_m, active, recent: [None; PROBES], order }
+        let mut active: Vec<usize> = (0..hazards.len()).filter(|&i| !prepared[i].clear).collect();
+        active.sort_by(|&a, &b| prepared[a].start.total_cmp(&prepared[b].start));
+        Search {
+            hazards,
+            prepared,
+            pieces,
+            manoeuvre,
+            margin_m,
+            extent,
+            axes_length: (manoeuvre.axes.0.length(), manoeuvre.axes.1.length()),
+            active,
+            recent: [None; PROBES],
+            anchors: [Anchor { p: Vec2::ZERO, hazard: 0, upper: 0.0, speed: 0.0, radius: 0.0 }; ANCHORS],
+            anchor_count: 0,
+            next_anchor: 0,
+            anchor_floors: (None, None),
+            binding: [None; 2],
+        }
     }
 
     /// Bounds on the exact distance from hazard `i`'s pieces (not a robot) to `q`.
@@ -453,43 +555,68 @@ impl<'h, 'a> Search<'h, 'a> {
 
     /// Hazard `i`'s relative path (not a robot) for the point of `paths`.
     fn path(&self, i: usize, paths: &mut Paths) -> Path {
-        let m = self.manoeuvre;
-        if self.prepared[i].own_path {
-            m.path(paths.p, self.hazards[i].obstacle.velocity)
+        let (m, prep) = (self.manoeuvre, &self.prepared[i]);
+        let p = paths.p;
+        let planned = *paths.planned.get_or_insert_with(|| m.world(m.planning_velocity + p));
+        if prep.own_path {
+            m.path_from(prep.now, planned, self.hazards[i].obstacle.velocity)
         } else {
-            *paths.fixed.get_or_insert_with(|| m.path(paths.p, Vec2::ZERO))
+            *paths.fixed.get_or_insert_with(|| m.path_from(prep.now, planned, Vec2::ZERO))
         }
     }
 
-    /// A lower bound on hazard `i`'s exact clearance along the manoeuvre of the point of
-    /// `paths`, less [`BOUND_MARGIN_M`] (far above the rounding of the sampled path): for a
-    /// robot, the period's two segments as they are and the braking samples within `(|after|² +
-    /// |v_other|²) / 2a` of the period's end; otherwise the distance of each piece from the
-    /// polyline that holds the samples ([`Path::corners`]).
-    fn lower_bound(&self, i: usize, paths: &mut Paths) -> f64 {
-        let h = self.hazards[i];
-        if let Some(mutual) = h.mutual {
-            let path = mutual.relative_path(paths.p);
-            let (mid, start) = (path.point(1), path.point(2));
-            let braking = path.braking_reach();
-            let least = mutual
-                .segment_distance(Vec2::ZERO, mid)
-                .min(mutual.segment_distance(mid, start))
-                .min((start - mutual.center).length() - braking);
-            return least - mutual.keep_m - BOUND_MARGIN_M;
+    /// Hazard `i`'s relative path (a robot) for `p`.
+    fn relative_path(&self, i: usize, mutual: &MutualStop, p: Vec2) -> RelativePath {
+        match &self.prepared[i].other {
+            Some(other) => mutual.relative_path_with(p, other),
+            None => mutual.relative_path(p),
         }
-        let corners = self.path(i, paths).corners();
-        let mut least = f64::INFINITY;
+    }
+
+    /// Whether hazard `i`'s clearance along the manoeuvre of the point of `paths` is certainly
+    /// at least `least`, by lower bounds from the cheapest up, each less [`BOUND_MARGIN_M`]
+    /// (far above the rounding of the sampled path):
+    /// 1. its start clearance less the path's reach (distances are 1-Lipschitz);
+    /// 2. for a robot, the period's two segments as they are, and the braking samples within
+    ///    the two stopping distances of the period's end, then inside a parallelogram
+    ///    ([`RelativePath::braking_distance_from`]); otherwise each piece's distance from the
+    ///    polyline that holds the samples ([`Path::corners`]).
+    fn clears(&self, i: usize, paths: &mut Paths, least: f64) -> bool {
+        let h = &self.hazards[i];
+        let start = self.prepared[i].start;
+        if let Some(mutual) = &h.mutual {
+            let path = self.relative_path(i, mutual, paths.p);
+            let (mid, end) = (path.point(1), path.point(2));
+            let braking = path.braking_reach();
+            let floor = least + mutual.keep_m + BOUND_MARGIN_M;
+            if start - mid.length().max(end.length() + braking) - BOUND_MARGIN_M >= least {
+                return true;
+            }
+            if mutual.segment_distance(Vec2::ZERO, mid).min(mutual.segment_distance(mid, end)) < floor {
+                return false;
+            }
+            return (end - mutual.center).length() - braking >= floor
+                || path.braking_distance_from(mutual.center) >= floor;
+        }
+        let path = self.path(i, paths);
+        if start - reach(&path) - BOUND_MARGIN_M >= least {
+            return true;
+        }
+        let corners = path.corners();
+        let mut near = f64::INFINITY;
         for piece in &self.pieces[self.prepared[i].pieces.clone()] {
             for w in corners.windows(2) {
-                least = least.min(piece.distance_from_segment(w[0], w[1]));
+                near = near.min(piece.distance_from_segment(w[0], w[1]));
             }
         }
-        least - h.obstacle.enlarge_m - BOUND_MARGIN_M
+        near - h.obstacle.enlarge_m - BOUND_MARGIN_M >= least
     }
 
     /// Marks hazard `i` as the latest to drop a point.
     fn dropped_by(&mut self, i: usize) {
+        if self.recent[0] == Some(i) {
+            return;
+        }
         let at = self.recent.iter().position(|&r| r == Some(i)).unwrap_or(PROBES - 1);
         self.recent.copy_within(0..at, 1);
         self.recent[0] = Some(i);
@@ -497,27 +624,96 @@ impl<'h, 'a> Search<'h, 'a> {
 
     /// Whether hazard `i`'s upper bound at its hint sample (for a robot: segment) is below
     /// `floor`: a quick test that the point ranks below the best.
-    fn probe(&self, i: usize, paths: &mut Paths, floor: f64) -> bool {
-        let h = self.hazards[i];
+    fn probe(&mut self, i: usize, paths: &mut Paths, floor: f64) -> bool {
+        let h = &self.hazards[i];
         let hint = self.prepared[i].hint;
-        if let Some(mutual) = h.mutual {
-            let path = mutual.relative_path(paths.p);
-            let k = hint.min(RelativePath::POINTS - 2);
-            return mutual.segment_distance(path.point(k), path.point(k + 1)) - mutual.keep_m < floor;
+        let (upper, speed) = if let Some(mutual) = &h.mutual {
+            // The distance to the end of the hint segment bounds the segment's (up to rounding,
+            // far below BOUND_MARGIN_M).
+            let path = self.relative_path(i, mutual, paths.p);
+            let end = path.point(hint.min(RelativePath::POINTS - 2) + 1);
+            ((end - mutual.center).length() + BOUND_MARGIN_M - mutual.keep_m, path.own_speed())
+        } else {
+            let path = self.path(i, paths);
+            let k = hint.min(path.len - 1);
+            let u = if k == 0 { self.prepared[i].at_origin.1 } else { self.bounds(i, path.point(k)).1 };
+            (u - h.obstacle.enlarge_m, path.speed)
+        };
+        let below = upper < floor;
+        if below {
+            let mut a = Anchor { p: paths.p, hazard: i, upper, speed, radius: 0.0 };
+            a.radius = self.anchor_radius(&a, floor);
+            self.anchors[self.next_anchor] = a;
+            self.next_anchor = (self.next_anchor + 1) % ANCHORS;
+            self.anchor_count = (self.anchor_count + 1).min(ANCHORS);
         }
-        let path = self.path(i, paths);
-        let k = hint.min(path.len - 1);
-        let u = if k == 0 { self.prepared[i].at_origin.1 } else { self.bounds(i, path.point(k)).1 };
-        u - h.obstacle.enlarge_m < floor
+        below
+    }
+
+    /// The slope `(α, β)` of the bound on anchor `a`'s hazard's clearance for `p`, at `a`'s
+    /// sample: `upper + (α Δ + β) Δ`, with [`BOUND_MARGIN_M`] for rounding
+    /// ([`Search::anchor_distance`]). Not a robot: `Δ = |Δp.x| |e| + |Δp.y| |n|` bounds the
+    /// change of `after`, and a sample `end + after |after| σ / amax` (`σ <= 1/2`,
+    /// [`Path::point`]) moves by at most `T1 / 2 + 2 (|after| + Δ) / amax` times that. A robot:
+    /// `Δ = |Δp|`; the period's points move by at most `T1 / 2` times that, this robot's
+    /// braking displacement by `1.5 max(|after|, |v_other|) / amax`, the other's (through the
+    /// braking time `max(|after|, |v_other|) / amax`) by `|v_other| / amax`, within `T1 / 2 +
+    /// 3 (|after| + Δ + |v_other|) / amax`; a segment's distance moves no more than its ends.
+    /// (`|after|` stays within `Δ` of the anchor's along the way; the robot's braking term is
+    /// the largest of its three regimes: braking ends before the other's, after it, or is
+    /// cut short; where `|after|` is 0 the braking samples collapse onto the period's end,
+    /// which the same bound covers.) The property test `lower_bounds_and_anchors_hold` checks
+    /// the bound at every sample across Ωfea.
+    fn anchor_slope(&self, a: &Anchor) -> (f64, f64) {
+        match &self.hazards[a.hazard].mutual {
+            Some(mutual) => {
+                let other = mutual.other_velocity.length();
+                let k = 3.0 / mutual.max_accel_mps2;
+                (k, 0.5 * mutual.period_s + k * (a.speed + other))
+            }
+            None => {
+                let k = 2.0 / self.manoeuvre.max_accel_mps2;
+                (k, 0.5 * self.manoeuvre.period_s + k * a.speed)
+            }
+        }
+    }
+
+    /// How far `Δ` from anchor `a` a point is certainly below `floor`: below the positive root of
+    /// `α Δ² + β Δ + upper + BOUND_MARGIN_M - floor` ([`Search::anchor_slope`]), shrunk by a
+    /// relative 1e-6 for rounding; 0 where `a` itself is not that far below.
+    fn anchor_radius(&self, a: &Anchor, floor: f64) -> f64 {
+        let (alpha, beta) = self.anchor_slope(a);
+        let gamma = a.upper + BOUND_MARGIN_M - floor;
+        if gamma >= 0.0 || gamma.is_nan() {
+            return 0.0;
+        }
+        (-2.0 * gamma / (beta + (beta * beta - 4.0 * alpha * gamma).sqrt())) * (1.0 - 1e-6)
+    }
+
+    /// `Δ` between `p` and anchor `a`'s point (see [`Search::anchor_slope`]).
+    fn anchor_distance(&self, a: &Anchor, p: Vec2) -> f64 {
+        let d = p - a.p;
+        match &self.hazards[a.hazard].mutual {
+            Some(_) => d.length(),
+            None => d.x.abs() * self.axes_length.0 + d.y.abs() * self.axes_length.1,
+        }
+    }
+
+    /// The bound of [`Search::anchor_slope`] at `p`, for the tests.
+    #[cfg(test)]
+    fn anchored_bound(&self, a: &Anchor, p: Vec2) -> f64 {
+        let (alpha, beta) = self.anchor_slope(a);
+        let delta = self.anchor_distance(a, p);
+        a.upper + (alpha * delta + beta) * delta + BOUND_MARGIN_M
     }
 
     /// Bounds on hazard `i`'s clearance along the manoeuvre of the point of `paths`, or
     /// [`Outcome::Below`] as soon as one sample's upper bound is below `floor`.
-    fn evaluate(&mut self, i: usize, paths: &mut Paths, floor: Option<f64>) -> Outcome {
-        let h = self.hazards[i];
-        let below = |c: f64| floor.is_some_and(|f| c < f);
-        if let Some(mutual) = h.mutual {
-            let path = mutual.relative_path(paths.p);
+    fn evaluate(&self, i: usize, paths: &mut Paths, floor: Option<f64>) -> Outcome {
+        let h = &self.hazards[i];
+        let floor = floor.unwrap_or(f64::NEG_INFINITY);
+        if let Some(mutual) = &h.mutual {
+            let path = self.relative_path(i, mutual, paths.p);
             let keep = mutual.keep_m;
             let mut least = f64::INFINITY;
             let mut arg = 0;
@@ -525,9 +721,8 @@ impl<'h, 'a> Search<'h, 'a> {
             for k in 1..RelativePath::POINTS {
                 let point = path.point(k);
                 let d = mutual.segment_distance(last, point);
-                if below(d - keep) {
-                    self.prepared[i].hint = k - 1;
-                    return Outcome::Below;
+                if d - keep < floor {
+                    return Outcome::Below(k - 1);
                 }
                 if d < least {
                     least = d;
@@ -535,9 +730,8 @@ impl<'h, 'a> Search<'h, 'a> {
                 }
                 last = point;
             }
-            self.prepared[i].hint = arg;
             let c = least - keep;
-            return Outcome::Clearance(c, c);
+            return Outcome::Clearance(c, c, arg);
         }
         let path = self.path(i, paths);
         let enlarge = h.obstacle.enlarge_m;
@@ -545,9 +739,8 @@ impl<'h, 'a> Search<'h, 'a> {
         let mut arg = 0;
         for k in 1..path.len {
             let (l, u) = self.bounds(i, path.point(k));
-            if below(u - enlarge) {
-                self.prepared[i].hint = k;
-                return Outcome::Below;
+            if u - enlarge < floor {
+                return Outcome::Below(k);
             }
             lo = lo.min(l);
             if u < hi {
@@ -555,19 +748,18 @@ impl<'h, 'a> Search<'h, 'a> {
                 arg = k;
             }
         }
-        self.prepared[i].hint = arg;
-        Outcome::Clearance(lo - enlarge, hi - enlarge)
+        Outcome::Clearance(lo - enlarge, hi - enlarge, arg)
     }
 
     /// Hazard `i`'s exact clearance along the manoeuvre of `p`: the least exact distance over
     /// the samples whose lower bound is not above the least upper bound, less the enlargement.
     fn exact_clearance(&self, i: usize, p: Vec2) -> f64 {
         let h = &self.hazards[i];
-        if let Some(mutual) = h.mutual {
+        if let Some(mutual) = &h.mutual {
             return mutual.least_distance(p) - mutual.keep_m;
         }
         let o = h.obstacle;
-        let path = self.manoeuvre.path(p, o.velocity);
+        let path = self.path(i, &mut Paths::new(p));
         let mut bounds = [(0.0, 0.0); PATH_POINTS];
         bounds[0] = self.prepared[i].at_origin;
         for (k, b) in bounds.iter_mut().enumerate().take(path.len).skip(1) {
@@ -583,42 +775,31 @@ impl<'h, 'a> Search<'h, 'a> {
         least - o.enlarge_m
     }
 
-    /// The exact clearances at `p` of the classes asked for, each capped:
-    /// `(static, moving)`; a class not asked for is its cap. The hazards in order of their lower
-    /// bounds, each left out where its lower bound is not below the least so far (it cannot
-    /// lower it).
-    fn exact(&mut self, p: Vec2, want: (bool, bool)) -> (f64, f64) {
-        let mut paths = Paths { p, fixed: None };
-        self.sort_hazards(&mut paths);
+    /// Whether `p` is within the extent of the compared points (so that a hazard clear for all
+    /// of them is clear for `p`).
+    fn within_extent(&self, p: Vec2) -> bool {
+        let (e, n) = (self.manoeuvre.axes.0.length(), self.manoeuvre.axes.1.length());
+        p.x.abs() * e + p.y.abs() * n <= self.extent.0 && p.length() <= self.extent.1
+    }
+
+    /// The exact clearances at `p` (within the extent) of the classes asked for, each capped:
+    /// `(static, moving)`; a class not asked for is its cap. Each hazard is left out where a
+    /// lower bound on its clearance is not below the least so far (it cannot lower it).
+    fn exact(&self, p: Vec2, want: (bool, bool)) -> (f64, f64) {
+        let mut paths = Paths::new(p);
         let (mut fixed, mut moving) = (0.0_f64, self.margin_m);
-        for k in 0..self.order.len() {
-            let (lower, i) = self.order[k];
+        for &i in &self.active {
             let (wanted, least) = if self.prepared[i].fixed { (want.0, &mut fixed) } else { (want.1, &mut moving) };
-            if wanted && lower < *least {
+            if wanted && !self.clears(i, &mut paths, *least) {
                 *least = least.min(self.exact_clearance(i, p));
             }
         }
         (fixed, moving)
     }
 
-    /// Fills [`Search::order`] with the active hazards whose lower bound is below the cap, by
-    /// increasing lower bound.
-    fn sort_hazards(&mut self, paths: &mut Paths) {
-        let mut order = std::mem::take(&mut self.order);
-        order.clear();
-        for &i in &self.active {
-            let lower = self.lower_bound(i, paths);
-            if lower < self.prepared[i].cap {
-                order.push((lower, i));
-            }
-        }
-        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        self.order = order;
-    }
-
     /// The key of `p`, or `None` where it certainly ranks below `best`.
     fn key_unless_below(&mut self, p: Vec2, best: Option<(f64, f64)>) -> Option<(f64, f64)> {
-        let mut paths = Paths { p, fixed: None };
+        let mut paths = Paths::new(p);
         let static_floor = best.map(|b| (b.0 - 0.5) * STATIC_STEP_M);
         let moving_floor = best.map(|b| (b.1 - 0.5) * MOVING_STEP_M);
         // Probes: before any static clearance is known the static part is only known to be at
@@ -630,6 +811,21 @@ impl<'h, 'a> Search<'h, 'a> {
                 moving_floor.filter(|_| best.is_some_and(|b| b.0 >= 0.0))
             }
         };
+        let floors = (probe_floor(true), probe_floor(false));
+        if floors != self.anchor_floors {
+            // The best improved: the floors rose, the radii shrink.
+            self.anchor_floors = floors;
+            for k in 0..self.anchor_count {
+                let a = self.anchors[k];
+                let floor = if self.prepared[a.hazard].fixed { floors.0 } else { floors.1 };
+                self.anchors[k].radius = floor.map_or(0.0, |f| self.anchor_radius(&a, f));
+            }
+        }
+        for a in &self.anchors[..self.anchor_count] {
+            if self.anchor_distance(a, p) < a.radius {
+                return None;
+            }
+        }
         for r in 0..PROBES {
             let Some(i) = self.recent[r] else { break };
             if probe_floor(self.prepared[i].fixed).is_some_and(|floor| self.probe(i, &mut paths, floor)) {
@@ -637,13 +833,23 @@ impl<'h, 'a> Search<'h, 'a> {
                 return None;
             }
         }
-        self.sort_hazards(&mut paths);
         let (mut f_lo, mut f_hi, mut m_lo, mut m_hi) = (0.0_f64, 0.0_f64, self.margin_m, self.margin_m);
-        for k in 0..self.order.len() {
-            let (lower, i) = self.order[k];
+        let mut holds = [None; 2];
+        let binding = self.binding;
+        for k in 0..self.active.len() + 2 {
+            // The hazards that held the least last time first, then the others in order.
+            let i = match k {
+                0 | 1 => match binding[k] {
+                    Some(i) => i,
+                    None => continue,
+                },
+                _ if binding.contains(&Some(self.active[k - 2])) => continue,
+                _ => self.active[k - 2],
+            };
             let fixed = self.prepared[i].fixed;
             // Not below the least upper bound so far of its class: it cannot lower the least.
-            if lower >= if fixed { f_hi } else { m_hi } {
+            let least = if fixed { f_hi } else { m_hi };
+            if self.clears(i, &mut paths, least) {
                 continue;
             }
             // A moving clearance ranks the point below `best` only where the static part is
@@ -654,20 +860,30 @@ impl<'h, 'a> Search<'h, 'a> {
                 moving_floor.filter(|_| best.is_some_and(|b| static_step(f_hi) <= b.0))
             };
             match self.evaluate(i, &mut paths, floor) {
-                Outcome::Below => {
+                Outcome::Below(at) => {
+                    self.prepared[i].hint = at;
                     self.dropped_by(i);
                     return None;
                 }
-                Outcome::Clearance(lo, hi) if fixed => {
-                    f_lo = f_lo.min(lo);
-                    f_hi = f_hi.min(hi);
-                }
-                Outcome::Clearance(lo, hi) => {
-                    m_lo = m_lo.min(lo);
-                    m_hi = m_hi.min(hi);
+                Outcome::Clearance(lo, hi, at) => {
+                    self.prepared[i].hint = at;
+                    if fixed {
+                        f_lo = f_lo.min(lo);
+                        if hi < f_hi {
+                            f_hi = hi;
+                            holds[0] = Some(i);
+                        }
+                    } else {
+                        m_lo = m_lo.min(lo);
+                        if hi < m_hi {
+                            m_hi = hi;
+                            holds[1] = Some(i);
+                        }
+                    }
                 }
             }
         }
+        self.binding = holds;
         if best.is_some_and(|b| below((static_step(f_hi), moving_step(m_hi)), b)) {
             return None;
         }
@@ -688,11 +904,11 @@ impl<'h, 'a> Search<'h, 'a> {
 
 /// `(static clearance capped at 0, moving clearance capped at the margin)` of decision `p`.
 ///
-/// The hazards in order of a lower bound on their clearance, each left out where that bound
+/// The hazards in order of a lower bound on their clearance, each left out where a lower bound
 /// is not below the least so far (or the cap), the others evaluated exactly (see the module
 /// doc): the same bits as evaluating every sample of every hazard.
 pub fn predicted_clearances(p: Vec2, hazards: &[Hazard<'_>], m: &Manoeuvre, margin_m: f64) -> (f64, f64) {
-    Search::new(hazards, m, margin_m, f64::INFINITY, f64::INFINITY).exact(p, (true, true))
+    Search::new(hazards, m, margin_m, (f64::INFINITY, f64::INFINITY)).exact(p, (true, true))
 }
 
 /// The unit vectors of the lattice's directions, computed once.
@@ -732,26 +948,67 @@ pub fn fallback_point(
     braking: Vec2,
     extra: &[Vec2],
 ) -> Vec2 {
-    let points = candidates(omega, braking, extra);
-    let (e, n) = (manoeuvre.axes.0.length(), manoeuvre.axes.1.length());
-    let pw = points.iter().map(|p| p.x.abs() * e + p.y.abs() * n).fold(0.0, f64::max) * (1.0 + 1e-9);
-    let pmax = points.iter().map(|p| p.length()).fold(0.0, f64::max) * (1.0 + 1e-9);
-    let mut f = Search::new(hazards, manoeuvre, margin_m, pw, pmax);
-    // Branch and bound: every point of the greatest key keeps its key here.
-    let mut keys: Vec<Option<(f64, f64)>> = Vec::with_capacity(points.len());
-    let mut top: Option<(f64, f64)> = None;
-    for &p in &points {
-        let key = f.key_unless_below(p, top);
-        if let Some(k) = key {
-            if top.is_none_or(|t| below(t, k)) {
-                top = Some(k);
+    FallbackSearch::new(objective, omega, hazards, manoeuvre, margin_m, braking, extra).point()
+}
+
+/// [`fallback_point`], keeping what it prepared for [`predicted_clearances`] of the point
+/// finally taken.
+pub(super) struct FallbackSearch<'h, 'a> {
+    search: Search<'h, 'a>,
+    point: Vec2,
+}
+
+impl<'h, 'a> FallbackSearch<'h, 'a> {
+    /// Finds [`fallback_point`].
+    pub(super) fn new(
+        objective: &Objective,
+        omega: &FeasibleSet,
+        hazards: &'h [Hazard<'a>],
+        manoeuvre: &'h Manoeuvre,
+        margin_m: f64,
+        braking: Vec2,
+        extra: &[Vec2],
+    ) -> Self {
+        let points = candidates(omega, braking, extra);
+        let (e, n) = (manoeuvre.axes.0.length(), manoeuvre.axes.1.length());
+        let pw = points.iter().map(|p| p.x.abs() * e + p.y.abs() * n).fold(0.0, f64::max) * (1.0 + 1e-9);
+        let pmax = points.iter().map(|p| p.length()).fold(0.0, f64::max) * (1.0 + 1e-9);
+        let mut search = Search::new(hazards, manoeuvre, margin_m, (pw, pmax));
+        // Branch and bound: every point of the greatest key keeps its key here.
+        let mut keys: Vec<Option<(f64, f64)>> = Vec::with_capacity(points.len());
+        let mut top: Option<(f64, f64)> = None;
+        for &p in &points {
+            let key = search.key_unless_below(p, top);
+            if let Some(k) = key {
+                if top.is_none_or(|t| below(t, k)) {
+                    top = Some(k);
+                }
             }
+            keys.push(key);
         }
-        keys.push(key);
+        let point = top.map_or(braking, |top| replacements(objective, &points, &keys, top));
+        FallbackSearch { search, point }
     }
-    let Some(top) = top else { return braking };
-    // The replacements among the points of the greatest key, in order (the Lemma), each
-    // repeat of an earlier point left out (a repeat has the same key).
+
+    /// The point chosen.
+    pub(super) fn point(&self) -> Vec2 {
+        self.point
+    }
+
+    /// [`predicted_clearances`] of `q`.
+    pub(super) fn clearances(&self, q: Vec2) -> (f64, f64) {
+        let s = &self.search;
+        if s.within_extent(q) {
+            s.exact(q, (true, true))
+        } else {
+            predicted_clearances(q, s.hazards, s.manoeuvre, s.margin_m)
+        }
+    }
+}
+
+/// The replacements among the points of key `top`, in order (the Lemma of the module doc),
+/// each repeat of an earlier point left out (a repeat has the same key).
+fn replacements(objective: &Objective, points: &[Vec2], keys: &[Option<(f64, f64)>], top: (f64, f64)) -> Vec2 {
     let tied: Vec<usize> = (0..points.len()).filter(|&i| keys[i] == Some(top)).collect();
     let bits = |p: Vec2| (p.x.to_bits(), p.y.to_bits());
     let mut repeat = vec![false; tied.len()];
@@ -785,7 +1042,7 @@ pub fn fallback_point(
             best = Some((j, p));
         }
     }
-    best.map_or(braking, |b| b.1)
+    best.map_or(points[tied[0]], |b| b.1)
 }
 
 #[cfg(test)]

@@ -71,6 +71,13 @@ impl Braking {
     }
 }
 
+/// The other robot's braking and speed ([`MutualStop::other_braking`]).
+#[derive(Clone, Copy)]
+pub(super) struct OtherBraking {
+    braking: Braking,
+    speed: f64,
+}
+
 /// The relative path of one decision ([`MutualStop::relative_path`]).
 #[derive(Clone, Copy)]
 pub(super) struct RelativePath {
@@ -88,7 +95,38 @@ impl RelativePath {
     /// A bound on how far a braking sample lies from the period's end: each robot's braking
     /// displacement is at most its stopping distance `|v|² / 2a` (in exact arithmetic).
     pub(super) fn braking_reach(&self) -> f64 {
-        (self.own.speed * self.own.speed + self.other.speed * self.other.speed) / (2.0 * self.own.a)
+        let stop = |b: &Braking| if b.speed > 0.0 { 0.5 * b.speed * b.stop_s } else { 0.0 };
+        stop(&self.own) + stop(&self.other)
+    }
+
+    /// This robot's speed after the period, `|after|`.
+    pub(super) fn own_speed(&self) -> f64 {
+        self.own.speed
+    }
+
+    /// The distance from `c` to a parallelogram that holds every braking sample and the
+    /// segments between them (in exact arithmetic): each robot brakes along a fixed direction
+    /// over at most its stopping distance `|v|² / 2a`, so the relative displacement from the
+    /// period's end is `α A - β B` with `α, β` in `[0, 1]`, `A` and `B` the two robots'
+    /// stopping displacements. 0 where `c` is inside.
+    pub(super) fn braking_distance_from(&self, c: Vec2) -> f64 {
+        let stop = |b: &Braking| if b.speed > 0.0 { b.direction * (0.5 * b.speed * b.stop_s) } else { Vec2::ZERO };
+        let (a, b) = (stop(&self.own), stop(&self.other));
+        let corners = [self.start, self.start + a, self.start + a - b, self.start - b];
+        let mut least = f64::INFINITY;
+        let (mut left, mut right) = (false, false);
+        for k in 0..4 {
+            let (u, v) = (corners[k], corners[(k + 1) % 4]);
+            least = least.min(crate::geometry::distance_to_segment(c, u, v));
+            let side = (v - u).perp_dot(c - u);
+            left |= side > 0.0;
+            right |= side < 0.0;
+        }
+        if left && right {
+            least
+        } else {
+            0.0
+        }
     }
 
     /// Point `k` (`k < POINTS`): the origin, the period's middle and end, braking sample `k - 2`.
@@ -156,6 +194,19 @@ impl MutualStop {
     /// [`MutualStop::segment_distance`] of consecutive points is `least_distance(p)` bit for
     /// bit, in any order of the segments.
     pub(super) fn relative_path(&self, p: Vec2) -> RelativePath {
+        self.relative_path_with(p, &self.other_braking())
+    }
+
+    /// The other robot's braking, the same for every decision.
+    pub(super) fn other_braking(&self) -> OtherBraking {
+        OtherBraking {
+            braking: Braking::new(self.other_velocity, self.max_accel_mps2),
+            speed: self.other_velocity.length(),
+        }
+    }
+
+    /// [`MutualStop::relative_path`] with the other's braking computed once.
+    pub(super) fn relative_path_with(&self, p: Vec2, other: &OtherBraking) -> RelativePath {
         let t1 = self.period_s;
         let a = self.max_accel_mps2;
         let after = self.planning_velocity + p;
@@ -163,9 +214,10 @@ impl MutualStop {
         let other_period = self.other_velocity * t1;
         let mid = (self.velocity_now * 0.75 + after * 0.25) * (0.5 * t1) - self.other_velocity * (0.5 * t1);
         let start = own_period - other_period;
-        let (own, other) = (Braking::new(after, a), Braking::new(self.other_velocity, a));
-        let duration = (after.length().max(self.other_velocity.length())) / a;
-        RelativePath { mid, start, own, other, duration }
+        let own = Braking::new(after, a);
+        // `own.speed` is `after.length()`, by the same operations.
+        let duration = (own.speed.max(other.speed)) / a;
+        RelativePath { mid, start, own, other: other.braking, duration }
     }
 
     /// The distance from the other's centre to the segment `[a, b]` of the relative path.

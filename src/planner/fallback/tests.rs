@@ -148,3 +148,109 @@ proptest! {
         check(&perception(speed, heading, &obs), &PlannerParams::default(), &[])?;
     }
 }
+
+/// The hazards of `p` as `decide` builds them, and the manoeuvre.
+fn hazards_of<'a>(p: &'a Perception, params: &PlannerParams) -> (Vec<Hazard<'a>>, Manoeuvre, f64) {
+    let space = decision_space(p, params);
+    let hazards = space
+        .considered
+        .iter()
+        .zip(&space.constraints)
+        .map(|(&i, c)| Hazard { obstacle: &p.obstacles[i], mutual: c.mutual })
+        .collect();
+    let v = space.planning_velocity;
+    let e_v = unit(angle_of(v));
+    let n_v = perp(e_v);
+    let in_frame = |w: Vec2| Vec2::new(w.dot(e_v), w.dot(n_v));
+    let manoeuvre = Manoeuvre {
+        velocity_now: in_frame(p.velocity),
+        planning_velocity: in_frame(v),
+        max_accel_mps2: p.max_accel_mps2,
+        period_s: params.period_s,
+        axes: (e_v, n_v),
+    };
+    (hazards, manoeuvre, space.omega.radius)
+}
+
+/// Hazard `i`'s exact clearance at sample (for a robot: segment) `k` of decision `p`, and
+/// `|after|`.
+fn sample_clearance(s: &super::Search<'_, '_>, i: usize, p: Vec2, k: usize) -> Option<(f64, f64)> {
+    let h = &s.hazards[i];
+    match &h.mutual {
+        Some(m) => {
+            let path = m.relative_path(p);
+            Some((m.segment_distance(path.point(k), path.point(k + 1)) - m.keep_m, path.own_speed()))
+        }
+        None => {
+            let path = s.path(i, &mut super::Paths::new(p));
+            let q = path.point(k.min(path.len - 1));
+            let d = h.obstacle.elements.iter().map(|e| e.distance_from(q)).fold(f64::INFINITY, f64::min);
+            Some((d - h.obstacle.enlarge_m, path.speed))
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// The brackets on the exact distance hold, also right at and beside the ends of arcs.
+    #[test]
+    fn distance_brackets_hold(
+        obs in proptest::collection::vec(obstacle(), 1..20),
+        qs in proptest::collection::vec((-2.0f64..2.0, -2.0f64..2.0), 1..30),
+        nudges in proptest::collection::vec((0usize..2, -20i32..20, 0.0f64..1.5), 1..30),
+    ) {
+        let p = perception(0.3, 0.2, &obs);
+        for o in &p.obstacles {
+            for e in &o.elements {
+                let piece = super::Piece::new(e);
+                let mut points: Vec<Vec2> = qs.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+                if let crate::model::SensedElement::Arc { center, start_rad, span_rad, .. } = *e {
+                    // Directions from the centre within 1e-20 .. 1e-1 rad of either end.
+                    for &(end, exp, r) in &nudges {
+                        let angle = start_rad + if end == 0 { 0.0 } else { span_rad };
+                        let off = 10f64.powi(exp.abs() / 2 - 11) * exp.signum() as f64;
+                        points.push(center + unit(angle + off) * r);
+                    }
+                }
+                for q in points {
+                    let exact = e.distance_from(q);
+                    let (lo, hi) = piece.bounds(q);
+                    prop_assert!(lo <= exact && exact <= hi, "{e:?} at {q}: {lo} <= {exact} <= {hi}");
+                }
+            }
+        }
+    }
+
+    /// The lower bounds never certify more than the exact clearance, and an anchor's Lipschitz
+    /// bound holds at every sample for decisions anywhere in Ωfea.
+    #[test]
+    fn lower_bounds_and_anchors_hold(
+        speed in prop_oneof![Just(0.0), 0.0f64..0.55],
+        heading in -3.2f64..3.2,
+        obs in proptest::collection::vec(obstacle(), 1..25),
+        pairs in proptest::collection::vec(((-1.0f64..1.0, -1.0f64..1.0), (-1.0f64..1.0, -1.0f64..1.0)), 1..8),
+    ) {
+        let p = perception(speed, heading, &obs);
+        let params = PlannerParams::default();
+        let (hazards, manoeuvre, radius) = hazards_of(&p, &params);
+        let search = super::Search::new(&hazards, &manoeuvre, params.margin_m, (f64::INFINITY, f64::INFINITY));
+        for &((x0, y0), (x1, y1)) in &pairs {
+            let (p0, p1) = (Vec2::new(x0, y0) * radius, Vec2::new(x1, y1) * radius);
+            for i in 0..hazards.len() {
+                let c = search.exact_clearance(i, p0);
+                prop_assert!(!search.clears(i, &mut super::Paths::new(p0), c + 1e-12), "hazard {i} at {p0}: {c}");
+                for k in 0..super::PATH_POINTS - 1 {
+                    let (Some((u0, s0)), Some((u1, _))) =
+                        (sample_clearance(&search, i, p0, k), sample_clearance(&search, i, p1, k))
+                    else {
+                        continue;
+                    };
+                    let a = super::Anchor { p: p0, hazard: i, upper: u0, speed: s0, radius: 0.0 };
+                    let bound = search.anchored_bound(&a, p1);
+                    prop_assert!(u1 <= bound, "hazard {i}, sample {k}: {u1} > {bound} ({p0} -> {p1})");
+                }
+            }
+        }
+    }
+}
