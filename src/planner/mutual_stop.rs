@@ -71,6 +71,78 @@ impl Braking {
     }
 }
 
+/// The other robot's braking and speed ([`MutualStop::other_braking`]).
+#[derive(Clone, Copy)]
+pub(super) struct OtherBraking {
+    braking: Braking,
+    speed: f64,
+}
+
+/// The relative path of one decision ([`MutualStop::relative_path`]).
+#[derive(Clone, Copy)]
+pub(super) struct RelativePath {
+    mid: Vec2,
+    start: Vec2,
+    own: Braking,
+    other: Braking,
+    duration: f64,
+}
+
+impl RelativePath {
+    /// Points on the path.
+    pub(super) const POINTS: usize = BRAKING_SAMPLES + 3;
+
+    /// A bound on how far a braking sample lies from the period's end: each robot's braking
+    /// displacement is at most its stopping distance `|v|² / 2a` (in exact arithmetic).
+    pub(super) fn braking_reach(&self) -> f64 {
+        let stop = |b: &Braking| if b.speed > 0.0 { 0.5 * b.speed * b.stop_s } else { 0.0 };
+        stop(&self.own) + stop(&self.other)
+    }
+
+    /// This robot's speed after the period, `|after|`.
+    pub(super) fn own_speed(&self) -> f64 {
+        self.own.speed
+    }
+
+    /// The distance from `c` to a parallelogram that holds every braking sample and the
+    /// segments between them (in exact arithmetic): each robot brakes along a fixed direction
+    /// over at most its stopping distance `|v|² / 2a`, so the relative displacement from the
+    /// period's end is `α A - β B` with `α, β` in `[0, 1]`, `A` and `B` the two robots'
+    /// stopping displacements. 0 where `c` is inside.
+    pub(super) fn braking_distance_from(&self, c: Vec2) -> f64 {
+        let stop = |b: &Braking| if b.speed > 0.0 { b.direction * (0.5 * b.speed * b.stop_s) } else { Vec2::ZERO };
+        let (a, b) = (stop(&self.own), stop(&self.other));
+        let corners = [self.start, self.start + a, self.start + a - b, self.start - b];
+        let mut least = f64::INFINITY;
+        let (mut left, mut right) = (false, false);
+        for k in 0..4 {
+            let (u, v) = (corners[k], corners[(k + 1) % 4]);
+            least = least.min(crate::geometry::distance_to_segment(c, u, v));
+            let side = (v - u).perp_dot(c - u);
+            left |= side > 0.0;
+            right |= side < 0.0;
+        }
+        if left && right {
+            least
+        } else {
+            0.0
+        }
+    }
+
+    /// Point `k` (`k < POINTS`): the origin, the period's middle and end, braking sample `k - 2`.
+    pub(super) fn point(&self, k: usize) -> Vec2 {
+        match k {
+            0 => Vec2::ZERO,
+            1 => self.mid,
+            2 => self.start,
+            _ => {
+                let t = self.duration * (k - 2) as f64 / BRAKING_SAMPLES as f64;
+                self.start + self.own.at(t) - self.other.at(t)
+            }
+        }
+    }
+}
+
 /// Margin (m) by which the quick bound of [`MutualStop::allows`] must clear `keep_m` before it
 /// decides alone: far above the rounding of the sampled path (about 1e-15 m at these sizes).
 pub(super) const BOUND_MARGIN_M: f64 = 1e-9;
@@ -114,6 +186,43 @@ impl MutualStop {
             last = point;
         }
         least
+    }
+
+    /// The relative path of decision `p` whose points [`MutualStop::least_distance`] joins by
+    /// segments (the start, the period's middle and end, then the braking samples), each point
+    /// computed on demand by the same operations, so that the least
+    /// [`MutualStop::segment_distance`] of consecutive points is `least_distance(p)` bit for
+    /// bit, in any order of the segments.
+    pub(super) fn relative_path(&self, p: Vec2) -> RelativePath {
+        self.relative_path_with(p, &self.other_braking())
+    }
+
+    /// The other robot's braking, the same for every decision.
+    pub(super) fn other_braking(&self) -> OtherBraking {
+        OtherBraking {
+            braking: Braking::new(self.other_velocity, self.max_accel_mps2),
+            speed: self.other_velocity.length(),
+        }
+    }
+
+    /// [`MutualStop::relative_path`] with the other's braking computed once.
+    pub(super) fn relative_path_with(&self, p: Vec2, other: &OtherBraking) -> RelativePath {
+        let t1 = self.period_s;
+        let a = self.max_accel_mps2;
+        let after = self.planning_velocity + p;
+        let own_period = (self.velocity_now + after) * (0.5 * t1);
+        let other_period = self.other_velocity * t1;
+        let mid = (self.velocity_now * 0.75 + after * 0.25) * (0.5 * t1) - self.other_velocity * (0.5 * t1);
+        let start = own_period - other_period;
+        let own = Braking::new(after, a);
+        // `own.speed` is `after.length()`, by the same operations.
+        let duration = (own.speed.max(other.speed)) / a;
+        RelativePath { mid, start, own, other: other.braking, duration }
+    }
+
+    /// The distance from the other's centre to the segment `[a, b]` of the relative path.
+    pub(super) fn segment_distance(&self, a: Vec2, b: Vec2) -> f64 {
+        segment_distance(self.center, a, b)
     }
 
     /// Whether decision `p` is passively safe against this robot: `least_distance(p) >= keep_m`.
@@ -180,6 +289,20 @@ mod tests {
         assert!(!converging(path - 0.002).allows(Vec2::ZERO), "2 mm short");
         // The paper's stopping distance Vi² / 2 amax would claim 0.038 m enough.
         assert!(rel_speed * rel_speed / (2.0 * 0.5) < 0.04 && path > 0.11);
+    }
+
+    #[test]
+    fn the_relative_path_gives_the_least_distance_bit_for_bit() {
+        for gap in [-0.05, 0.0, 0.03, 0.11, 0.4] {
+            let m = converging(gap);
+            for p in [Vec2::ZERO, Vec2::new(-0.05, 0.0), Vec2::new(0.01, 0.03), Vec2::new(-0.4, -0.02)] {
+                let path = m.relative_path(p);
+                let least = (1..RelativePath::POINTS)
+                    .map(|k| m.segment_distance(path.point(k - 1), path.point(k)))
+                    .fold(f64::INFINITY, f64::min);
+                assert_eq!(least.to_bits(), m.least_distance(p).to_bits(), "gap {gap}, p {p}");
+            }
+        }
     }
 
     #[test]
