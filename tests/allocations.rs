@@ -3,7 +3,8 @@
 //!
 //! The target is none. Sensing, planning and the control steps draw their working lists from
 //! reused buffers (`bdmp::scratch`, the simulation's kept lists); what is left is the clearance
-//! fallback of the robots in an emergency (a few per period in this crowd).
+//! fallback of the robots in an emergency (about 2 allocations per period in this crowd of 200,
+//! 0.01 per robot-period: its lists of hazards and pieces, which borrow the perception).
 
 use bdmp::bench::ring_crowd;
 use bdmp::planner::Detail;

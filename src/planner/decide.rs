@@ -357,7 +357,7 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
             period_s: t1,
             axes: (e_v, n_v),
         };
-        let mut extra: Vec<Vec2> = solution.candidates.points().to_vec();
+        let mut extra: ScratchVec<Vec2> = ScratchVec::from_iter_in(solution.candidates.points().iter().copied());
         extra.extend(guard_outcome.iter().flat_map(|g| g.added.iter().map(|a| a.0)));
         let fallback =
             FallbackSearch::new(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
