@@ -404,7 +404,8 @@ struct Anchor {
     upper: f64,
     /// `|after|` for `p` (the relative velocity after the period).
     speed: f64,
-    /// Points whose distance `Δ` from `p` is below this are below `floor`.
+    /// Points whose distance `Δ` from `p` is below this are below the current floor of the
+    /// hazard's class ([`Search::anchor_radius`]).
     radius: f64,
 }
 
@@ -923,7 +924,7 @@ fn lattice_directions() -> &'static [Vec2; LATTICE_DIRECTIONS] {
 }
 
 /// The candidate points: `extra` (the solver's candidates inside Ωfea), full braking, and the
-/// polar lattice, kept where feasible (repeats included: see [`fallback_point`]).
+/// polar lattice, kept where feasible (repeats included: see [`replacements`]).
 fn candidates(omega: &FeasibleSet, braking: Vec2, extra: &[Vec2]) -> Vec<Vec2> {
     let mut out: Vec<Vec2> = Vec::with_capacity(extra.len() + 2 + LATTICE_RINGS * LATTICE_DIRECTIONS);
     out.extend_from_slice(extra);

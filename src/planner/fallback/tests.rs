@@ -206,7 +206,7 @@ proptest! {
                 let piece = super::Piece::new(e);
                 let mut points: Vec<Vec2> = qs.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
                 if let crate::model::SensedElement::Arc { center, start_rad, span_rad, .. } = *e {
-                    // Directions from the centre within 1e-20 .. 1e-1 rad of either end.
+                    // Directions from the centre at either end, and 1e-11 .. 1e-2 rad beside it.
                     for &(end, exp, r) in &nudges {
                         let angle = start_rad + if end == 0 { 0.0 } else { span_rad };
                         let off = 10f64.powi(exp.abs() / 2 - 11) * exp.signum() as f64;
