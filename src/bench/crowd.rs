@@ -24,3 +24,39 @@ pub fn ring_crowd(n: usize) -> Scenario {
         .collect();
     s
 }
+
+/// The perception of the `decide` benchmarks (`benches/planner.rs`, `examples/decide_cost.rs`):
+/// a robot moving east at 0.4 m/s among `n` discs spread around it within sensor range (golden
+/// angle bearings, 0.6-1.4 m away, radii 0.05-0.15 m); every third one moves, or, with `robots`,
+/// every one is another robot moving at 0.35 m/s.
+pub fn decide_perception(n: usize, robots: bool) -> crate::model::Perception {
+    use crate::geometry::unit;
+    use crate::model::PerceivedObstacle;
+    use crate::sensing::{clip_to_range, tangent_cones};
+    use crate::world::Shape;
+    use crate::Vec2;
+    let mut obstacles = Vec::new();
+    for i in 0..n {
+        let bearing = i as f64 * 2.399_963; // golden angle: no two in the same direction
+        let dist = 0.6 + 0.8 * ((i * 7 % 11) as f64 / 11.0);
+        let radius = 0.05 + 0.1 * ((i * 3 % 5) as f64 / 5.0);
+        let elements = clip_to_range(&Shape::Circle { radius_m: radius }, unit(bearing) * dist, Vec2::ZERO, 1.5);
+        let moving = robots || i % 3 == 2;
+        let velocity = if moving { unit(bearing + 2.0) * 0.35 } else { Vec2::ZERO };
+        for (part, g) in tangent_cones(&elements, 0.35).into_iter().enumerate() {
+            let mut o = PerceivedObstacle::from_cone(&format!("O{i}"), part, !moving, velocity, 0.35, g);
+            o.is_robot = robots;
+            obstacles.push(o);
+        }
+    }
+    crate::model::Perception {
+        robot: "R1".into(),
+        time_s: 0.0,
+        position: Vec2::ZERO,
+        velocity: Vec2::new(0.4, 0.0),
+        goal: Vec2::new(8.0, 1.0),
+        max_speed_mps: 0.5,
+        max_accel_mps2: 0.5,
+        obstacles,
+    }
+}
