@@ -14,14 +14,13 @@ use std::thread::LocalKey;
 /// The most spare buffers a thread keeps of one type (more are freed).
 pub const MAX_SPARE: usize = 64;
 
-/// An element type with a per-thread pool of spare buffers (declare one with [`pooled!`]).
+/// An element type with a per-thread pool of spare buffers (declare one with `pooled!`).
 pub trait Pooled: Sized + 'static {
     /// The thread-local pool.
     fn pool() -> &'static LocalKey<RefCell<Vec<Vec<Self>>>>;
 }
 
 /// Gives each listed type a per-thread pool of spare buffers ([`Pooled`]).
-#[macro_export]
 macro_rules! pooled {
     ($($t:ty),* $(,)?) => {
         $(
@@ -37,6 +36,7 @@ macro_rules! pooled {
         )*
     };
 }
+pub(crate) use pooled;
 
 pooled!(usize, u32, u64, f64, bool, [f64; 2], crate::Vec2);
 

@@ -81,7 +81,7 @@ pub struct DecisionSpace {
     pub obstacle_records: ScratchVec<ObstacleRecord>,
 }
 
-crate::pooled!(ObstacleConstraint, ObstacleRecord, Option<bool>, (Vec2, DecisionSet));
+crate::scratch::pooled!(ObstacleConstraint, ObstacleRecord, Option<bool>, (Vec2, DecisionSet));
 
 /// Builds the decision-making space (sections 1-5 of docs/METHOD.md) from a perception.
 pub fn decision_space(perception: &Perception, params: &PlannerParams) -> DecisionSpace {

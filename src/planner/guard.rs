@@ -143,7 +143,7 @@ pub struct Guard {
     statics: ScratchVec<GuardStatic>,
 }
 
-crate::pooled!(GuardLine, GuardStatic);
+crate::scratch::pooled!(GuardLine, GuardStatic);
 
 /// Whether a perceived piece never moves for the guard: static obstacles, and halted robots
 /// (perceived as discs that are neither static obstacles nor robots, at rest).

@@ -213,7 +213,7 @@ pub struct Candidates<'a> {
     constraints: &'a [ObstacleConstraint],
 }
 
-crate::pooled!(Known, Key, DecisionLine);
+crate::scratch::pooled!(Known, Key, DecisionLine);
 
 /// A candidate's place in the order of (J, y, index): J and y as the integers whose order is
 /// [`f64::total_cmp`]'s ([`total_order_key`]), so that a comparison is one of integers.

@@ -41,7 +41,7 @@ pub struct MergedArc {
     pub members: (u32, u32),
 }
 
-crate::pooled!(MergedArc);
+crate::scratch::pooled!(MergedArc);
 
 /// As [`merge_circular`], into reused lists (both cleared first): `merged` gets the arcs, and
 /// `members` the indices of the inputs of each arc, ascending, at the arc's `members` range.

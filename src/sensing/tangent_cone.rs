@@ -53,7 +53,7 @@ pub struct Cone {
     pub distance_m: f64,
 }
 
-crate::pooled!(SensedElement, (f64, f64));
+crate::scratch::pooled!(SensedElement, (f64, f64));
 
 /// As [`tangent_cones`], handing each cone and its elements to `f` in order, with reused
 /// working lists (nothing is allocated once this thread's lists have grown).

@@ -50,7 +50,7 @@ pub struct PeriodOutput {
     pub decisions: ScratchVec<Decision>,
 }
 
-crate::pooled!(
+crate::scratch::pooled!(
     PlantState,
     Decision,
     Option<(Decision, f64)>,
