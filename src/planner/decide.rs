@@ -83,6 +83,28 @@ pub struct DecisionSpace {
 
 crate::scratch::pooled!(ObstacleConstraint, ObstacleRecord, Option<bool>, (Vec2, DecisionSet));
 
+#[cfg(test)]
+impl DecisionSpace {
+    /// The clearance fallback's hazards: each considered piece of `perception` (the one this
+    /// space was built from) with its mutual-braking test.
+    pub(crate) fn hazards<'p>(&self, perception: &'p Perception) -> Vec<Hazard<'p>> {
+        hazards_of(perception, &self.considered, &self.constraints)
+    }
+}
+
+/// The considered pieces of `perception` (`considered[k]` for `constraints[k]`) as hazards.
+fn hazards_of<'p>(
+    perception: &'p Perception,
+    considered: &[usize],
+    constraints: &[ObstacleConstraint],
+) -> Vec<Hazard<'p>> {
+    considered
+        .iter()
+        .zip(constraints)
+        .map(|(&i, c)| Hazard { obstacle: &perception.obstacles[i], mutual: c.mutual })
+        .collect()
+}
+
 /// Builds the decision-making space (sections 1-5 of docs/METHOD.md) from a perception.
 pub fn decision_space(perception: &Perception, params: &PlannerParams) -> DecisionSpace {
     decision_space_with(perception, params, true)
@@ -345,11 +367,7 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
     // about 30 µs, ten times the rest of `decide`).
     let mut fallback_clearance = None;
     if choice.set == DecisionSet::Emergency && params.fallback == Fallback::Clearance {
-        let hazards: Vec<Hazard<'_>> = considered
-            .iter()
-            .zip(&constraints)
-            .map(|(&i, c)| Hazard { obstacle: &perception.obstacles[i], mutual: c.mutual })
-            .collect();
+        let hazards = hazards_of(perception, &considered, &constraints);
         let manoeuvre = Manoeuvre {
             velocity_now: frame.in_frame(perception.velocity),
             planning_velocity: frame.in_frame(v),
@@ -974,12 +992,7 @@ mod tests {
         let space = decision_space(&p, &params);
         let d = decide(&p, &params);
         assert_eq!(d.set, DecisionSet::Emergency);
-        let hazards: Vec<Hazard<'_>> = space
-            .considered
-            .iter()
-            .zip(&space.constraints)
-            .map(|(&i, c)| Hazard { obstacle: &p.obstacles[i], mutual: c.mutual })
-            .collect();
+        let hazards = space.hazards(&p);
         let m = Manoeuvre {
             velocity_now: Vec2::new(0.2, 0.0),
             planning_velocity: Vec2::new(0.2, 0.0),

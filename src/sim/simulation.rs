@@ -390,7 +390,10 @@ impl Simulation {
             timeline.extend(self.states_at(t0 + f64::from(k) * dt).iter().copied());
         }
         let ahead = if self.run_ahead { self.track_ahead(&references, &neighbours, t0, dt, &timeline) } else { 0 };
-        let mut states_a = self.states_at(t0 + f64::from(ahead) * dt);
+        // The obstacles where the loop starts: the states the timeline holds for that step.
+        let m = self.obstacles.len();
+        let start = ahead as usize * m;
+        let mut states_a = ScratchVec::from_iter_in(timeline[start..start + m].iter().copied());
         for k in ahead..n {
             let tau_s = f64::from(k) * dt;
             let mut before: ScratchVec<PlantState> = ScratchVec::new();

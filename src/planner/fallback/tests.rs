@@ -77,12 +77,7 @@ fn perception(speed: f64, heading: f64, obs: &[Obs]) -> Perception {
 fn check(p: &Perception, params: &PlannerParams, more: &[(f64, f64)]) -> Result<(), TestCaseError> {
     let space = decision_space(p, params);
     let solution = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
-    let hazards: Vec<Hazard<'_>> = space
-        .considered
-        .iter()
-        .zip(&space.constraints)
-        .map(|(&i, c)| Hazard { obstacle: &p.obstacles[i], mutual: c.mutual })
-        .collect();
+    let hazards = space.hazards(p);
     let v = space.planning_velocity;
     let e_v = unit(angle_of(v));
     let n_v = perp(e_v);
