@@ -45,6 +45,28 @@ pub fn take<T: Pooled>() -> Vec<T> {
     T::pool().try_with(|p| p.borrow_mut().pop()).ok().flatten().unwrap_or_default()
 }
 
+/// An empty buffer from this thread's pool with room for `capacity` elements: the smallest spare
+/// buffer that has it (so that a long list, rarer than the short ones of its type, finds the
+/// buffer a long list left instead of growing a short one), else the largest, grown to the
+/// next power of two (so that lists of similar lengths share a size whichever thread or period
+/// met them first, and a run of ever longer lists grows the buffers geometrically).
+pub fn take_with_capacity<T: Pooled>(capacity: usize) -> Vec<T> {
+    let found = T::pool()
+        .try_with(|p| {
+            let mut p = p.borrow_mut();
+            let fits = (0..p.len()).filter(|&i| p[i].capacity() >= capacity).min_by_key(|&i| (p[i].capacity(), i));
+            let largest = || (0..p.len()).max_by_key(|&i| (p[i].capacity(), i));
+            fits.or_else(largest).map(|i| p.swap_remove(i))
+        })
+        .ok()
+        .flatten();
+    let mut v: Vec<T> = found.unwrap_or_default();
+    if v.capacity() < capacity {
+        v.reserve_exact(capacity.next_power_of_two());
+    }
+    v
+}
+
 /// Clears `v` and keeps it for the next [`take`] on this thread (frees it where the pool is
 /// full or gone).
 pub fn give<T: Pooled>(mut v: Vec<T>) {
@@ -70,14 +92,22 @@ impl<T: Pooled> ScratchVec<T> {
         ScratchVec(take())
     }
 
+    /// An empty list with room for `capacity` elements ([`take_with_capacity`]).
+    pub fn with_capacity(capacity: usize) -> Self {
+        ScratchVec(take_with_capacity(capacity))
+    }
+
     /// The list as a plain `Vec` (its buffer leaves the pool for good).
     pub fn into_vec(mut self) -> Vec<T> {
         std::mem::take(&mut self.0)
     }
 
-    /// The elements of `items`, in a reused buffer.
+    /// The elements of `items`, in a reused buffer (one with room for them all where their
+    /// number is known).
     pub fn from_iter_in(items: impl IntoIterator<Item = T>) -> Self {
-        let mut v = Self::new();
+        let items = items.into_iter();
+        let known = items.size_hint().0;
+        let mut v = if known > 0 { Self::with_capacity(known) } else { Self::new() };
         v.extend(items);
         v
     }
@@ -140,6 +170,88 @@ impl<'a, T: Pooled> IntoIterator for &'a ScratchVec<T> {
     }
 }
 
+/// A type that borrows (the clearance fallback's hazards and pieces) whose buffers are pooled
+/// as those of [`Lends::Twin`], the same type with every lifetime `'static`: a buffer holds no
+/// element while it is in the pool, so only its allocation passes from one lifetime to another.
+///
+/// # Safety
+/// `Twin` must be `Self` with its lifetimes replaced (at least: the same size and alignment,
+/// which [`LentVec::new`] also checks at compile time).
+pub unsafe trait Lends: Sized {
+    /// `Self` with `'static` lifetimes.
+    type Twin: Pooled;
+}
+
+/// A `Vec<T>` for a type that borrows, drawn from the pool of `T::Twin` and given back to it
+/// when dropped (as [`ScratchVec`]).
+pub struct LentVec<T: Lends>(Vec<T>);
+
+/// `v`'s allocation as an empty `Vec<B>`.
+///
+/// # Safety
+/// `A` and `B` have the same size and alignment.
+unsafe fn recast<A, B>(v: Vec<A>) -> Vec<B> {
+    let mut v = std::mem::ManuallyDrop::new(v);
+    v.clear();
+    let (ptr, capacity) = (v.as_mut_ptr(), v.capacity());
+    // SAFETY: the buffer was allocated for `capacity` elements of `A`, which have `B`'s size
+    // and alignment (the caller's promise), so it is a valid allocation of `capacity` `B`s;
+    // its length is 0, so no value is reinterpreted; `v` is never dropped.
+    unsafe { Vec::from_raw_parts(ptr.cast::<B>(), 0, capacity) }
+}
+
+impl<T: Lends> LentVec<T> {
+    /// An empty list, reusing a spare buffer of this thread where there is one.
+    pub fn new() -> Self {
+        const {
+            assert!(std::mem::size_of::<T>() == std::mem::size_of::<T::Twin>());
+            assert!(std::mem::align_of::<T>() == std::mem::align_of::<T::Twin>());
+        }
+        // SAFETY: same size and alignment (checked above; `Lends`' contract).
+        LentVec(unsafe { recast(take::<T::Twin>()) })
+    }
+}
+
+impl<T: Lends> Default for LentVec<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Lends> Drop for LentVec<T> {
+    fn drop(&mut self) {
+        // SAFETY: as in `new`.
+        give::<T::Twin>(unsafe { recast(std::mem::take(&mut self.0)) });
+    }
+}
+
+impl<T: Lends> Deref for LentVec<T> {
+    type Target = Vec<T>;
+    fn deref(&self) -> &Vec<T> {
+        &self.0
+    }
+}
+
+impl<T: Lends> DerefMut for LentVec<T> {
+    fn deref_mut(&mut self) -> &mut Vec<T> {
+        &mut self.0
+    }
+}
+
+impl<T: Lends + fmt::Debug> fmt::Debug for LentVec<T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl<T: Lends> FromIterator<T> for LentVec<T> {
+    fn from_iter<I: IntoIterator<Item = T>>(iter: I) -> Self {
+        let mut v = Self::new();
+        v.extend(iter);
+        v
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -162,5 +274,46 @@ mod tests {
         drop(many);
         let kept = u32::pool().with(|p| p.borrow().len());
         assert_eq!(kept, MAX_SPARE);
+    }
+
+    struct Borrowing<'a>(&'a u32);
+    crate::scratch::pooled!(Borrowing<'static>);
+    // SAFETY: the twin is the same type with a 'static lifetime.
+    unsafe impl<'a> Lends for Borrowing<'a> {
+        type Twin = Borrowing<'static>;
+    }
+
+    #[test]
+    fn a_lent_buffer_returns_to_its_twins_pool_and_back() {
+        let values: Vec<u32> = (0..50).collect();
+        let ptr = {
+            let mut a: LentVec<Borrowing<'_>> = LentVec::new();
+            a.extend(values.iter().map(Borrowing));
+            assert_eq!(a.iter().map(|b| *b.0).sum::<u32>(), 49 * 50 / 2);
+            a.as_ptr() as usize
+        };
+        let local = 7;
+        let b: LentVec<Borrowing<'_>> = LentVec::new();
+        assert!(b.is_empty(), "handed out empty");
+        assert_eq!(b.as_ptr() as usize, ptr, "the same buffer, reused for another lifetime");
+        assert!(b.capacity() >= 50);
+        drop(b);
+        let c: LentVec<Borrowing<'_>> = std::iter::once(Borrowing(&local)).collect();
+        assert_eq!(*c[0].0, 7);
+    }
+
+    #[test]
+    fn a_long_list_gets_the_long_buffer() {
+        let long: ScratchVec<u64> = ScratchVec::from_iter_in(0..1000);
+        let long_ptr = long.as_ptr();
+        let short: ScratchVec<u64> = ScratchVec::from_iter_in(0..3);
+        drop(long);
+        drop(short);
+        // The short one was given back last: `new` hands it out, `with_capacity` the long one.
+        let want: ScratchVec<u64> = ScratchVec::with_capacity(500);
+        assert_eq!(want.as_ptr(), long_ptr);
+        assert!(want.is_empty() && want.capacity() >= 1000);
+        let other: ScratchVec<u64> = ScratchVec::with_capacity(2000);
+        assert!(other.capacity() >= 2000, "none fits: the largest, grown");
     }
 }

@@ -2,9 +2,15 @@
 //! allocator over a few hundred periods after warm-up.
 //!
 //! The target is none. Sensing, planning and the control steps draw their working lists from
-//! reused buffers (`bdmp::scratch`, the simulation's kept lists); what is left is the clearance
-//! fallback of the robots in an emergency (about 2 allocations per period in this crowd of 200,
-//! 0.01 per robot-period: its lists of hazards and pieces, which borrow the perception).
+//! reused buffers: the simulation's kept lists, and each thread's pools of spare buffers
+//! (`bdmp::scratch`), which the clearance fallback of robots in an emergency uses too. A pool's
+//! buffers grow to the longest lists its thread has met, so the first time a thread meets a
+//! longer list than ever it allocates once for it. Steady state is where that no longer
+//! happens: here, after the same crowd has run through the counted periods once on the same
+//! threads (a simulation that ends gives its planning threads to the next one with as many),
+//! and 50 periods of the new run. On the first run alone the count is about 0.001 per
+//! robot-period (57 in 300 periods of 200 robots on one thread), every one a pool's buffer
+//! growing to a new longest list.
 
 use bdmp::bench::ring_crowd;
 use bdmp::planner::Detail;
@@ -37,34 +43,43 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Allocations and bytes per robot-period over 300 periods after 50 of warm-up.
-fn per_robot_period(threads: usize) -> (f64, f64, u64) {
-    let n = 200;
-    let mut sim = Simulation::new(&ring_crowd(n));
+const ROBOTS: usize = 200;
+const WARM_UP: usize = 50;
+const PERIODS: usize = 300;
+
+/// Allocations and bytes over `PERIODS` periods after `WARM_UP`, on `threads` threads.
+fn count(threads: usize) -> (u64, u64) {
+    let mut sim = Simulation::new(&ring_crowd(ROBOTS));
     sim.set_threads(threads);
     sim.set_detail(Detail::Lean);
-    for _ in 0..50 {
+    for _ in 0..WARM_UP {
         sim.step_period().expect("finite");
     }
     let (a0, b0) = (ALLOCATIONS.load(Ordering::Relaxed), BYTES.load(Ordering::Relaxed));
-    let periods = 300;
-    for _ in 0..periods {
+    for _ in 0..PERIODS {
         sim.step_period().expect("finite");
     }
-    let count = ALLOCATIONS.load(Ordering::Relaxed) - a0;
-    let per = |x: u64| x as f64 / (periods * n) as f64;
-    (per(count), per(BYTES.load(Ordering::Relaxed) - b0), count)
+    (ALLOCATIONS.load(Ordering::Relaxed) - a0, BYTES.load(Ordering::Relaxed) - b0)
 }
 
 #[test]
-fn allocations_per_robot_period_in_steady_state() {
+fn a_crowd_period_allocates_nothing_in_steady_state() {
     // One test, so that no other test allocates meanwhile.
     for threads in [1, 2] {
-        let (allocations, bytes, count) = per_robot_period(threads);
-        println!(
-            "{threads} thread(s): {allocations:.4} allocations, {bytes:.1} bytes per robot-period ({count} in 300 periods)"
+        let (first, first_bytes) = count(threads);
+        println!("{threads} thread(s), first run: {first} allocations, {first_bytes} bytes in {PERIODS} periods");
+        // Two runs before the counted one: on two threads which robots each thread plans
+        // depends on timing, so one run could leave a thread short of one long list.
+        let _ = count(threads);
+        let (steady, bytes) = count(threads);
+        println!("{threads} thread(s), steady state: {steady} allocations, {bytes} bytes");
+        assert_eq!(
+            (steady, bytes),
+            (0, 0),
+            "{threads} thread(s): {steady} allocations ({bytes} bytes) in {PERIODS} periods of {ROBOTS} robots"
         );
-        assert!(allocations <= 0.02, "{threads} thread(s): {allocations:.4} allocations per robot-period");
-        assert!(bytes <= 40.0, "{threads} thread(s): {bytes:.1} bytes per robot-period");
+        // The first run's growth is rare and bounded: about 0.001 per robot-period.
+        let per = first as f64 / (PERIODS * ROBOTS) as f64;
+        assert!(per <= 0.005, "{threads} thread(s): {per:.4} allocations per robot-period on the first run");
     }
 }

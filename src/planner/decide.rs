@@ -20,7 +20,7 @@ use super::tangent_angles::tangent_angles;
 use crate::geometry::{angle_of, perp, unit};
 use crate::model::{Fallback, GuardMode, LowSpeedModel, OtherRobots, PlannerParams, SpeedDemand};
 use crate::model::{PerceivedObstacle, Perception};
-use crate::scratch::ScratchVec;
+use crate::scratch::{LentVec, ScratchVec};
 use crate::sensing::SensedElement;
 use crate::Vec2;
 
@@ -81,13 +81,19 @@ pub struct DecisionSpace {
     pub obstacle_records: ScratchVec<ObstacleRecord>,
 }
 
-crate::scratch::pooled!(ObstacleConstraint, ObstacleRecord, Option<bool>, (Vec2, DecisionSet));
+crate::scratch::pooled!(
+    ObstacleConstraint,
+    ObstacleRecord,
+    Option<bool>,
+    (Vec2, DecisionSet),
+    (Vec2, Option<DecisionSet>)
+);
 
 #[cfg(test)]
 impl DecisionSpace {
     /// The clearance fallback's hazards: each considered piece of `perception` (the one this
     /// space was built from) with its mutual-braking test.
-    pub(crate) fn hazards<'p>(&self, perception: &'p Perception) -> Vec<Hazard<'p>> {
+    pub(crate) fn hazards<'p>(&self, perception: &'p Perception) -> LentVec<Hazard<'p>> {
         hazards_of(perception, &self.considered, &self.constraints)
     }
 }
@@ -97,7 +103,7 @@ fn hazards_of<'p>(
     perception: &'p Perception,
     considered: &[usize],
     constraints: &[ObstacleConstraint],
-) -> Vec<Hazard<'p>> {
+) -> LentVec<Hazard<'p>> {
     considered
         .iter()
         .zip(constraints)
@@ -375,7 +381,9 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
             period_s: t1,
             axes: (e_v, n_v),
         };
-        let mut extra: ScratchVec<Vec2> = ScratchVec::from_iter_in(solution.candidates.points().iter().copied());
+        let added = guard_outcome.as_ref().map_or(0, |g| g.added.len());
+        let mut extra: ScratchVec<Vec2> = ScratchVec::with_capacity(solution.candidates.len() + added);
+        extra.extend_from_slice(solution.candidates.points());
         extra.extend(guard_outcome.iter().flat_map(|g| g.added.iter().map(|a| a.0)));
         let fallback =
             FallbackSearch::new(&objective, &omega, &hazards, &manoeuvre, params.margin_m, emergency, &extra);
@@ -417,7 +425,7 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
     // The lists only for a full record (a lean one allocates nothing).
     let (candidates, guard_record) = if full {
         let candidates =
-            effective_candidates(&mut solution.candidates, guard_view.as_ref().zip(guard_outcome.as_mut()));
+            effective_candidates(&mut solution.candidates, guard_view.as_ref().zip(guard_outcome.as_mut())).into_vec();
         let guard =
             guard_view.as_ref().zip(guard_outcome.as_mut()).map(|(view, g)| view.record(&mut solution.candidates, g));
         (candidates, guard)
@@ -658,7 +666,7 @@ struct GuardOutcome {
 fn effective_candidates(
     candidates: &mut Candidates<'_>,
     guard: Option<(&GuardView<'_>, &mut GuardOutcome)>,
-) -> Vec<(Vec2, Option<DecisionSet>)> {
+) -> ScratchVec<(Vec2, Option<DecisionSet>)> {
     let mut out = candidates.classified();
     if let Some((view, outcome)) = guard {
         for (i, c) in out.iter_mut().enumerate() {
@@ -784,14 +792,14 @@ impl RestContext<'_> {
     /// changed the choice (`None`: it did not), updating `choice`.
     fn start(
         &self,
-        candidates: impl FnOnce() -> Vec<(Vec2, Option<DecisionSet>)>,
+        candidates: impl FnOnce() -> ScratchVec<(Vec2, Option<DecisionSet>)>,
         margin_m: f64,
         choice: &mut Choice,
     ) -> (Vec2, Option<&'static str>) {
         let (frame, objective) = (self.frame, self.objective);
         let radius = frame.radius;
         let keep = REST_KEEP_MARGINS * margin_m;
-        let close: Vec<Vec2> = self
+        let close: ScratchVec<Vec2> = self
             .perception
             .obstacles
             .iter()
@@ -804,7 +812,7 @@ impl RestContext<'_> {
         if approaches(frame.start_velocity(choice.point)) {
             let rank = |s: DecisionSet| if s == DecisionSet::Avoid { 0 } else { 1 };
             let mut best: Option<(i32, f64, Vec2, DecisionSet)> = None;
-            for (q, set) in candidates() {
+            for &(q, set) in candidates().iter() {
                 let Some(set) = set else { continue };
                 if approaches(frame.start_velocity(q)) {
                     continue;

@@ -101,6 +101,7 @@ use super::constraint::FeasibleSet;
 use super::mutual_stop::{MutualStop, OtherBraking, RelativePath, BOUND_MARGIN_M};
 use super::objective::Objective;
 use crate::model::{PerceivedObstacle, SensedElement};
+use crate::scratch::{Lends, LentVec, ScratchVec};
 use crate::Vec2;
 use std::sync::OnceLock;
 
@@ -135,6 +136,11 @@ pub struct Hazard<'a> {
     pub obstacle: &'a PerceivedObstacle,
     /// For another robot avoided reciprocally: its mutual-braking test.
     pub mutual: Option<MutualStop>,
+}
+
+// SAFETY: the twin is the same type with a 'static lifetime.
+unsafe impl<'a> Lends for Hazard<'a> {
+    type Twin = Hazard<'static>;
 }
 
 impl Hazard<'_> {
@@ -291,6 +297,13 @@ fn radial(n: f64, radius: f64) -> (f64, f64) {
     (d - err, d + err)
 }
 
+// SAFETY: the twin is the same type with a 'static lifetime.
+unsafe impl<'a> Lends for Piece<'a> {
+    type Twin = Piece<'static>;
+}
+
+crate::scratch::pooled!(Hazard<'static>, Piece<'static>, Prepared, Option<(f64, f64)>);
+
 impl<'a> Piece<'a> {
     fn new(e: &'a SensedElement) -> Self {
         match *e {
@@ -412,8 +425,8 @@ struct Anchor {
 /// The state of one call: the hazards prepared, the hazards that dropped points lately.
 struct Search<'h, 'a> {
     hazards: &'h [Hazard<'a>],
-    prepared: Vec<Prepared>,
-    pieces: Vec<Piece<'a>>,
+    prepared: ScratchVec<Prepared>,
+    pieces: LentVec<Piece<'a>>,
     manoeuvre: &'h Manoeuvre,
     margin_m: f64,
     /// Bounds on `|p.x| |e| + |p.y| |n|` and `|p|` over the compared points.
@@ -422,7 +435,7 @@ struct Search<'h, 'a> {
     axes_length: (f64, f64),
     /// The hazards not certainly clear for every compared point, by increasing start
     /// clearance (the nearest are the likeliest to hold the least).
-    active: Vec<usize>,
+    active: ScratchVec<usize>,
     /// The hazards that last dropped a point, the latest first.
     recent: [Option<usize>; PROBES],
     /// Points dropped lately (the first `anchor_count`), the oldest replaced first.
@@ -485,8 +498,8 @@ impl<'h, 'a> Search<'h, 'a> {
     /// `extent` bounds `|p.x| |e| + |p.y| |n|` and `|p|` over the compared points (infinite: no
     /// hazard is clear for all of them).
     fn new(hazards: &'h [Hazard<'a>], manoeuvre: &'h Manoeuvre, margin_m: f64, extent: (f64, f64)) -> Self {
-        let mut pieces = Vec::new();
-        let mut prepared = Vec::with_capacity(hazards.len());
+        let mut pieces = LentVec::new();
+        let mut prepared = ScratchVec::new();
         let now = manoeuvre.world(manoeuvre.velocity_now);
         for h in hazards {
             let fixed = h.is_fixed();
@@ -522,8 +535,9 @@ impl<'h, 'a> Search<'h, 'a> {
                 hint: PATH_POINTS - 1,
             });
         }
-        let mut active: Vec<usize> = (0..hazards.len()).filter(|&i| !prepared[i].clear).collect();
-        active.sort_by(|&a, &b| prepared[a].start.total_cmp(&prepared[b].start));
+        let mut active: ScratchVec<usize> = (0..hazards.len()).filter(|&i| !prepared[i].clear).collect();
+        // Ties in index order, as a stable sort would leave them (an unstable one allocates nothing).
+        active.sort_unstable_by(|&a, &b| prepared[a].start.total_cmp(&prepared[b].start).then(a.cmp(&b)));
         Search {
             hazards,
             prepared,
@@ -925,8 +939,8 @@ fn lattice_directions() -> &'static [Vec2; LATTICE_DIRECTIONS] {
 
 /// The candidate points: `extra` (the solver's candidates inside Ωfea), full braking, and the
 /// polar lattice, kept where feasible (repeats included: see [`replacements`]).
-fn candidates(omega: &FeasibleSet, braking: Vec2, extra: &[Vec2]) -> Vec<Vec2> {
-    let mut out: Vec<Vec2> = Vec::with_capacity(extra.len() + 2 + LATTICE_RINGS * LATTICE_DIRECTIONS);
+fn candidates(omega: &FeasibleSet, braking: Vec2, extra: &[Vec2]) -> ScratchVec<Vec2> {
+    let mut out: ScratchVec<Vec2> = ScratchVec::with_capacity(extra.len() + 2 + LATTICE_RINGS * LATTICE_DIRECTIONS);
     out.extend_from_slice(extra);
     out.push(braking);
     out.push(Vec2::ZERO);
@@ -976,9 +990,9 @@ impl<'h, 'a> FallbackSearch<'h, 'a> {
         let pmax = points.iter().map(|p| p.length()).fold(0.0, f64::max) * (1.0 + 1e-9);
         let mut search = Search::new(hazards, manoeuvre, margin_m, (pw, pmax));
         // Branch and bound: every point of the greatest key keeps its key here.
-        let mut keys: Vec<Option<(f64, f64)>> = Vec::with_capacity(points.len());
+        let mut keys: ScratchVec<Option<(f64, f64)>> = ScratchVec::new();
         let mut top: Option<(f64, f64)> = None;
-        for &p in &points {
+        for &p in points.iter() {
             let key = search.key_unless_below(p, top);
             if let Some(k) = key {
                 if top.is_none_or(|t| below(t, k)) {
@@ -1010,12 +1024,17 @@ impl<'h, 'a> FallbackSearch<'h, 'a> {
 /// The replacements among the points of key `top`, in order (the Lemma of the module doc),
 /// each repeat of an earlier point left out (a repeat has the same key).
 fn replacements(objective: &Objective, points: &[Vec2], keys: &[Option<(f64, f64)>], top: (f64, f64)) -> Vec2 {
-    let tied: Vec<usize> = (0..points.len()).filter(|&i| keys[i] == Some(top)).collect();
+    // Each list with room for every point, so that a thread's buffers are the sizes every call
+    // needs, however many points tie.
+    let mut tied: ScratchVec<usize> = ScratchVec::with_capacity(points.len());
+    tied.extend((0..points.len()).filter(|&i| keys[i] == Some(top)));
     let bits = |p: Vec2| (p.x.to_bits(), p.y.to_bits());
-    let mut repeat = vec![false; tied.len()];
+    let mut repeat: ScratchVec<bool> = ScratchVec::with_capacity(points.len());
+    repeat.resize(tied.len(), false);
     if tied.len() > 1 {
-        let mut order: Vec<usize> = (0..tied.len()).collect();
-        order.sort_by_key(|&k| (bits(points[tied[k]]), k));
+        let mut order: ScratchVec<usize> = ScratchVec::with_capacity(points.len());
+        order.extend(0..tied.len());
+        order.sort_unstable_by_key(|&k| (bits(points[tied[k]]), k));
         for w in order.windows(2) {
             if bits(points[tied[w[0]]]) == bits(points[tied[w[1]]]) {
                 repeat[w[1]] = true;

@@ -303,7 +303,7 @@ impl<'a> Candidates<'a> {
     }
 
     /// Every candidate with its class, in enumeration order.
-    pub fn classified(&mut self) -> Vec<(Vec2, Option<DecisionSet>)> {
+    pub fn classified(&mut self) -> ScratchVec<(Vec2, Option<DecisionSet>)> {
         (0..self.len()).map(|i| (self.points[i], self.class(i))).collect()
     }
 

@@ -161,6 +161,55 @@ impl Drop for Pool {
     }
 }
 
+/// Pools no simulation holds, kept for the next one (at most [`MAX_IDLE`]).
+static IDLE: Mutex<Vec<Pool>> = Mutex::new(Vec::new());
+
+/// The most idle pools kept (more are shut down).
+const MAX_IDLE: usize = 4;
+
+/// A pool lent to one simulation, given back to the idle pools when the simulation ends: the
+/// next simulation with as many threads plans on the same workers, whose reused working lists
+/// (`crate::scratch`) are already the sizes its periods need, and no thread is started for it.
+/// Simulations that run at the same time each have their own.
+pub(crate) struct Lease(Option<Pool>);
+
+impl Lease {
+    /// An idle pool of `threads` threads, else a new one.
+    pub(crate) fn new(threads: usize) -> Self {
+        let idle = {
+            let mut idle = IDLE.lock().unwrap_or_else(PoisonError::into_inner);
+            idle.iter().rposition(|p| p.threads() == threads.max(1)).map(|i| idle.remove(i))
+        };
+        Lease(Some(idle.unwrap_or_else(|| Pool::new(threads))))
+    }
+}
+
+impl std::ops::Deref for Lease {
+    type Target = Pool;
+    fn deref(&self) -> &Pool {
+        self.0.as_ref().expect("a lease holds its pool until dropped")
+    }
+}
+
+impl std::fmt::Debug for Lease {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl Drop for Lease {
+    fn drop(&mut self) {
+        let Some(pool) = self.0.take() else { return };
+        let mut idle = IDLE.lock().unwrap_or_else(PoisonError::into_inner);
+        if idle.len() < MAX_IDLE {
+            idle.push(pool);
+        } else {
+            drop(idle);
+            drop(pool);
+        }
+    }
+}
+
 /// Calls `f(i, &mut items[i])` for every item, on the pool's threads in chunks of [`CHUNK`]
 /// taken in turn (each chunk by one thread), so that each item is refilled in place.
 pub(crate) fn fill_in_order<T: Send>(pool: &Pool, items: &mut [T], f: &(dyn Fn(usize, &mut T) + Sync)) {
@@ -235,5 +284,25 @@ mod tests {
         let mut items = vec![0usize; 5];
         fill_in_order(&pool, &mut items, &|i, x| *x = i + 1);
         assert_eq!(items, vec![1, 2, 3, 4, 5], "still usable");
+    }
+
+    #[test]
+    fn a_pool_given_back_is_lent_again() {
+        // A thread count no other test uses, so that no other test takes the idle pool.
+        let ids = |lease: &Lease| lease.workers.iter().map(|w| w.thread().id()).collect::<Vec<_>>();
+        let first = Lease::new(7);
+        let workers = ids(&first);
+        assert_eq!(workers.len(), 6);
+        let other = Lease::new(7);
+        assert!(ids(&other).iter().all(|id| !workers.contains(id)), "held: the second lease gets its own");
+        drop(other);
+        drop(first);
+        let again = Lease::new(7);
+        assert_eq!(ids(&again), workers, "the pool given back last is lent first");
+        let count = std::sync::atomic::AtomicUsize::new(0);
+        again.run(&|| {
+            count.fetch_add(1, Ordering::Relaxed);
+        });
+        assert_eq!(count.load(Ordering::Relaxed), 7, "a lent pool runs its job on every thread");
     }
 }

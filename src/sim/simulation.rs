@@ -102,7 +102,7 @@ pub struct Simulation {
     /// Threads that plan a period (1: the calling thread only).
     threads: usize,
     /// The planning threads, started with the first crowd period that uses them.
-    pool: Option<super::pool::Pool>,
+    pool: Option<super::pool::Lease>,
     /// How much of each decision record is filled in.
     detail: Detail,
     /// Kept from period to period and refilled in place (their lists reused): the robots as
@@ -311,7 +311,7 @@ impl Simulation {
         let count = self.views.len();
         let mut decisions = ScratchVec::new();
         if count >= PARALLEL_MIN_ROBOTS && self.threads > 1 {
-            let pool = self.pool.get_or_insert_with(|| super::pool::Pool::new(self.threads));
+            let pool = self.pool.get_or_insert_with(|| super::pool::Lease::new(self.threads));
             // Each robot's plan into its own slot, in place: nothing allocated per chunk.
             let mut planned: ScratchVec<Option<(Decision, f64)>> = ScratchVec::new();
             planned.resize_with(count, || None);
@@ -444,7 +444,7 @@ impl Simulation {
         let (k2, k3) = (self.scenario.control.velocity_gain_per_s, self.scenario.control.position_gain_per_s2);
         let count = self.robots.len();
         let m = self.obstacles.len();
-        let pool = self.pool.as_ref().filter(|_| count >= PARALLEL_MIN_ROBOTS && self.threads > 1);
+        let pool = self.pool.as_deref().filter(|_| count >= PARALLEL_MIN_ROBOTS && self.threads > 1);
         let (robots, halted, obstacles) = (&self.robots, &self.halted, &self.obstacles);
         self.tracks.resize_with(count, Vec::new);
         let integrate = |i: usize, track: &mut Vec<PlantState>| {
