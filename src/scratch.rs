@@ -14,6 +14,11 @@ use std::thread::LocalKey;
 /// The most spare buffers a thread keeps of one type (more are freed).
 pub const MAX_SPARE: usize = 64;
 
+/// The room a new buffer is made with, in elements: most lists of a period are shorter, so
+/// they never grow, and the buffers a thread needs do not depend on which robots it planned
+/// (on two threads that depends on timing).
+pub const MIN_CAPACITY: usize = 64;
+
 /// An element type with a per-thread pool of spare buffers (declare one with `pooled!`).
 pub trait Pooled: Sized + 'static {
     /// The thread-local pool.
@@ -40,9 +45,10 @@ pub(crate) use pooled;
 
 pooled!(usize, u32, u64, f64, bool, [f64; 2], crate::Vec2);
 
-/// An empty buffer from this thread's pool (new where the pool is empty or gone).
+/// An empty buffer from this thread's pool (new, with room for [`MIN_CAPACITY`] elements, where
+/// the pool is empty or gone).
 pub fn take<T: Pooled>() -> Vec<T> {
-    T::pool().try_with(|p| p.borrow_mut().pop()).ok().flatten().unwrap_or_default()
+    T::pool().try_with(|p| p.borrow_mut().pop()).ok().flatten().unwrap_or_else(|| Vec::with_capacity(MIN_CAPACITY))
 }
 
 /// An empty buffer from this thread's pool with room for `capacity` elements: the smallest spare
@@ -62,7 +68,7 @@ pub fn take_with_capacity<T: Pooled>(capacity: usize) -> Vec<T> {
         .flatten();
     let mut v: Vec<T> = found.unwrap_or_default();
     if v.capacity() < capacity {
-        v.reserve_exact(capacity.next_power_of_two());
+        v.reserve_exact(capacity.next_power_of_two().max(MIN_CAPACITY));
     }
     v
 }

@@ -112,7 +112,10 @@ fn enumerate(objective: &Objective, omega: &FeasibleSet, constraints: &[Obstacle
     // A line that misses the constraint disc holds no feasible candidate.
     lines.retain(|l| l.offset.abs() <= r * (1.0 + 1e-9));
 
-    let mut points = ScratchVec::new();
+    // Room for every candidate (at most 10 stationary points per circle, 2 boundary points
+    // per constraint), so that the buffer is one a list as long left, not one grown here.
+    let l = lines.len();
+    let mut points = ScratchVec::with_capacity(34 + 5 * l + l * l.saturating_sub(1) / 2 + 2 * constraints.len());
     points.push(objective.target);
     points.extend(circle_stationary_points(objective, r).iter().copied());
     for (i, l) in lines.iter().enumerate() {
