@@ -510,8 +510,8 @@ fn guard_for(perception: &Perception, params: &PlannerParams) -> Option<Guard> {
     Some(Guard::new(perception, radius, params.guard_gap_m, params.period_s))
 }
 
-/// Boundary points the guard adds per step at most: on the segment from braking to each of the
-/// best candidates it ruled out, in order of set and J.
+/// Boundary points the guard adds per step at most: on the segment from braking to each
+/// candidate it ruled out before the first it admits, in order of set and J.
 const GUARD_REFINED_CANDIDATES: usize = 6;
 /// Bisection steps for a guard boundary point (2⁻¹⁶ of the way: under 1 µm/s at T1 amax 0.05).
 const GUARD_BISECTION_STEPS: u32 = 16;
@@ -550,37 +550,42 @@ impl GuardView<'_> {
     }
 
     /// Rules out the candidates the guard does not admit, adds points on its boundary between
-    /// braking and the best of those, and re-picks the choice: the least J of `Ū_avoid`, then of
-    /// `Ū_safe`, among the admitted; else braking. The braking point is always admitted
-    /// (`planner::guard`), so the choice always is.
+    /// braking and those better than the best admitted one, and re-picks the choice: the least
+    /// J of `Ū_avoid`, then of `Ū_safe`, among the admitted; else braking. The braking point is
+    /// always admitted (`planner::guard`), so the choice always is.
     ///
-    /// The same choice as classifying every candidate, ruling out the rejected ones, and
-    /// scanning all (then the added points) in order: the best ruled-out candidates are the
-    /// first ones in order of (set, J, y, index), and the best admitted one of a set is found
-    /// by [`Candidates::best`], the scan's answer, which the added points then meet in order.
+    /// The refined candidates are the ruled-out ones met, in order of (set, J, y, index),
+    /// before the first admitted one (at most [`GUARD_REFINED_CANDIDATES`]): where the best
+    /// candidate the guard admits is the solver's own choice, nothing is refined and only that
+    /// candidate is tested. (A ruled-out candidate of higher J than an admitted one is not
+    /// refined: its boundary point lies between braking and it, and an admitted point of the
+    /// set is already known.) The best admitted one of a set is found by [`Candidates::best`],
+    /// the answer of a scan of every admitted candidate in order, which the added points then
+    /// meet in order.
     fn filter(&self, candidates: &mut Candidates<'_>, choice: &mut Choice) -> GuardOutcome {
         let mut admitted = ScratchVec::new();
         admitted.resize(candidates.len(), None);
         let mut outcome = GuardOutcome { admitted, added: ScratchVec::new(), changed: false, braked: false };
         let mut removed: ScratchVec<usize> = ScratchVec::new();
-        for want in [DecisionSet::Avoid, DecisionSet::Safe] {
+        'order: for want in [DecisionSet::Avoid, DecisionSet::Safe] {
             let mut k = 0;
             while let Some(i) = candidates.nth_by_cost(k) {
                 k += 1;
                 if removed.len() == GUARD_REFINED_CANDIDATES {
-                    break;
+                    break 'order;
                 }
-                // The cheaper test first (both are pure): `Ū_avoid`'s, else the guard's.
-                let ruled_out = if want == DecisionSet::Avoid {
-                    candidates.is_avoid(i) && !self.admits(candidates, &mut outcome, i)
+                let in_set = if want == DecisionSet::Avoid {
+                    candidates.is_avoid(i)
                 } else {
-                    !candidates.is_avoid(i)
-                        && !self.admits(candidates, &mut outcome, i)
-                        && candidates.class(i) == Some(want)
+                    !candidates.is_avoid(i) && candidates.class(i) == Some(want)
                 };
-                if ruled_out {
-                    removed.push(i);
+                if !in_set {
+                    continue;
                 }
+                if self.admits(candidates, &mut outcome, i) {
+                    break 'order;
+                }
+                removed.push(i);
             }
         }
         let brake = self.braking_point();
