@@ -140,20 +140,25 @@ fn runs_are_bit_identical() {
 /// 0.052 m, no emergency. Re-pinned for the passive-safety guard, the heading speed demand and
 /// passing on the right (README choices 16-18): both robots at their goals at 15.4 s, mirror
 /// images again (R1 down to y = -0.412 m, R2 up to +0.412 m: each passes on its right),
-/// clearance 0.051 m, no emergency.
+/// clearance 0.051 m, no emergency. Re-pinned for the searches of J's stationary points on a
+/// circle that start near their roots and stop where Newton has converged (the roots land on a
+/// neighbouring float): no coordinate of the trajectory moved by more than 9.4e-14, and the
+/// facts above hold (15.35 s each, 0.051 m, no emergency).
 #[test]
 fn numeric_golden_head_on() {
     let d = digest_of("head_on");
     assert_eq!(d, HEAD_ON_DIGEST, "trajectory digest changed: {d:#018x}");
 }
 
-const HEAD_ON_DIGEST: u64 = 0xf124_33f6_d467_75d4;
+const HEAD_ON_DIGEST: u64 = 0xe31d_8e1b_53dd_bd52;
 
 /// `planner.speed_limit = "paper"` is the planner as it was before the exact speed disc, bit for
 /// bit, but for the start rule at rest (README choice 5), which came after it: pinned with both
 /// (it was 0x5546_798e_69a0_840e before the start rule). The guard, the heading speed demand
 /// and passing on the right came later still and are turned off here: the digest is the one
-/// pinned before them.
+/// pinned before them. Re-pinned for the root searches of J's stationary points on a circle
+/// (as `numeric_golden_head_on`): no coordinate moved by more than 6.9e-14; at the goals at
+/// 15.57 and 16.26 s, clearance 0.0516 m, no emergency, as before (0xa296_3900_9789_10f3).
 #[test]
 fn numeric_golden_head_on_paper_speed_cap() {
     let mut s = scenario("head_on");
@@ -162,7 +167,7 @@ fn numeric_golden_head_on_paper_speed_cap() {
     s.planner.speed_demand = SpeedDemand::Distance;
     s.planner.pass_right_rad = 0.0;
     let d = digest_of_scenario("head_on_paper", &s);
-    assert_eq!(d, 0xa296_3900_9789_10f3, "trajectory digest changed: {d:#018x}");
+    assert_eq!(d, 0x86ca_a706_4e2e_5430, "trajectory digest changed: {d:#018x}");
 }
 
 /// What the tracking may add to Vmax with the exact speed disc. With an exact model the

@@ -6,6 +6,10 @@ use super::objective::Objective;
 use crate::scratch::ScratchVec;
 use crate::Vec2;
 
+/// The fraction of a lower bound on a root's distance from a pole that its search starts at
+/// ([`circle_stationary_points`]): there the bounding term alone is `r² / SHY²`, 0.2 % above r².
+const SHY: f64 = 0.999;
+
 /// Root of a convex function `f` (derivative `df`) that changes sign on `(lo, hi)`; `lo_positive`
 /// says on which side `f > 0`. Newton from the positive end moves monotonically towards the root
 /// and never overshoots it (convexity), so it is safe; bisection guards the rare step that would
@@ -27,10 +31,16 @@ fn convex_root(f: impl Fn(f64) -> f64, df: impl Fn(f64) -> f64, mut lo: f64, mut
         }
         let step = fx / df(x);
         let mut next = x - step;
+        // Converged: the step rounds away. (Tested before the bracket, which `x` has just
+        // become an end of: else the bisection that guards the bracket would take over from a
+        // root already found and walk back to it from the far end, 50 steps.)
+        if next == x {
+            return x;
+        }
         if !(next > lo && next < hi && next.is_finite()) {
             next = 0.5 * (lo + hi);
         }
-        if next == x || hi - lo <= 4.0 * f64::EPSILON * x.abs().max(1e-300) {
+        if hi - lo <= 4.0 * f64::EPSILON * x.abs().max(1e-300) {
             return next;
         }
         x = next;
@@ -53,10 +63,14 @@ fn newton_bracketed(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, mut lo: f64
             hi = x;
         }
         let mut next = x - gx / dg(x);
+        // Converged (tested before the bracket: see `convex_root`).
+        if next == x {
+            return x;
+        }
         if !(next > lo && next < hi && next.is_finite()) {
             next = 0.5 * (lo + hi);
         }
-        if next == x || hi - lo <= 4.0 * f64::EPSILON * x.abs().max(1e-300) {
+        if hi - lo <= 4.0 * f64::EPSILON * x.abs().max(1e-300) {
             return next;
         }
         x = next;
@@ -112,12 +126,20 @@ pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVe
     let ddf = |mu: f64| 6.0 * cx * cx / (wx + mu).powi(4) + 6.0 * cy * cy / (wy + mu).powi(4);
     let (k_lo, c_lo, k_hi, c_hi) = if wx < wy { (wx, cx, wy, cy) } else { (wy, cy, wx, cx) };
     let c_norm = (cx * cx + cy * cy).sqrt();
+    // Near a root f is `c_near² / s² + c_far² / t² - r²`, `s` and `t` the distances to the two
+    // poles: each term is below r² there, so `s > |c_near| / r` and `t > |c_far| / r`; outside
+    // both poles `t = s + Δ` (`Δ = |wx - wy|`) and the sum is at most `|c|² / s²`, so also
+    // `s <= |c| / r`. Each search starts at the larger lower bound, taken a little short
+    // ([`SHY`]) so that f is clearly positive there: outside the poles within a factor √2 of
+    // the root (where the terms are equal), so Newton needs a few steps, not the many a start
+    // far towards a pole takes (`c² / s²` alone lets Newton gain a factor 1.5 per step there).
+    let delta = k_hi - k_lo;
     // Right of both poles: f falls from +∞ to -r².
-    let lo = -k_lo + c_lo.abs() / (2.0 * r);
+    let lo = -k_lo + (SHY * c_lo.abs() / r).max(SHY * c_hi.abs() / r - delta);
     let hi = -k_lo + 2.0 * c_norm / r;
     out.push(point(convex_root(f, df, lo.min(hi), hi, true)));
     // Left of both poles: f rises from -r² to +∞.
-    let hi = -k_hi - c_hi.abs() / (2.0 * r);
+    let hi = -k_hi - (SHY * c_hi.abs() / r).max(SHY * c_lo.abs() / r - delta);
     let lo = -k_hi - 2.0 * c_norm / r;
     out.push(point(convex_root(f, df, lo, hi.max(lo), false)));
     // Between the poles f is convex with +∞ at both ends: find its minimum, then two roots.
@@ -135,8 +157,11 @@ pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVe
     }
     let m = newton_bracketed(df, ddf, -k_hi, -k_lo);
     if f(m) < 0.0 {
-        out.push(point(convex_root(f, df, -k_hi, m, true)));
-        out.push(point(convex_root(f, df, m, -k_lo, false)));
+        // Between the poles the root nearer each pole is farther from it than `|c_near| / r`.
+        let near_hi = (-k_hi + SHY * c_hi.abs() / r).min(m);
+        let near_lo = (-k_lo - SHY * c_lo.abs() / r).max(m);
+        out.push(point(convex_root(f, df, near_hi, m, true)));
+        out.push(point(convex_root(f, df, m, near_lo, false)));
     }
     out
 }
