@@ -926,6 +926,76 @@ mod tests {
         assert_eq!(mover.dl_speed_mps, mover.relative_speed_mps);
     }
 
+    /// The guard refines the candidates it rules out before the first it admits, in order of
+    /// (set, J), and no others. Over robots met close by at many bearings, every added point
+    /// lies on the segment from braking to one of those; and in some of the scenes a candidate
+    /// the guard rules out after its first admitted one exists (the rule before: the first six
+    /// ruled out anywhere in the order), so that the test tells the two rules apart.
+    #[test]
+    fn the_guard_refines_only_what_it_rules_out_before_its_first_admitted_candidate() {
+        let params = PlannerParams::default();
+        let (mut scenes, mut told_apart, mut refined) = (0, 0, 0);
+        for k in 0..24 {
+            for (distance, heading) in [(0.66, 0.0), (0.7, 1.5), (0.8, 3.0), (0.7, -1.5)] {
+                let bearing = f64::from(k) * std::f64::consts::TAU / 24.0;
+                let at = unit(bearing) * distance;
+                let p = scene(Vec2::new(0.45, 0.0), &[], &[("B", at, unit(heading) * 0.4)]);
+                let space = decision_space(&p, &params);
+                let mut solution = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
+                let guard = guard_for(&p, &params).expect("a robot in sight");
+                let v = space.planning_velocity;
+                let e_v = unit(angle_of(v));
+                let frame = DecisionFrame { v, e_v, n_v: perp(e_v), radius: space.omega.radius };
+                let view = GuardView {
+                    guard: &guard,
+                    frame: &frame,
+                    virtual_velocity: space.virtual_velocity,
+                    objective: &space.objective,
+                    constraints: &space.constraints,
+                };
+                // The candidates of each set in order of J, each with whether the guard admits it.
+                let c = &mut solution.candidates;
+                let order: Vec<usize> = (0..c.len()).filter_map(|k| c.nth_by_cost(k)).collect();
+                let mut walk = Vec::new();
+                for want in [DecisionSet::Avoid, DecisionSet::Safe] {
+                    for &i in &order {
+                        if c.class(i) == Some(want) {
+                            walk.push((i, guard.allows(view.change_of(c.point(i)))));
+                        }
+                    }
+                }
+                let first_admitted = walk.iter().position(|&(_, admitted)| admitted).unwrap_or(walk.len());
+                let before: Vec<usize> =
+                    walk[..first_admitted].iter().map(|&(i, _)| i).take(GUARD_REFINED_CANDIDATES).collect();
+                let after = walk[first_admitted..].iter().filter(|&&(_, admitted)| !admitted).count();
+                if after > 0 && before.len() < GUARD_REFINED_CANDIDATES {
+                    told_apart += 1;
+                }
+                let mut choice = Choice { point: solution.point, cost: solution.cost, set: solution.set };
+                let outcome = view.filter(&mut solution.candidates, &mut choice);
+                let brake = view.braking_point();
+                for &(q, _) in outcome.added.iter() {
+                    let on_segment = before.iter().any(|&i| {
+                        let d = solution.candidates.point(i) - brake;
+                        let w = q - brake;
+                        w.perp_dot(d).abs() <= 1e-12 * d.length_squared().max(1e-30) && w.dot(d) >= 0.0
+                    });
+                    assert!(
+                        on_segment,
+                        "bearing {bearing:.2}: an added point not from a candidate before the first admitted"
+                    );
+                }
+                assert!(outcome.added.len() <= before.len());
+                refined += outcome.added.len();
+                scenes += 1;
+            }
+        }
+        assert_eq!(scenes, 96);
+        assert!(told_apart > 0, "no scene where the two rules differ");
+        assert!(refined > 0, "no scene where the guard refined anything");
+        println!("{told_apart} of {scenes} scenes tell the rules apart; {refined} points added");
+    }
+
     /// A perception of robot R at the origin moving at `velocity`, with a static wall piece and
     /// robots (name, centre, velocity), all sensed as the simulator's sensing would.
     fn scene(velocity: Vec2, walls: &[(Vec2, Vec2)], robots: &[(&str, Vec2, Vec2)]) -> Perception {
