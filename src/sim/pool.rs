@@ -1,7 +1,8 @@
 //! A persistent pool of planning threads.
 //!
 //! A crowd's period is planned by the calling thread and `threads - 1` workers that live as
-//! long as the simulation (no thread is started per period). Work is shared, not split: the
+//! long as the simulation (no thread is started per period), and then wait, idle, for the next
+//! simulation with as many threads ([`Lease`]). Work is shared, not split: the
 //! robots are cut into chunks of [`CHUNK`] and every thread takes the next chunk from an atomic
 //! counter until none is left. A thread that the machine holds up (a busy core) takes fewer
 //! chunks, so the period waits at most for the chunk that thread holds, not for a fixed half of
