@@ -354,10 +354,9 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
     let radius = omega.radius;
     let speed = v.length();
     let heading = angle_of(v);
-    let e_v = unit(heading);
-    let n_v = perp(e_v);
+    let frame = DecisionFrame::of(v, radius);
+    let (e_v, n_v) = (frame.e_v, frame.n_v);
     let mut solution = solve(&objective, &omega, &constraints, emergency);
-    let frame = DecisionFrame { v, e_v, n_v, radius };
     let mut choice = Choice { point: solution.point, cost: solution.cost, set: solution.set };
     let guard = guard_for(perception, params);
     let guard_view = guard.as_ref().map(|g| GuardView {
@@ -751,6 +750,13 @@ struct DecisionFrame {
 }
 
 impl DecisionFrame {
+    /// The frame of planning velocity `v` (axes `e(v)`, `n(v)`) for a constraint circle of
+    /// `radius`.
+    fn of(v: Vec2, radius: f64) -> Self {
+        let e_v = unit(angle_of(v));
+        DecisionFrame { v, e_v, n_v: perp(e_v), radius }
+    }
+
     /// A world vector in the decision frame.
     fn in_frame(&self, w: Vec2) -> Vec2 {
         Vec2::new(w.dot(self.e_v), w.dot(self.n_v))
@@ -943,9 +949,7 @@ mod tests {
                 let space = decision_space(&p, &params);
                 let mut solution = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
                 let guard = guard_for(&p, &params).expect("a robot in sight");
-                let v = space.planning_velocity;
-                let e_v = unit(angle_of(v));
-                let frame = DecisionFrame { v, e_v, n_v: perp(e_v), radius: space.omega.radius };
+                let frame = DecisionFrame::of(space.planning_velocity, space.omega.radius);
                 let view = GuardView {
                     guard: &guard,
                     frame: &frame,

@@ -8,8 +8,9 @@ use super::reference;
 use super::{fallback_point, predicted_clearances, Hazard, Manoeuvre};
 use crate::geometry::{angle_of, perp, unit};
 use crate::model::{OtherRobots, PerceivedObstacle, Perception, PlannerParams};
-use crate::planner::decide::decision_space;
+use crate::planner::decide::{decision_space, DecisionSpace};
 use crate::planner::solver::solve;
+use crate::scratch::LentVec;
 use crate::sensing::{clip_to_range, tangent_cones};
 use crate::world::Shape;
 use crate::Vec2;
@@ -78,17 +79,7 @@ fn check(p: &Perception, params: &PlannerParams, more: &[(f64, f64)]) -> Result<
     let space = decision_space(p, params);
     let solution = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
     let hazards = space.hazards(p);
-    let v = space.planning_velocity;
-    let e_v = unit(angle_of(v));
-    let n_v = perp(e_v);
-    let in_frame = |w: Vec2| Vec2::new(w.dot(e_v), w.dot(n_v));
-    let manoeuvre = Manoeuvre {
-        velocity_now: in_frame(p.velocity),
-        planning_velocity: in_frame(v),
-        max_accel_mps2: p.max_accel_mps2,
-        period_s: params.period_s,
-        axes: (e_v, n_v),
-    };
+    let manoeuvre = manoeuvre_of(p, params, &space);
     let mut extra: Vec<Vec2> = solution.candidates.points().to_vec();
     let radius = space.omega.radius;
     extra.extend(more.iter().map(|&(x, y)| Vec2::new(x, y) * radius));
@@ -145,26 +136,24 @@ proptest! {
 }
 
 /// The hazards of `p` as `decide` builds them, and the manoeuvre.
-fn hazards_of<'a>(p: &'a Perception, params: &PlannerParams) -> (Vec<Hazard<'a>>, Manoeuvre, f64) {
+fn hazards_of<'a>(p: &'a Perception, params: &PlannerParams) -> (LentVec<Hazard<'a>>, Manoeuvre, f64) {
     let space = decision_space(p, params);
-    let hazards = space
-        .considered
-        .iter()
-        .zip(&space.constraints)
-        .map(|(&i, c)| Hazard { obstacle: &p.obstacles[i], mutual: c.mutual })
-        .collect();
+    (space.hazards(p), manoeuvre_of(p, params, &space), space.omega.radius)
+}
+
+/// The fallback's motion model for `p` as `decide` builds it, in the decision frame of `space`.
+fn manoeuvre_of(p: &Perception, params: &PlannerParams, space: &DecisionSpace) -> Manoeuvre {
     let v = space.planning_velocity;
     let e_v = unit(angle_of(v));
     let n_v = perp(e_v);
     let in_frame = |w: Vec2| Vec2::new(w.dot(e_v), w.dot(n_v));
-    let manoeuvre = Manoeuvre {
+    Manoeuvre {
         velocity_now: in_frame(p.velocity),
         planning_velocity: in_frame(v),
         max_accel_mps2: p.max_accel_mps2,
         period_s: params.period_s,
         axes: (e_v, n_v),
-    };
-    (hazards, manoeuvre, space.omega.radius)
+    }
 }
 
 /// Hazard `i`'s exact clearance at sample (for a robot: segment) `k` of decision `p`, and
