@@ -31,6 +31,15 @@ pub enum SensedElement {
     },
 }
 
+/// An element's point nearest to the robot's centre ([`SensedElement::nearest`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Nearest {
+    /// The point (robot-local).
+    pub point: Vec2,
+    /// For an arc, the bearing from its centre to the robot's centre, `angle_of(-center)`.
+    pub bearing_rad: Option<f64>,
+}
+
 /// The angular extent, seen from the robot's centre, of an element enlarged by `rho`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Extent {
@@ -60,11 +69,19 @@ impl SensedElement {
 
     /// The element's point nearest to the robot's centre (the origin).
     pub fn nearest_point(&self) -> Vec2 {
+        self.nearest().point
+    }
+
+    /// The element's point nearest to the robot's centre, with the bearing of an arc's centre
+    /// that finding it took ([`Nearest`]): what [`SensedElement::extent_from`] reuses.
+    pub fn nearest(&self) -> Nearest {
         match *self {
-            SensedElement::Segment { a, b } => closest_point_on_segment(Vec2::ZERO, a, b),
+            SensedElement::Segment { a, b } => {
+                Nearest { point: closest_point_on_segment(Vec2::ZERO, a, b), bearing_rad: None }
+            }
             SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
                 let toward = angle_of(-center);
-                if Self::arc_contains_angle(start_rad, span_rad, toward) {
+                let point = if Self::arc_contains_angle(start_rad, span_rad, toward) {
                     center + unit(toward) * radius_m
                 } else {
                     let [e0, e1] = Self::arc_ends(center, radius_m, start_rad, span_rad);
@@ -73,7 +90,8 @@ impl SensedElement {
                     } else {
                         e1
                     }
-                }
+                };
+                Nearest { point, bearing_rad: Some(toward) }
             }
         }
     }
@@ -101,7 +119,13 @@ impl SensedElement {
     /// The angular extent of the element enlarged by `rho`: the angular hull of the discs of
     /// radius `rho` about its points (docs/METHOD.md section 2).
     pub fn extent(&self, rho: f64) -> Extent {
-        let near = self.nearest_point();
+        self.extent_from(rho, self.nearest())
+    }
+
+    /// [`SensedElement::extent`] from the element's [`SensedElement::nearest`] (the same value,
+    /// for a caller that has it already).
+    pub(crate) fn extent_from(&self, rho: f64, nearest: Nearest) -> Extent {
+        let near = nearest.point;
         if near.length() < rho {
             return Extent::Inside { toward_rad: angle_of(near) };
         }
@@ -129,7 +153,8 @@ impl SensedElement {
                 let d = center.length();
                 let big = radius_m + rho;
                 if d > big {
-                    let psi = angle_of(-center);
+                    // The bearing `nearest` found, `angle_of(-center)`.
+                    let psi = nearest.bearing_rad.unwrap_or_else(|| angle_of(-center));
                     let beta = (big / d).acos();
                     for side in [-1.0, 1.0] {
                         let at = psi + side * beta;

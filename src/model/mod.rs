@@ -6,7 +6,7 @@ mod element;
 mod params;
 mod perception;
 
-pub use element::{Extent, SensedElement};
+pub use element::{Extent, Nearest, SensedElement};
 pub use params::{
     ApfParams, ControlParams, DwaParams, Fallback, GuardMode, LowSpeedModel, OnContact, OrcaParams, OtherRobots,
     PathMode, PlannerKind, PlannerParams, SensorParams, SimParams, SpeedDemand, SpeedLimit,

@@ -43,6 +43,18 @@ pub struct MergedArc {
 
 crate::scratch::pooled!(MergedArc);
 
+/// How far apart two arcs may be and still merge, and how far short of 2π a merged arc may
+/// fall and still be every direction.
+const MERGE_EPS_RAD: f64 = 1e-12;
+
+/// The one arc [`merge_circular_into`] makes of a single `(start, width)`: its start in
+/// `[0, 2π)`, its width in `[0, 2π]`, a width within [`MERGE_EPS_RAD`] of 2π made 2π, member 0.
+pub(super) fn merge_one((start_rad, width_rad): (f64, f64)) -> MergedArc {
+    let width_rad = width_rad.clamp(0.0, TAU);
+    let width_rad = if width_rad >= TAU - MERGE_EPS_RAD { TAU } else { width_rad };
+    MergedArc { start_rad: rem_euclid_tau(start_rad), width_rad, members: (0, 1) }
+}
+
 /// As [`merge_circular`], into reused lists (both cleared first): `merged` gets the arcs, and
 /// `members` the indices of the inputs of each arc, ascending, at the arc's `members` range.
 ///
@@ -50,10 +62,15 @@ crate::scratch::pooled!(MergedArc);
 /// where it starts within `EPS` of that one's end; then the first arcs are merged into the
 /// last while the last runs past 2π into them.
 pub fn merge_circular_into(arcs: &[(f64, f64)], merged: &mut Vec<MergedArc>, members: &mut Vec<usize>) {
-    const EPS: f64 = 1e-12;
+    const EPS: f64 = MERGE_EPS_RAD;
     merged.clear();
     members.clear();
     let n = arcs.len();
+    if let [arc] = arcs {
+        merged.push(merge_one(*arc));
+        members.push(0);
+        return;
+    }
     let item = |i: usize| (rem_euclid_tau(arcs[i].0), arcs[i].1.clamp(0.0, TAU));
     // The inputs by (start, index): the order of the sweep.
     let mut sweep: ScratchVec<usize> = ScratchVec::from_iter_in(0..n);
@@ -74,6 +91,7 @@ pub fn merge_circular_into(arcs: &[(f64, f64)], merged: &mut Vec<MergedArc>, mem
     }
     // The last arc may run past 2π into the first ones: those (a prefix of the sweep) join it.
     let mut absorbed = 0;
+    // (What [`merge_one`] does for one arc: the sweep keeps it, nothing wraps round to it.)
     while merged.len() - absorbed > 1 {
         let last = merged[merged.len() - 1];
         let end = last.start_rad + last.width_rad - TAU;
@@ -98,7 +116,7 @@ pub fn merge_circular_into(arcs: &[(f64, f64)], merged: &mut Vec<MergedArc>, mem
         }
         members[from..].sort_unstable();
         m.members = (from as u32, members.len() as u32);
-        if m.width_rad >= TAU - EPS {
+        if m.width_rad >= TAU - MERGE_EPS_RAD {
             m.width_rad = TAU;
         }
     }

@@ -1,7 +1,7 @@
 //! Tangent cones (docs/METHOD.md sections 1-2): the sensed elements of one obstacle, enlarged,
 //! grouped into the disjoint cones of directions that hit them.
 
-use super::angular_interval::merge_circular_into;
+use super::angular_interval::{merge_circular_into, merge_one, MergedArc};
 use crate::geometry::{angle_of, wrap_angle};
 use crate::model::{Extent, PerceivedObstacle, SensedElement};
 use crate::scratch::ScratchVec;
@@ -56,21 +56,26 @@ pub struct Cone {
 crate::scratch::pooled!(SensedElement, (f64, f64));
 
 /// As [`tangent_cones`], handing each cone and its elements to `f` in order, with reused
-/// working lists (nothing is allocated once this thread's lists have grown).
+/// working lists (nothing is allocated once this thread's lists have grown). Each element's
+/// nearest point is found once, for its extent and for its cone's distance; an obstacle of
+/// one element (a disc: every robot) is one cone and needs no lists at all.
 pub fn each_tangent_cone(elements: &[SensedElement], rho: f64, mut f: impl FnMut(Cone, &[SensedElement])) {
+    if let [el] = elements {
+        let nearest = el.nearest();
+        let (arc, is_inside) = arc_of(el.extent_from(rho, nearest));
+        let (distance_m, near) = closest([nearest.point]);
+        f(cone_of(&merge_one(arc), distance_m, near, is_inside), elements);
+        return;
+    }
     let mut arcs: ScratchVec<(f64, f64)> = ScratchVec::new();
     let mut inside: ScratchVec<bool> = ScratchVec::new();
+    let mut nearest: ScratchVec<Vec2> = ScratchVec::new();
     for el in elements {
-        match el.extent(rho) {
-            Extent::Cone { start_rad, width_rad } => {
-                arcs.push((start_rad, width_rad));
-                inside.push(false);
-            }
-            Extent::Inside { toward_rad } => {
-                arcs.push((toward_rad - FRAC_PI_2, PI));
-                inside.push(true);
-            }
-        }
+        let near = el.nearest();
+        let (arc, is_inside) = arc_of(el.extent_from(rho, near));
+        arcs.push(arc);
+        inside.push(is_inside);
+        nearest.push(near.point);
     }
     let mut merged = ScratchVec::new();
     let mut indices = ScratchVec::new();
@@ -81,17 +86,37 @@ pub fn each_tangent_cone(elements: &[SensedElement], rho: f64, mut f: impl FnMut
         members.clear();
         members.extend(of_arc.iter().map(|&i| elements[i]));
         let is_inside = of_arc.iter().any(|&i| inside[i]);
-        let (distance_m, nearest) = members
-            .iter()
-            .map(|e| (e.distance(), e.nearest_point()))
-            .fold((f64::INFINITY, None), |acc, (d, p)| if d < acc.0 { (d, Some(p)) } else { acc });
-        let (center_rad, half_width_rad) = if arc.width_rad >= TAU {
-            (nearest.map_or(0.0, angle_of), PI)
-        } else {
-            (wrap_angle(arc.start_rad + arc.width_rad / 2.0), arc.width_rad / 2.0)
-        };
-        f(Cone { center_rad, half_width_rad, inside: is_inside, distance_m }, &members);
+        let (distance_m, near) = closest(of_arc.iter().map(|&i| nearest[i]));
+        f(cone_of(arc, distance_m, near, is_inside), &members);
     }
+}
+
+/// An element's extent as an arc of directions `(start, width)`, and whether the robot's
+/// centre is inside the enlargement (then the half-plane towards the nearest point).
+fn arc_of(extent: Extent) -> ((f64, f64), bool) {
+    match extent {
+        Extent::Cone { start_rad, width_rad } => ((start_rad, width_rad), false),
+        Extent::Inside { toward_rad } => ((toward_rad - FRAC_PI_2, PI), true),
+    }
+}
+
+/// The distance of the nearest of `points` and that point, the first of equals (none, and an
+/// infinite distance, where no distance is finite).
+fn closest(points: impl IntoIterator<Item = Vec2>) -> (f64, Option<Vec2>) {
+    points
+        .into_iter()
+        .map(|p| (p.length(), p))
+        .fold((f64::INFINITY, None), |acc, (d, p)| if d < acc.0 { (d, Some(p)) } else { acc })
+}
+
+/// The cone of a merged arc whose nearest member is at `distance_m`, at `nearest`.
+fn cone_of(arc: &MergedArc, distance_m: f64, nearest: Option<Vec2>, inside: bool) -> Cone {
+    let (center_rad, half_width_rad) = if arc.width_rad >= TAU {
+        (nearest.map_or(0.0, angle_of), PI)
+    } else {
+        (wrap_angle(arc.start_rad + arc.width_rad / 2.0), arc.width_rad / 2.0)
+    };
+    Cone { center_rad, half_width_rad, inside, distance_m }
 }
 
 impl PerceivedObstacle {
