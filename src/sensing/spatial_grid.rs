@@ -86,11 +86,14 @@ impl SpatialGrid {
                     .map(|e| e.1),
             );
         } else {
+            // A column's cells are one run of keys (two where its rows cross from negative to
+            // not: the row is the key's low 32 bits, unsigned): one binary search per run.
+            let runs = if y0 < 0 && y1 >= 0 { [(y0, -1), (0, y1)] } else { [(y0, y1), (1, 0)] };
             for ix in x0..=x1 {
-                for iy in y0..=y1 {
-                    let key = cell_key(ix, iy);
-                    let start = self.entries.partition_point(|e| e.0 < key);
-                    out.extend(self.entries[start..].iter().take_while(|e| e.0 == key).map(|e| e.1));
+                for &(from, to) in runs.iter().filter(|r| r.0 <= r.1) {
+                    let (first, last) = (cell_key(ix, from), cell_key(ix, to));
+                    let start = self.entries.partition_point(|e| e.0 < first);
+                    out.extend(self.entries[start..].iter().take_while(|e| e.0 <= last).map(|e| e.1));
                 }
             }
         }
