@@ -498,11 +498,12 @@ impl Simulation {
         let ahead = self.first_stop.iter().copied().min().unwrap_or(n);
         let gauge = Gauge { scenario: &self.scenario, robots, obstacles };
         let measure = |i: usize, a: &mut Accumulator| {
+            let mut touching: ScratchVec<u64> = ScratchVec::new();
             for k in 0..ahead as usize {
                 let t = t0 + f64::from(k as u32 + 1) * dt;
                 let states = &timeline[(k + 1) * m..(k + 2) * m];
                 let step = Some((tracks[i][k], dt, false));
-                gauge.measure(i, a, &neighbours[i], t, states, step, |j| tracks[j][k + 1]);
+                gauge.measure(i, a, &neighbours[i], t, states, step, |j| tracks[j][k + 1], &mut touching);
             }
         };
         for_each_robot(pool, &mut self.acc, &measure);
@@ -636,9 +637,10 @@ impl Simulation {
             }
         };
         let gauge = Gauge { scenario: &self.scenario, robots: &self.robots, obstacles: &self.obstacles };
+        let mut touching: ScratchVec<u64> = ScratchVec::new();
         for (i, near) in neighbours.iter().enumerate() {
             let step = step.map(|(before, dt)| (before[i], dt, self.struck[i]));
-            gauge.measure(i, &mut self.acc[i], near, t_s, states, step, |j| self.robots[j].state);
+            gauge.measure(i, &mut self.acc[i], near, t_s, states, step, |j| self.robots[j].state, &mut touching);
         }
     }
 
@@ -691,7 +693,8 @@ struct Gauge<'a> {
 impl Gauge<'_> {
     /// Updates robot `i`'s metrics `a` at time `t_s`: its state and the others' are
     /// `state_of(j)`, the obstacles are at `states`, its candidates are `near`; `step`: the state
-    /// before the control step, its length, and whether a contact changed the robot's motion.
+    /// before the control step, its length, and whether a contact changed the robot's motion;
+    /// `touching`: a working list (its contents are not read).
     #[allow(clippy::too_many_arguments)]
     fn measure(
         &self,
@@ -702,13 +705,14 @@ impl Gauge<'_> {
         states: &[(Vec2, Vec2)],
         step: Option<(PlantState, f64, bool)>,
         state_of: impl Fn(usize) -> PlantState,
+        touching: &mut Vec<u64>,
     ) {
         let range = self.scenario.sensor.range_m;
         let tol = self.scenario.goal_tolerance_m;
         let r = &self.robots[i];
         let now = state_of(i);
         let p = now.position;
-        let mut touching: ScratchVec<u64> = ScratchVec::new();
+        touching.clear();
         let mut min_c: Option<f64> = None;
         for &k in near_obstacles {
             let o = &self.obstacles[k];
@@ -739,7 +743,7 @@ impl Gauge<'_> {
         }
         a.collisions += touching.iter().filter(|id| a.touching.binary_search(id).is_err()).count() as u32;
         a.touching.clear();
-        a.touching.extend_from_slice(&touching);
+        a.touching.extend_from_slice(touching);
         let speed = now.velocity.length();
         a.max_speed_mps = a.max_speed_mps.max(speed);
         if let Some((b, dt, struck)) = step {
