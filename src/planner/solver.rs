@@ -216,16 +216,7 @@ pub struct Candidates<'a> {
     constraints: &'a [ObstacleConstraint],
 }
 
-crate::scratch::pooled!(Known, Key, DecisionLine);
-
-/// A candidate's place in the order of (J, y, index): J and y as the integers whose order is
-/// [`f64::total_cmp`]'s ([`total_order_key`]), so that a comparison is one of integers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-struct Key {
-    cost: i64,
-    y: i64,
-    index: u32,
-}
+crate::scratch::pooled!(Known, DecisionLine, u128);
 
 /// The integer that orders `x` as [`f64::total_cmp`] does (the same transformation of the bits).
 fn total_order_key(x: f64) -> i64 {
@@ -242,11 +233,22 @@ fn within_tie_window(top: f64, j: f64) -> bool {
 impl<'a> Candidates<'a> {
     fn new(objective: &Objective, points: ScratchVec<Vec2>, constraints: &'a [ObstacleConstraint]) -> Self {
         let costs: ScratchVec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
-        let mut keys: ScratchVec<Key> = (0..points.len())
-            .map(|i| Key { cost: total_order_key(costs[i]), y: total_order_key(points[i].y), index: i as u32 })
+        // In order of (J, index) as one integer each (J's key made unsigned, keeping its
+        // order), then each run of equal J in order of (y, index): the order of (J, y, index).
+        let mut keys: ScratchVec<u128> = (0..points.len())
+            .map(|i| (u128::from(total_order_key(costs[i]) as u64 ^ (1 << 63)) << 64) | i as u128)
             .collect();
         keys.sort_unstable();
-        let order = keys.iter().map(|k| k.index).collect();
+        let mut order: ScratchVec<u32> = keys.iter().map(|&k| k as u32).collect();
+        let mut from = 0;
+        while from < order.len() {
+            let j = costs[order[from] as usize].to_bits();
+            let to = from + order[from..].iter().take_while(|&&i| costs[i as usize].to_bits() == j).count();
+            if to - from > 1 {
+                order[from..to].sort_unstable_by_key(|&i| (total_order_key(points[i as usize].y), i));
+            }
+            from = to;
+        }
         let mut known = ScratchVec::new();
         known.resize(points.len(), Known::Nothing);
         Candidates { known, points, costs, order, constraints }
