@@ -179,7 +179,10 @@ proptest! {
 
     /// The cost-ordered solver is the full enumeration, bit for bit, and a lean record's
     /// decision is a full record's; with moving discs taken as other robots (mutual braking,
-    /// the guard's pair lines), under both speed limits and with the guard on and off.
+    /// the guard's pair lines), under both speed limits and with the guard on and off. Half the
+    /// cases head straight at the goal, where J's target lies on the speed circle (at Vmax) or
+    /// on the constraint circle (speeding up), in Ωfea, and often clear of every band (where
+    /// only the candidates near it are listed).
     #[test]
     fn cost_ordered_solver_equals_full_enumeration(
         speed in prop_oneof![Just(0.0), 0.0f64..0.5, 0.0f64..0.08, 0.45f64..0.57, Just(0.5)],
@@ -188,7 +191,9 @@ proptest! {
         goal_dist in 0.1f64..10.0,
         obs in proptest::collection::vec(obstacle(), 0..9),
         robots in any::<bool>(),
+        aligned in any::<bool>(),
     ) {
+        let goal_bearing = if aligned { heading } else { goal_bearing };
         let mut p = perception(speed, heading, goal_bearing, goal_dist, &obs);
         if robots {
             for o in p.obstacles.iter_mut().filter(|o| !o.is_static) {

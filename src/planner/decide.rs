@@ -357,6 +357,10 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
     let frame = DecisionFrame::of(v, radius);
     let (e_v, n_v) = (frame.e_v, frame.n_v);
     let mut solution = solve(&objective, &omega, &constraints, emergency);
+    // The rest start and the full record read every candidate, by index, after the guard.
+    if virtual_velocity || full {
+        solution.candidates.complete();
+    }
     let mut choice = Choice { point: solution.point, cost: solution.cost, set: solution.set };
     let guard = guard_for(perception, params);
     let guard_view = guard.as_ref().map(|g| GuardView {
@@ -545,6 +549,9 @@ impl GuardView<'_> {
 
     /// Whether the guard admits candidate `i` (asked once per candidate).
     fn admits(&self, candidates: &Candidates<'_>, outcome: &mut GuardOutcome, i: usize) -> bool {
+        if outcome.admitted.len() <= i {
+            outcome.admitted.resize(i + 1, None);
+        }
         *outcome.admitted[i].get_or_insert_with(|| self.guard.allows(self.change_of(candidates.point(i))))
     }
 
@@ -562,9 +569,26 @@ impl GuardView<'_> {
     /// the answer of a scan of every admitted candidate in order, which the added points then
     /// meet in order.
     fn filter(&self, candidates: &mut Candidates<'_>, choice: &mut Choice) -> GuardOutcome {
-        let mut admitted = ScratchVec::new();
-        admitted.resize(candidates.len(), None);
-        let mut outcome = GuardOutcome { admitted, added: ScratchVec::new(), changed: false, braked: false };
+        let mut outcome =
+            GuardOutcome { admitted: ScratchVec::new(), added: ScratchVec::new(), changed: false, braked: false };
+        // With only the candidates near the target listed (the first in order of cost), the walk
+        // below ends among them where the first of `Ū_avoid` among them is admitted; else every
+        // candidate is listed first (their indices change, so what was asked is forgotten).
+        if candidates.is_partial() {
+            let mut first = None;
+            let mut k = 0;
+            while let Some(i) = candidates.listed_by_cost(k) {
+                if candidates.is_avoid(i) {
+                    first = Some(i);
+                    break;
+                }
+                k += 1;
+            }
+            if !first.is_some_and(|i| self.admits(candidates, &mut outcome, i)) {
+                candidates.complete();
+                outcome.admitted.clear();
+            }
+        }
         let mut removed: ScratchVec<usize> = ScratchVec::new();
         'order: for want in [DecisionSet::Avoid, DecisionSet::Safe] {
             let mut k = 0;
@@ -645,9 +669,9 @@ impl GuardView<'_> {
 
     /// The guard's part of the record: its lines, and how many candidates it ruled out.
     fn record(&self, candidates: &mut Candidates<'_>, outcome: &mut GuardOutcome) -> GuardRecord {
-        let removed = (0..candidates.len())
-            .filter(|&i| candidates.class(i).is_some() && !self.admits(candidates, outcome, i))
-            .count();
+        let count = candidates.len();
+        let removed =
+            (0..count).filter(|&i| candidates.class(i).is_some() && !self.admits(candidates, outcome, i)).count();
         let lines = self.guard.lines.iter().map(|l| [l.normal.x, l.normal.y, l.bound]).collect();
         GuardRecord { lines, removed, added: outcome.added.len(), changed: outcome.changed, braked: outcome.braked }
     }
@@ -655,7 +679,8 @@ impl GuardView<'_> {
 
 /// What the guard did to one step's candidates.
 struct GuardOutcome {
-    /// Per candidate, whether the guard admits it (`None`: not asked).
+    /// Per candidate, whether the guard admits it (`None`: not asked; the list ends after the
+    /// last one asked).
     admitted: ScratchVec<Option<bool>>,
     /// The points added on the guard's boundary, with their sets.
     added: ScratchVec<(Vec2, DecisionSet)>,

@@ -97,10 +97,9 @@ pub(super) fn better(a: (f64, Vec2), b: (f64, Vec2)) -> bool {
     }
 }
 
-/// Every point that can be the minimiser of J over a piece of Ωfea cut by the constraints'
-/// boundary lines (see [`solve`]), in the enumeration's fixed order, kept where finite and
-/// inside Ωfea.
-fn enumerate(objective: &Objective, omega: &FeasibleSet, constraints: &[ObstacleConstraint]) -> ScratchVec<Vec2> {
+/// The lines [`enumerate`] crosses: the paper's cap, then each constraint's boundary lines, those
+/// that miss the constraint disc left out (they hold no feasible candidate).
+fn boundary_lines(omega: &FeasibleSet, constraints: &[ObstacleConstraint]) -> ScratchVec<DecisionLine> {
     let r = omega.radius;
     let mut lines: ScratchVec<DecisionLine> = ScratchVec::new();
     if let Some(cap_x) = omega.speed_cap_x() {
@@ -109,20 +108,125 @@ fn enumerate(objective: &Objective, omega: &FeasibleSet, constraints: &[Obstacle
     for c in constraints {
         c.boundary_lines(&mut lines);
     }
-    // A line that misses the constraint disc holds no feasible candidate.
     lines.retain(|l| l.offset.abs() <= r * (1.0 + 1e-9));
+    lines
+}
+
+/// J at or below which [`enumerate_near`] lists a candidate.
+const LISTED_COST: f64 = 2.5e-18;
+/// J above which every candidate [`enumerate_near`] leaves out lies (none may lie between).
+const OMITTED_COST: f64 = 1e-17;
+/// Two lines cross at `|det|` below this: their crossing's error, growing as `1 / |det|`, is
+/// not bounded by the distance from the lines ([`enumerate_near`] computes it).
+const NEAR_PARALLEL_DET: f64 = 1e-3;
+
+/// The curves within `delta` of J's unconstrained minimiser `target` (see [`near_target`]).
+#[derive(Debug, Clone, Copy)]
+struct Near {
+    target: Vec2,
+    delta: f64,
+}
+
+impl Near {
+    fn line(&self, l: &DecisionLine) -> bool {
+        (l.normal.dot(self.target) - l.offset).abs() <= self.delta * l.normal.length()
+    }
+
+    fn circle(&self, centre: Vec2, radius: f64) -> bool {
+        ((self.target - centre).length() - radius).abs() <= self.delta
+    }
+}
+
+/// Where J's unconstrained minimiser, the objective's target `t`, is in Ωfea and in `Ū_avoid`,
+/// the neighbourhood of it that holds the answer ([`enumerate_near`]): `δ = 10⁻⁶ r`, where
+/// `w (δ / 2)² > 10⁻¹⁷` for `w = min(wx, wy)` (else `None`).
+fn near_target(objective: &Objective, omega: &FeasibleSet, constraints: &[ObstacleConstraint]) -> Option<Near> {
+    let t = objective.target;
+    let w = objective.weight_x.min(objective.weight_y);
+    let delta = 1e-6 * omega.radius;
+    (t.is_finite()
+        && omega.contains(t)
+        && constraints.iter().all(|c| c.allows_avoid(t))
+        && w.is_finite()
+        && w * (0.5 * delta) * (0.5 * delta) > OMITTED_COST)
+        .then_some(Near { target: t, delta })
+}
+
+/// The candidates of [`enumerate`] with J at most [`LISTED_COST`], in its order, computed from
+/// the curves near the target alone; `None` where some candidate might have J between
+/// [`LISTED_COST`] and [`OMITTED_COST`].
+///
+/// Why every candidate left out has J above [`OMITTED_COST`]. `J(q) ≥ w |q - t|²`, so a
+/// candidate farther than `δ / 2` from the target has `J > w (δ / 2)² > 10⁻¹⁷`. Every candidate
+/// but the target lies on boundary curves of the pieces of Ωfea: J's stationary points on the
+/// constraint circle and full braking `(-r, 0)` on that circle, the speed circle's stationary
+/// points on it, each line's projection of the target on the line, the crossings of a line or a
+/// circle with another on both; the cone apices and Ψ's braking points are points of their own.
+/// Computed, each lies within a few rounding errors of its curves (the stationary points solve
+/// the secular equation to machine precision; every kept candidate is in Ωfea, within about r
+/// of the origin, as is the target and every line's offset), far below `δ / 2`, except the
+/// crossing of two nearly parallel lines, whose error grows as `1 / |det|` (for `|det|` at
+/// least [`NEAR_PARALLEL_DET`] it is under `10⁻⁹ r`). Here every candidate on a curve within δ
+/// of the target, every crossing of nearly parallel lines and every separate point is computed
+/// as [`enumerate`] computes it and tested by its own J; a candidate only on curves farther
+/// than δ lies farther than `δ / 2` from the target. So those left out have J above
+/// [`OMITTED_COST`], and those listed come first in order of (J, y, index), in the same
+/// order.
+fn enumerate_near(
+    objective: &Objective,
+    omega: &FeasibleSet,
+    constraints: &[ObstacleConstraint],
+    near: Near,
+) -> Option<ScratchVec<Vec2>> {
+    let points = enumerate_in(objective, omega, constraints, Some(near));
+    let gap = points.iter().any(|&p| {
+        let j = objective.eval(p);
+        j > LISTED_COST && j <= OMITTED_COST
+    });
+    let mut points = (!gap).then_some(points)?;
+    points.retain(|&p| objective.eval(p) <= LISTED_COST);
+    Some(points)
+}
+
+/// Every point that can be the minimiser of J over a piece of Ωfea cut by the constraints'
+/// boundary lines (see [`solve`]), in the enumeration's fixed order, kept where finite and
+/// inside Ωfea.
+fn enumerate(objective: &Objective, omega: &FeasibleSet, constraints: &[ObstacleConstraint]) -> ScratchVec<Vec2> {
+    enumerate_in(objective, omega, constraints, None)
+}
+
+/// [`enumerate`], or with `near` the candidates it computes on the curves near the target, the
+/// crossings of nearly parallel lines, and the separate points ([`enumerate_near`]), each
+/// computed as [`enumerate`] does, in its order.
+fn enumerate_in(
+    objective: &Objective,
+    omega: &FeasibleSet,
+    constraints: &[ObstacleConstraint],
+    near: Option<Near>,
+) -> ScratchVec<Vec2> {
+    let r = omega.radius;
+    let lines = boundary_lines(omega, constraints);
+    let on_circle = near.is_none_or(|n| n.circle(Vec2::ZERO, r));
+    let on_line: ScratchVec<bool> = lines.iter().map(|l| near.is_none_or(|n| n.line(l))).collect();
 
     // Room for every candidate (at most 10 stationary points per circle, 2 boundary points
     // per constraint), so that the buffer is one a list as long left, not one grown here.
     let l = lines.len();
     let mut points = ScratchVec::with_capacity(34 + 5 * l + l * l.saturating_sub(1) / 2 + 2 * constraints.len());
     points.push(objective.target);
-    points.extend(circle_stationary_points(objective, r).iter().copied());
+    if on_circle {
+        points.extend(circle_stationary_points(objective, r).iter().copied());
+    }
     for (i, l) in lines.iter().enumerate() {
-        points.push(project_on_line(objective, l));
-        line_circle_crossings(l, r, &mut points);
-        for m in &lines[i + 1..] {
-            if let Some(p) = line_crossing(l, m) {
+        if on_line[i] {
+            points.push(project_on_line(objective, l));
+        }
+        if on_line[i] || on_circle {
+            line_circle_crossings(l, r, &mut points);
+        }
+        for (k, m) in lines.iter().enumerate().skip(i + 1) {
+            let needed = on_line[i] || on_line[k] || l.normal.perp_dot(m.normal).abs() < NEAR_PARALLEL_DET;
+            if let Some(p) = needed.then(|| line_crossing(l, m)).flatten() {
                 points.push(p);
             }
         }
@@ -135,11 +239,18 @@ fn enumerate(objective: &Objective, omega: &FeasibleSet, constraints: &[Obstacle
     // and the disc holds the whole circle, so there is nothing to add.
     let speed_circle = omega.speed_disc().filter(|(c, radius)| (radius + c.x).abs() <= r * (1.0 + 1e-9));
     if let Some((centre, speed_radius)) = speed_circle {
-        speed_circle_stationary_points(objective, centre, speed_radius, &mut points);
-        for l in lines.iter() {
-            line_shifted_circle_crossings(l, centre, speed_radius, &mut points);
+        let on_speed = near.is_none_or(|n| n.circle(centre, speed_radius));
+        if on_speed {
+            speed_circle_stationary_points(objective, centre, speed_radius, &mut points);
         }
-        points.extend(circle_crossings(r, -centre.x, speed_radius).iter().copied());
+        for (i, l) in lines.iter().enumerate() {
+            if on_line[i] || on_speed {
+                line_shifted_circle_crossings(l, centre, speed_radius, &mut points);
+            }
+        }
+        if on_circle || on_speed {
+            points.extend(circle_crossings(r, -centre.x, speed_radius).iter().copied());
+        }
         points.push(Vec2::new(-r, 0.0));
     }
     points.retain(|p| p.is_finite() && omega.contains(*p));
@@ -214,6 +325,9 @@ pub struct Candidates<'a> {
     /// The indices in order of (J, y, index).
     order: ScratchVec<u32>,
     constraints: &'a [ObstacleConstraint],
+    /// While only the candidates near the target are listed ([`enumerate_near`]): what the
+    /// enumeration of the rest needs, run when they are asked for ([`Candidates::complete`]).
+    partial: Option<(Objective, FeasibleSet)>,
 }
 
 crate::scratch::pooled!(Known, DecisionLine, u128);
@@ -251,31 +365,58 @@ impl<'a> Candidates<'a> {
         }
         let mut known = ScratchVec::new();
         known.resize(points.len(), Known::Nothing);
-        Candidates { known, points, costs, order, constraints }
+        Candidates { known, points, costs, order, constraints, partial: None }
     }
 
-    /// The `k`-th candidate in order of (J, y, index) (`None`: fewer than `k + 1`).
-    pub fn nth_by_cost(&self, k: usize) -> Option<usize> {
+    /// Lists every candidate where only those near the target were ([`enumerate_near`]); the
+    /// indices change, the order of those listed does not.
+    pub fn complete(&mut self) {
+        if let Some((objective, omega)) = self.partial.take() {
+            *self = Candidates::new(&objective, enumerate(&objective, &omega, self.constraints), self.constraints);
+        }
+    }
+
+    /// Whether only the candidates near the target are listed ([`enumerate_near`]).
+    pub fn is_partial(&self) -> bool {
+        self.partial.is_some()
+    }
+
+    /// The `k`-th candidate in order of (J, y, index) (`None`: fewer than `k + 1`). The listed
+    /// candidates near the target are the first in order of every candidate, so only a rank
+    /// beyond them lists the rest.
+    pub fn nth_by_cost(&mut self, k: usize) -> Option<usize> {
+        if k >= self.order.len() {
+            self.complete();
+        }
+        self.order.get(k).map(|&i| i as usize)
+    }
+
+    /// The `k`-th listed candidate in order of (J, y, index), the rest not listed if they are
+    /// not ([`Candidates::nth_by_cost`] lists them).
+    pub fn listed_by_cost(&self, k: usize) -> Option<usize> {
         self.order.get(k).map(|&i| i as usize)
     }
 
     /// How many candidates there are.
-    pub fn len(&self) -> usize {
+    pub fn len(&mut self) -> usize {
+        self.complete();
         self.points.len()
     }
 
     /// Whether there are none.
-    pub fn is_empty(&self) -> bool {
-        self.points.is_empty()
+    pub fn is_empty(&mut self) -> bool {
+        self.len() == 0
     }
 
-    /// Candidate `i`'s point.
+    /// Candidate `i`'s point (an index from [`Candidates::nth_by_cost`] or below
+    /// [`Candidates::len`]).
     pub fn point(&self, i: usize) -> Vec2 {
         self.points[i]
     }
 
     /// Every candidate's point, in enumeration order.
-    pub fn points(&self) -> &[Vec2] {
+    pub fn points(&mut self) -> &[Vec2] {
+        self.complete();
         &self.points
     }
 
@@ -328,11 +469,25 @@ impl<'a> Candidates<'a> {
     /// `o` or nothing), and from then on no `o` displaces a member of `K`; the members of `K`
     /// meet one another in enumeration order, as in the scan of `K` alone that this function
     /// runs last. So both scans end on the same candidate.
+    ///
+    /// Where only the candidates near the target are listed, the visit ends with them once one
+    /// is admitted: each has J at most [`LISTED_COST`] and every other more than
+    /// [`OMITTED_COST`], beyond the tie window of any listed one. Where none is admitted, the
+    /// rest are listed and the visit starts again.
     pub fn best(&mut self, mut admits: impl FnMut(&mut Self, usize) -> bool) -> Option<usize> {
         let mut members: ScratchVec<usize> = ScratchVec::new();
         let mut top: Option<f64> = None;
         let mut k = 0;
-        while let Some(i) = self.nth_by_cost(k) {
+        loop {
+            if k == self.order.len() && self.is_partial() {
+                if top.is_some() {
+                    break;
+                }
+                self.complete();
+                members.clear();
+                k = 0;
+            }
+            let Some(i) = self.nth_by_cost(k) else { break };
             k += 1;
             let j = self.costs[i];
             if top.is_some_and(|t| !within_tie_window(t, j)) {
@@ -363,7 +518,8 @@ pub struct OrderedSolution<'a> {
     pub set: DecisionSet,
     /// J at the point.
     pub cost: f64,
-    /// The enumerated candidates inside Ωfea, classes known as far as the choice needed them.
+    /// The enumerated candidates inside Ωfea, classes known as far as the choice needed them
+    /// (those beyond the target's neighbourhood listed when first asked for, [`solve`]).
     pub candidates: Candidates<'a>,
 }
 
@@ -377,15 +533,25 @@ pub struct OrderedSolution<'a> {
 /// (the one point left when Ωfea shrinks to it).
 ///
 /// The candidates are tested in order of J ([`Candidates::best`]): the first in `Ū_avoid` and
-/// its ties decide, and `Ū_safe` is tested only where no candidate is in `Ū_avoid`. The answer
-/// is that of [`solve_by_full_enumeration`], bit for bit.
+/// its ties decide, and `Ū_safe` is tested only where no candidate is in `Ū_avoid`. Where the
+/// target itself is in Ωfea and in `Ū_avoid`, only the candidates within the tie tolerance of
+/// its J = 0 are listed ([`enumerate_near`]), and the rest only when asked for
+/// ([`Candidates::complete`]). The answer is that of [`solve_by_full_enumeration`], bit for
+/// bit.
 pub fn solve<'a>(
     objective: &Objective,
     omega: &FeasibleSet,
     constraints: &'a [ObstacleConstraint],
     emergency: Vec2,
 ) -> OrderedSolution<'a> {
-    let mut candidates = Candidates::new(objective, enumerate(objective, omega, constraints), constraints);
+    let near =
+        near_target(objective, omega, constraints).and_then(|n| enumerate_near(objective, omega, constraints, n));
+    let mut candidates = match near {
+        Some(points) => {
+            Candidates { partial: Some((*objective, *omega)), ..Candidates::new(objective, points, constraints) }
+        }
+        None => Candidates::new(objective, enumerate(objective, omega, constraints), constraints),
+    };
     let chosen = match candidates.best(|c, i| c.is_avoid(i)) {
         Some(i) => Some((DecisionSet::Avoid, i)),
         None => candidates.best(|c, i| c.class(i) == Some(DecisionSet::Safe)).map(|i| (DecisionSet::Safe, i)),
@@ -438,6 +604,73 @@ mod tests {
         let s = solve(&obj(Vec2::new(0.01, 0.02)), &FeasibleSet::with_cap(0.05, 0.1), &[], Vec2::ZERO);
         assert_eq!(s.set, DecisionSet::Avoid, "no obstacles");
         assert!((s.point - Vec2::new(0.01, 0.02)).length() < 1e-15, "target is feasible");
+    }
+
+    /// Bits of the answer, to compare two solvers exactly.
+    fn bits(point: Vec2, cost: f64) -> [u64; 3] {
+        [point.x.to_bits(), point.y.to_bits(), cost.to_bits()]
+    }
+
+    #[test]
+    fn a_feasible_target_lists_only_the_candidates_that_can_tie_with_it() {
+        // Cruising at Vmax straight at the goal: the target (0, tiny) lies on the speed circle,
+        // where J's stationary point nearest it is within rounding of it. Accelerating: the
+        // target (r, 0) lies on the constraint circle. In free space only those few near the
+        // target are listed, and the answer is the full enumeration's, bit for bit.
+        let band = DangerousBand::new(2.5, 0.1, 0.5, 0.3);
+        let far = ObstacleConstraint { band, safe: None, cone: None, mutual: None };
+        for (target, omega) in [
+            (Vec2::new(0.0, 1.1e-18), FeasibleSet::with_disc(0.05, 0.5, 0.5)),
+            (Vec2::new(0.0, -2.2e-18), FeasibleSet::with_disc(0.05, 0.5, 0.5)),
+            (Vec2::new(0.05, 0.0), FeasibleSet::with_disc(0.05, 0.5, 0.2)),
+            (Vec2::new(0.05, 4.4e-18), FeasibleSet::with_cap(0.05, 0.3)),
+            (Vec2::new(0.01, 0.02), FeasibleSet::with_cap(0.05, 0.1)),
+        ] {
+            assert!(far.allows_avoid(target), "{target} is clear of the band");
+            for constraints in [&[][..], std::slice::from_ref(&far)] {
+                let objective = obj(target);
+                let mut fast = solve(&objective, &omega, constraints, Vec2::ZERO);
+                let full = solve_by_full_enumeration(&objective, &omega, constraints, Vec2::ZERO);
+                assert!(fast.candidates.is_partial(), "{target}: only the neighbourhood listed");
+                let listed = (0..).map_while(|k| fast.candidates.listed_by_cost(k)).count();
+                assert!(listed <= 3, "{target}: {listed} listed");
+                assert_eq!(
+                    (fast.set, bits(fast.point, fast.cost)),
+                    (full.set, bits(full.point, full.cost)),
+                    "{target}"
+                );
+                // Asked for more, it lists every candidate: the full enumeration's, in its order.
+                let all = fast.candidates.len();
+                assert!(!fast.candidates.is_partial() && all == full.candidates.len() && all > listed);
+                for (i, c) in full.candidates.iter().enumerate() {
+                    assert_eq!(fast.candidates.point(i), c.0);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_target_just_off_a_band_line_lists_that_line_s_candidates_beside_it() {
+        // Clear of the band by 5·10⁻¹¹ (10⁻⁹ of r): the line's projection of the target is a
+        // candidate within rounding of it, listed beside it; inside the band, nothing is left
+        // out.
+        let band = DangerousBand::new(0.0, 0.01, 0.2, -0.2);
+        let c = ObstacleConstraint { band, safe: None, cone: None, mutual: None };
+        let omega = FeasibleSet::with_cap(0.05, 0.1);
+        let line = band.lines()[0];
+        let along = Vec2::new(-line.normal.y, line.normal.x) * 0.01;
+        let off = line.normal * (line.offset + 5e-11) + along;
+        assert!(omega.contains(off) && c.allows_avoid(off), "the target is clear: {off}");
+        let fast = solve(&obj(off), &omega, std::slice::from_ref(&c), Vec2::ZERO);
+        let full = solve_by_full_enumeration(&obj(off), &omega, std::slice::from_ref(&c), Vec2::ZERO);
+        assert!(fast.candidates.is_partial());
+        let listed = (0..).map_while(|k| fast.candidates.listed_by_cost(k)).count();
+        assert!(listed >= 2, "the projection is listed beside the target: {listed}");
+        assert_eq!((fast.set, bits(fast.point, fast.cost)), (full.set, bits(full.point, full.cost)));
+        let inside = line.normal * (line.offset - 1e-3) + along;
+        assert!(!c.allows_avoid(inside));
+        let in_band = solve(&obj(inside), &omega, std::slice::from_ref(&c), Vec2::ZERO);
+        assert!(!in_band.candidates.is_partial(), "a target in danger lists every candidate");
     }
 
     #[test]

@@ -77,7 +77,7 @@ fn perception(speed: f64, heading: f64, obs: &[Obs]) -> Perception {
 /// scaled to Ωfea's radius; some outside it) and repeats of the solver's candidates.
 fn check(p: &Perception, params: &PlannerParams, more: &[(f64, f64)]) -> Result<(), TestCaseError> {
     let space = decision_space(p, params);
-    let solution = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
+    let mut solution = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
     let hazards = space.hazards(p);
     let manoeuvre = manoeuvre_of(p, params, &space);
     let mut extra: Vec<Vec2> = solution.candidates.points().to_vec();
