@@ -194,7 +194,10 @@ impl SensedElement {
                 if disc >= 0.0 {
                     let t = -bq - disc.sqrt();
                     let hit = dir * t;
-                    if t >= 0.0 && Self::arc_contains_angle(start_rad, span_rad, angle_of(hit - center)) {
+                    // (A whole circle holds every angle: no arctangent.)
+                    if t >= 0.0
+                        && (span_rad >= TAU || Self::arc_contains_angle(start_rad, span_rad, angle_of(hit - center)))
+                    {
                         take(t);
                     }
                 }

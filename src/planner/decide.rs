@@ -589,6 +589,16 @@ impl GuardView<'_> {
                 outcome.admitted.clear();
             }
         }
+        // Where the guard admits every candidate the solver chose its point of `Ū_avoid` among
+        // (its least J and the ties), the walk below stops at the first of them, refines
+        // nothing, and picks the solver's point again: it stands.
+        if choice.set == DecisionSet::Avoid {
+            if let Some(ties) = candidates.avoid_ties() {
+                if ties.iter().all(|&i| self.admits(candidates, &mut outcome, i)) {
+                    return outcome;
+                }
+            }
+        }
         let mut removed: ScratchVec<usize> = ScratchVec::new();
         'order: for want in [DecisionSet::Avoid, DecisionSet::Safe] {
             let mut k = 0;

@@ -328,6 +328,9 @@ pub struct Candidates<'a> {
     /// While only the candidates near the target are listed ([`enumerate_near`]): what the
     /// enumeration of the rest needs, run when they are asked for ([`Candidates::complete`]).
     partial: Option<(Objective, FeasibleSet)>,
+    /// Where the solver chose from `Ū_avoid`: the candidates its visit admitted, the least J of
+    /// `Ū_avoid` and those within its tie window, in enumeration order ([`Candidates::best`]).
+    avoid_ties: Option<ScratchVec<usize>>,
 }
 
 crate::scratch::pooled!(Known, DecisionLine, u128);
@@ -365,7 +368,7 @@ impl<'a> Candidates<'a> {
         }
         let mut known = ScratchVec::new();
         known.resize(points.len(), Known::Nothing);
-        Candidates { known, points, costs, order, constraints, partial: None }
+        Candidates { known, points, costs, order, constraints, partial: None, avoid_ties: None }
     }
 
     /// Lists every candidate where only those near the target were ([`enumerate_near`]); the
@@ -474,7 +477,19 @@ impl<'a> Candidates<'a> {
     /// is admitted: each has J at most [`LISTED_COST`] and every other more than
     /// [`OMITTED_COST`], beyond the tie window of any listed one. Where none is admitted, the
     /// rest are listed and the visit starts again.
-    pub fn best(&mut self, mut admits: impl FnMut(&mut Self, usize) -> bool) -> Option<usize> {
+    pub fn best(&mut self, admits: impl FnMut(&mut Self, usize) -> bool) -> Option<usize> {
+        self.best_among(admits).0
+    }
+
+    /// The candidates the solver's choice from `Ū_avoid` was made among (see
+    /// [`Candidates::best`]: those its visit admitted), in enumeration order; `None` where it did
+    /// not choose from `Ū_avoid`, or the candidates have been listed since.
+    pub fn avoid_ties(&self) -> Option<&[usize]> {
+        self.avoid_ties.as_ref().map(|t| &t[..])
+    }
+
+    /// [`Candidates::best`], and the admitted candidates it chose among, in enumeration order.
+    fn best_among(&mut self, mut admits: impl FnMut(&mut Self, usize) -> bool) -> (Option<usize>, ScratchVec<usize>) {
         let mut members: ScratchVec<usize> = ScratchVec::new();
         let mut top: Option<f64> = None;
         let mut k = 0;
@@ -505,7 +520,7 @@ impl<'a> Candidates<'a> {
                 kept = Some(i);
             }
         }
-        kept
+        (kept, members)
     }
 }
 
@@ -552,9 +567,12 @@ pub fn solve<'a>(
         }
         None => Candidates::new(objective, enumerate(objective, omega, constraints), constraints),
     };
-    let chosen = match candidates.best(|c, i| c.is_avoid(i)) {
-        Some(i) => Some((DecisionSet::Avoid, i)),
-        None => candidates.best(|c, i| c.class(i) == Some(DecisionSet::Safe)).map(|i| (DecisionSet::Safe, i)),
+    let chosen = match candidates.best_among(|c, i| c.is_avoid(i)) {
+        (Some(i), ties) => {
+            candidates.avoid_ties = Some(ties);
+            Some((DecisionSet::Avoid, i))
+        }
+        (None, _) => candidates.best(|c, i| c.class(i) == Some(DecisionSet::Safe)).map(|i| (DecisionSet::Safe, i)),
     };
     let (set, cost, point) = match chosen {
         Some((set, i)) => (set, candidates.cost(i), candidates.point(i)),
