@@ -333,7 +333,7 @@ pub struct Candidates<'a> {
     avoid_ties: Option<ScratchVec<usize>>,
 }
 
-crate::scratch::pooled!(Known, DecisionLine, u128);
+crate::scratch::pooled!(Known, DecisionLine);
 
 /// The integer that orders `x` as [`f64::total_cmp`] does (the same transformation of the bits).
 fn total_order_key(x: f64) -> i64 {
@@ -350,13 +350,11 @@ fn within_tie_window(top: f64, j: f64) -> bool {
 impl<'a> Candidates<'a> {
     fn new(objective: &Objective, points: ScratchVec<Vec2>, constraints: &'a [ObstacleConstraint]) -> Self {
         let costs: ScratchVec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
-        // In order of (J, index) as one integer each (J's key made unsigned, keeping its
-        // order), then each run of equal J in order of (y, index): the order of (J, y, index).
-        let mut keys: ScratchVec<u128> = (0..points.len())
-            .map(|i| (u128::from(total_order_key(costs[i]) as u64 ^ (1 << 63)) << 64) | i as u128)
-            .collect();
-        keys.sort_unstable();
-        let mut order: ScratchVec<u32> = keys.iter().map(|&k| k as u32).collect();
+        // In order of J (its key as an integer, made unsigned keeping its order), then each run
+        // of equal J in order of (y, index): the order of (J, y, index).
+        let keys: ScratchVec<u64> = costs.iter().map(|&j| total_order_key(j) as u64 ^ (1 << 63)).collect();
+        let mut order: ScratchVec<u32> = (0..points.len() as u32).collect();
+        order.sort_unstable_by_key(|&i| keys[i as usize]);
         let mut from = 0;
         while from < order.len() {
             let j = costs[order[from] as usize].to_bits();
