@@ -571,6 +571,7 @@ impl GuardView<'_> {
     fn filter(&self, candidates: &mut Candidates<'_>, choice: &mut Choice) -> GuardOutcome {
         let mut outcome =
             GuardOutcome { admitted: ScratchVec::new(), added: ScratchVec::new(), changed: false, braked: false };
+        outcome.admitted.resize(candidates.listed(), None);
         // With only the candidates near the target listed (the first in order of cost), the walk
         // below ends among them where the first of `Ū_avoid` among them is admitted; else every
         // candidate is listed first (their indices change, so what was asked is forgotten).
@@ -587,6 +588,7 @@ impl GuardView<'_> {
             if !first.is_some_and(|i| self.admits(candidates, &mut outcome, i)) {
                 candidates.complete();
                 outcome.admitted.clear();
+                outcome.admitted.resize(candidates.listed(), None);
             }
         }
         // Where the guard admits every candidate the solver chose its point of `Ū_avoid` among

@@ -207,7 +207,7 @@ fn enumerate_in(
     let r = omega.radius;
     let lines = boundary_lines(omega, constraints);
     let on_circle = near.is_none_or(|n| n.circle(Vec2::ZERO, r));
-    let on_line: ScratchVec<bool> = lines.iter().map(|l| near.is_none_or(|n| n.line(l))).collect();
+    let on_line = |i: usize| near.is_none_or(|n| n.line(&lines[i]));
 
     // Room for every candidate (at most 10 stationary points per circle, 2 boundary points
     // per constraint), so that the buffer is one a list as long left, not one grown here.
@@ -218,14 +218,15 @@ fn enumerate_in(
         points.extend(circle_stationary_points(objective, r).iter().copied());
     }
     for (i, l) in lines.iter().enumerate() {
-        if on_line[i] {
+        let on_l = on_line(i);
+        if on_l {
             points.push(project_on_line(objective, l));
         }
-        if on_line[i] || on_circle {
+        if on_l || on_circle {
             line_circle_crossings(l, r, &mut points);
         }
         for (k, m) in lines.iter().enumerate().skip(i + 1) {
-            let needed = on_line[i] || on_line[k] || l.normal.perp_dot(m.normal).abs() < NEAR_PARALLEL_DET;
+            let needed = on_l || on_line(k) || l.normal.perp_dot(m.normal).abs() < NEAR_PARALLEL_DET;
             if let Some(p) = needed.then(|| line_crossing(l, m)).flatten() {
                 points.push(p);
             }
@@ -244,7 +245,7 @@ fn enumerate_in(
             speed_circle_stationary_points(objective, centre, speed_radius, &mut points);
         }
         for (i, l) in lines.iter().enumerate() {
-            if on_line[i] || on_speed {
+            if on_speed || on_line(i) {
                 line_shifted_circle_crossings(l, centre, speed_radius, &mut points);
             }
         }
@@ -371,6 +372,7 @@ impl<'a> Candidates<'a> {
 
     /// Lists every candidate where only those near the target were ([`enumerate_near`]); the
     /// indices change, the order of those listed does not.
+    #[inline(never)]
     pub fn complete(&mut self) {
         if let Some((objective, omega)) = self.partial.take() {
             *self = Candidates::new(&objective, enumerate(&objective, &omega, self.constraints), self.constraints);
@@ -385,6 +387,7 @@ impl<'a> Candidates<'a> {
     /// The `k`-th candidate in order of (J, y, index) (`None`: fewer than `k + 1`). The listed
     /// candidates near the target are the first in order of every candidate, so only a rank
     /// beyond them lists the rest.
+    #[inline]
     pub fn nth_by_cost(&mut self, k: usize) -> Option<usize> {
         if k >= self.order.len() {
             self.complete();
@@ -396,6 +399,11 @@ impl<'a> Candidates<'a> {
     /// not ([`Candidates::nth_by_cost`] lists them).
     pub fn listed_by_cost(&self, k: usize) -> Option<usize> {
         self.order.get(k).map(|&i| i as usize)
+    }
+
+    /// How many candidates are listed (all of them, unless only those near the target are).
+    pub fn listed(&self) -> usize {
+        self.order.len()
     }
 
     /// How many candidates there are.
