@@ -178,14 +178,14 @@ fn enumerate_near(
     constraints: &[ObstacleConstraint],
     near: Near,
 ) -> Option<ScratchVec<Vec2>> {
-    let points = enumerate_in(objective, omega, constraints, Some(near));
-    let gap = points.iter().any(|&p| {
+    let mut points = enumerate_in(objective, omega, constraints, Some(near));
+    let mut gap = false;
+    points.retain(|&p| {
         let j = objective.eval(p);
-        j > LISTED_COST && j <= OMITTED_COST
+        gap |= j > LISTED_COST && j <= OMITTED_COST;
+        j <= LISTED_COST
     });
-    let mut points = (!gap).then_some(points)?;
-    points.retain(|&p| objective.eval(p) <= LISTED_COST);
-    Some(points)
+    (!gap).then_some(points)
 }
 
 /// Every point that can be the minimiser of J over a piece of Ωfea cut by the constraints'

@@ -59,10 +59,9 @@ pub(super) fn merge_one((start_rad, width_rad): (f64, f64)) -> MergedArc {
 /// `members` the indices of the inputs of each arc, ascending, at the arc's `members` range.
 ///
 /// The arcs are sorted by (start, index) and swept once, merging each into the one before
-/// where it starts within `EPS` of that one's end; then the first arcs are merged into the
+/// where it starts within [`MERGE_EPS_RAD`] of that one's end; then the first arcs are merged into the
 /// last while the last runs past 2π into them.
 pub fn merge_circular_into(arcs: &[(f64, f64)], merged: &mut Vec<MergedArc>, members: &mut Vec<usize>) {
-    const EPS: f64 = MERGE_EPS_RAD;
     merged.clear();
     members.clear();
     let n = arcs.len();
@@ -80,7 +79,7 @@ pub fn merge_circular_into(arcs: &[(f64, f64)], merged: &mut Vec<MergedArc>, mem
         let (start, width) = item(i);
         if let Some(last) = merged.last_mut() {
             let end = last.start_rad + last.width_rad;
-            if start <= end + EPS {
+            if start <= end + MERGE_EPS_RAD {
                 let new_end = end.max(start + width);
                 last.width_rad = (new_end - last.start_rad).min(TAU);
                 last.members.1 = k as u32 + 1;
@@ -91,12 +90,11 @@ pub fn merge_circular_into(arcs: &[(f64, f64)], merged: &mut Vec<MergedArc>, mem
     }
     // The last arc may run past 2π into the first ones: those (a prefix of the sweep) join it.
     let mut absorbed = 0;
-    // (What [`merge_one`] does for one arc: the sweep keeps it, nothing wraps round to it.)
     while merged.len() - absorbed > 1 {
         let last = merged[merged.len() - 1];
         let end = last.start_rad + last.width_rad - TAU;
         let first = merged[absorbed];
-        if first.start_rad > end + EPS {
+        if first.start_rad > end + MERGE_EPS_RAD {
             break;
         }
         let new_end = (last.start_rad + last.width_rad).max(first.start_rad + first.width_rad + TAU);
