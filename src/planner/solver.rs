@@ -348,23 +348,37 @@ fn within_tie_window(top: f64, j: f64) -> bool {
     j - top <= 2.0 * (1e-9 * top.abs().max(j.abs()) + 1e-18)
 }
 
+/// The indices of the candidates in order of (J, y, index), J and y each as
+/// [`f64::total_cmp`] orders them.
+///
+/// J by its key as an integer (made unsigned keeping its order): the keys' low bits, as many
+/// as an index needs, are replaced by the index, so that one sort of plain integers puts the
+/// candidates in order of the keys' high bits and then of index. Each run of equal high bits
+/// (J equal, or within a few units in its last place) is then put in order of the whole
+/// (J, y, index). Runs of unequal high bits are already in order of J, so the whole list is.
+fn cost_order(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
+    let n = costs.len();
+    let low = u64::MAX >> (u64::BITS - (usize::BITS - n.leading_zeros()).max(1));
+    let key = |i: usize| total_order_key(costs[i]) as u64 ^ (1 << 63);
+    let mut packed: ScratchVec<u64> = (0..n).map(|i| (key(i) & !low) | i as u64).collect();
+    packed.sort_unstable();
+    let mut order: ScratchVec<u32> = packed.iter().map(|&p| (p & low) as u32).collect();
+    let mut from = 0;
+    while from < n {
+        let high = packed[from] & !low;
+        let to = from + packed[from..].iter().take_while(|&&p| p & !low == high).count();
+        if to - from > 1 {
+            order[from..to].sort_unstable_by_key(|&i| (key(i as usize), total_order_key(points[i as usize].y), i));
+        }
+        from = to;
+    }
+    order
+}
+
 impl<'a> Candidates<'a> {
     fn new(objective: &Objective, points: ScratchVec<Vec2>, constraints: &'a [ObstacleConstraint]) -> Self {
         let costs: ScratchVec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
-        // In order of J (its key as an integer, made unsigned keeping its order), then each run
-        // of equal J in order of (y, index): the order of (J, y, index).
-        let keys: ScratchVec<u64> = costs.iter().map(|&j| total_order_key(j) as u64 ^ (1 << 63)).collect();
-        let mut order: ScratchVec<u32> = (0..points.len() as u32).collect();
-        order.sort_unstable_by_key(|&i| keys[i as usize]);
-        let mut from = 0;
-        while from < order.len() {
-            let j = costs[order[from] as usize].to_bits();
-            let to = from + order[from..].iter().take_while(|&&i| costs[i as usize].to_bits() == j).count();
-            if to - from > 1 {
-                order[from..to].sort_unstable_by_key(|&i| (total_order_key(points[i as usize].y), i));
-            }
-            from = to;
-        }
+        let order = cost_order(&costs, &points);
         let mut known = ScratchVec::new();
         known.resize(points.len(), Known::Nothing);
         Candidates { known, points, costs, order, constraints, partial: None, avoid_ties: None }
@@ -620,6 +634,29 @@ mod tests {
             for &b in &xs {
                 assert_eq!(total_order_key(a).cmp(&total_order_key(b)), a.total_cmp(&b), "{a} vs {b}");
             }
+        }
+    }
+
+    #[test]
+    fn the_cost_order_is_that_of_j_then_y_then_index() {
+        // J from a few values, each moved by 0 to 69 units in its last place (so that runs of
+        // equal high bits hold unequal J), y with ties, at sizes either side of a power of two.
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = |m: u64| {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 33) % m
+        };
+        for n in [0, 1, 2, 3, 7, 63, 64, 65, 200, 3000] {
+            let bases: [f64; 6] = [0.0, 1e-20, 2.5e-18, 0.37, 0.37 + 1e-12, 4.0];
+            let costs: Vec<f64> =
+                (0..n).map(|_| f64::from_bits(bases[next(6) as usize].to_bits() + next(70) * (next(3) / 2))).collect();
+            let points: Vec<Vec2> = (0..n).map(|_| Vec2::new(0.0, [-0.5, 0.0, 0.25][next(3) as usize])).collect();
+            let mut expected: Vec<u32> = (0..n as u32).collect();
+            expected.sort_by(|&a, &b| {
+                let (a, b) = (a as usize, b as usize);
+                costs[a].total_cmp(&costs[b]).then(points[a].y.total_cmp(&points[b].y)).then(a.cmp(&b))
+            });
+            assert_eq!(&cost_order(&costs, &points)[..], &expected[..], "{n} candidates");
         }
     }
 
