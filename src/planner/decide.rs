@@ -77,7 +77,7 @@ pub struct DecisionSpace {
     pub virtual_velocity: bool,
     /// The goal terms.
     pub goal: GoalTerms,
-    /// Per perceived obstacle piece, what was computed.
+    /// Per perceived obstacle piece, what was computed (with a lean record, only at rest).
     pub obstacle_records: ScratchVec<ObstacleRecord>,
 }
 
@@ -116,8 +116,9 @@ pub fn decision_space(perception: &Perception, params: &PlannerParams) -> Decisi
     decision_space_with(perception, params, true)
 }
 
-/// [`decision_space`]; without `full`, the obstacle records leave out the names and the
-/// mutual coasting clearance (the rest of the space is the same).
+/// [`decision_space`]; without `full`, the obstacle records are left out unless the robot is at
+/// rest (its rest start reads them), and then they leave out the names and the mutual coasting
+/// clearance (the rest of the space is the same).
 fn decision_space_with(perception: &Perception, params: &PlannerParams, full: bool) -> DecisionSpace {
     let t1 = params.period_s;
     let amax = perception.max_accel_mps2;
@@ -150,8 +151,9 @@ fn decision_space_with(perception: &Perception, params: &PlannerParams, full: bo
     let mut considered_indices = ScratchVec::new();
     let n_v = perp(e_v);
     let frame = ObstacleFrame { v, heading, e_v, n_v, radius, virtual_velocity };
+    let keep_records = full || virtual_velocity;
     for (index, o) in perception.obstacles.iter().enumerate() {
-        let terms = obstacle_terms(o, perception, params, &frame, full);
+        let terms = obstacle_terms(o, perception, params, &frame, full, keep_records);
         if let Some(actual) = terms.threat {
             threats += actual.1;
             if urgent.is_none_or(|u| actual.0 < u.0) {
@@ -162,7 +164,7 @@ fn decision_space_with(perception: &Perception, params: &PlannerParams, full: bo
             considered_indices.push(index);
             constraints.push(c);
         }
-        records.push(terms.record);
+        records.extend(terms.record);
     }
 
     // Braking: the chosen rule's point (the clearance fallback starts from full braking along v,
@@ -201,8 +203,8 @@ struct ObstacleFrame {
 struct ObstacleTerms {
     /// Its constraint, if it is considered.
     constraint: Option<ObstacleConstraint>,
-    /// Its record.
-    record: ObstacleRecord,
+    /// Its record, where asked for.
+    record: Option<ObstacleRecord>,
     /// On a collision course and considered: the slack `li - li0` and the actual relative
     /// velocity (the braking fallback's threats).
     threat: Option<(f64, Vec2)>,
@@ -216,6 +218,7 @@ fn obstacle_terms(
     params: &PlannerParams,
     f: &ObstacleFrame,
     full: bool,
+    keep_record: bool,
 ) -> ObstacleTerms {
     let (v, heading, e_v, n_v, radius, virtual_velocity) = (f.v, f.heading, f.e_v, f.n_v, f.radius, f.virtual_velocity);
     let (t1, amax) = (params.period_s, perception.max_accel_mps2);
@@ -291,7 +294,7 @@ fn obstacle_terms(
         mutual,
     });
     let finite = |x: f64| x.is_finite().then_some(x);
-    let record = ObstacleRecord {
+    let record = keep_record.then(|| ObstacleRecord {
         name: if full { o.name.clone() } else { String::new() },
         part: o.part,
         is_static: o.is_static,
@@ -314,7 +317,7 @@ fn obstacle_terms(
         psi_bound: bound.map(|b| b.clamp(-f64::MAX, f64::MAX)),
         model: if use_cone { "cone" } else { "band" },
         mutual_coast_clearance_m: mutual.filter(|_| full).map(|m| m.least_distance(Vec2::ZERO) - m.keep_m),
-    };
+    });
     ObstacleTerms { constraint, record, threat }
 }
 
