@@ -75,6 +75,10 @@ pub struct DecisionSpace {
     pub planning_velocity: Vec2,
     /// Whether the virtual velocity was used.
     pub virtual_velocity: bool,
+    /// The planning velocity's angle (world frame).
+    pub heading_rad: f64,
+    /// `e(v)`, the unit vector at `heading_rad`: the decision frame's x axis.
+    pub e_v: Vec2,
     /// The goal terms.
     pub goal: GoalTerms,
     /// Per perceived obstacle piece, what was computed (with a lean record, only at rest).
@@ -184,6 +188,8 @@ fn decision_space_with(perception: &Perception, params: &PlannerParams, full: bo
         emergency,
         planning_velocity: v,
         virtual_velocity,
+        heading_rad: heading,
+        e_v,
         goal,
         obstacle_records: records,
     }
@@ -350,14 +356,15 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
         emergency,
         planning_velocity: v,
         virtual_velocity,
+        heading_rad: heading,
+        e_v,
         goal,
         obstacle_records: records,
     } = space;
     let t1 = params.period_s;
     let radius = omega.radius;
     let speed = v.length();
-    let heading = angle_of(v);
-    let frame = DecisionFrame::of(v, radius);
+    let frame = DecisionFrame::along(v, e_v, radius);
     let (e_v, n_v) = (frame.e_v, frame.n_v);
     let mut solution = solve(&objective, &omega, &constraints, emergency);
     // The rest start and the full record read every candidate, by index, after the guard.
@@ -790,10 +797,9 @@ struct DecisionFrame {
 }
 
 impl DecisionFrame {
-    /// The frame of planning velocity `v` (axes `e(v)`, `n(v)`) for a constraint circle of
-    /// `radius`.
-    fn of(v: Vec2, radius: f64) -> Self {
-        let e_v = unit(angle_of(v));
+    /// The frame of planning velocity `v` with axes `e(v)` (given, as the decision space found
+    /// it) and `n(v)`, for a constraint circle of `radius`.
+    fn along(v: Vec2, e_v: Vec2, radius: f64) -> Self {
         DecisionFrame { v, e_v, n_v: perp(e_v), radius }
     }
 
@@ -989,7 +995,7 @@ mod tests {
                 let space = decision_space(&p, &params);
                 let mut solution = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
                 let guard = guard_for(&p, &params).expect("a robot in sight");
-                let frame = DecisionFrame::of(space.planning_velocity, space.omega.radius);
+                let frame = DecisionFrame::along(space.planning_velocity, space.e_v, space.omega.radius);
                 let view = GuardView {
                     guard: &guard,
                     frame: &frame,
