@@ -362,13 +362,29 @@ fn cost_order(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
     let key = |i: usize| total_order_key(costs[i]) as u64 ^ (1 << 63);
     let mut packed: ScratchVec<u64> = (0..n).map(|i| (key(i) & !low) | i as u64).collect();
     packed.sort_unstable();
-    let mut order: ScratchVec<u32> = packed.iter().map(|&p| (p & low) as u32).collect();
-    let mut from = 0;
-    while from < n {
+    let order: ScratchVec<u32> = packed.iter().map(|&p| (p & low) as u32).collect();
+    // Runs of equal high bits are rare (each candidate's own key is usually alone): one pass
+    // finds the first pair, and the runs are put in order from there.
+    match packed.windows(2).position(|w| (w[0] ^ w[1]) & !low == 0) {
+        None => order,
+        Some(first) => order_runs(order, &packed, first, low, |i| (key(i), total_order_key(points[i].y), i)),
+    }
+}
+
+/// Puts each run of `order` whose `packed` keys share their high bits (above `low`) in order of
+/// `full`, from position `from` on.
+fn order_runs(
+    mut order: ScratchVec<u32>,
+    packed: &[u64],
+    mut from: usize,
+    low: u64,
+    full: impl Fn(usize) -> (u64, i64, usize),
+) -> ScratchVec<u32> {
+    while from < packed.len() {
         let high = packed[from] & !low;
         let to = from + packed[from..].iter().take_while(|&&p| p & !low == high).count();
         if to - from > 1 {
-            order[from..to].sort_unstable_by_key(|&i| (key(i as usize), total_order_key(points[i as usize].y), i));
+            order[from..to].sort_unstable_by_key(|&i| full(i as usize));
         }
         from = to;
     }
