@@ -68,12 +68,16 @@ impl SensedElement {
     }
 
     /// The element's point nearest to the robot's centre (the origin).
+    #[inline]
     pub fn nearest_point(&self) -> Vec2 {
         self.nearest().point
     }
 
     /// The element's point nearest to the robot's centre, with the bearing of an arc's centre
-    /// that finding it took ([`Nearest`]): what [`SensedElement::extent_from`] reuses.
+    /// that finding it took ([`Nearest`]): what [`SensedElement::extent_from`] reuses. (Inline:
+    /// DWA's roll-outs call it for every element at every step, and a call from another codegen
+    /// unit made them a third slower.)
+    #[inline]
     pub fn nearest(&self) -> Nearest {
         match *self {
             SensedElement::Segment { a, b } => {
@@ -97,11 +101,13 @@ impl SensedElement {
     }
 
     /// Distance from the robot's centre to the (true, not enlarged) element.
+    #[inline]
     pub fn distance(&self) -> f64 {
         self.nearest_point().length()
     }
 
     /// The element moved by `offset` (robot-local coordinates stay robot-local).
+    #[inline]
     pub fn shifted(&self, offset: Vec2) -> SensedElement {
         match *self {
             SensedElement::Segment { a, b } => SensedElement::Segment { a: a + offset, b: b + offset },
@@ -112,6 +118,7 @@ impl SensedElement {
     }
 
     /// Distance from the point `q` (robot-local) to the (true) element.
+    #[inline]
     pub fn distance_from(&self, q: Vec2) -> f64 {
         self.shifted(-q).distance()
     }
