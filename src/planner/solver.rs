@@ -354,8 +354,8 @@ fn within_tie_window(top: f64, j: f64) -> bool {
 /// J by its key as an integer (made unsigned keeping its order): the keys' low bits, as many
 /// as an index needs, are replaced by the index, so that one sort of plain integers puts the
 /// candidates in order of the keys' high bits and then of index. Each run of equal high bits
-/// (J equal, or within a few units in its last place) is then put in order of the whole
-/// (J, y, index). Runs of unequal high bits are already in order of J, so the whole list is.
+/// (J equal, or in one aligned block of `2^b` units in its last place, `2^b` the least power
+/// of two above the number of candidates) is then put in order of the whole (J, y, index). Runs of unequal high bits are already in order of J, so the whole list is.
 fn cost_order(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
     let n = costs.len();
     let low = u64::MAX >> (u64::BITS - (usize::BITS - n.leading_zeros()).max(1));
