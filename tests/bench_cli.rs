@@ -130,8 +130,11 @@ fn an_interrupted_bench_keeps_its_finished_runs_and_resumes() {
     use std::process::Stdio;
     let dir = temp_dir("interrupt");
     let suite = dir.join("suite.toml");
-    // Rings of eight: each run takes a fraction of a second, long enough to see one finish.
-    std::fs::write(&suite, "families = [\"ring\"]\nseeds = 10\nplanners = [\"bdmp\"]\n").expect("suite");
+    // Blocks: each run takes about a quarter of a second in a debug build, so the nine left
+    // after the first take seconds, far longer than this test takes to read a progress line and
+    // signal. (With rings of eight, about 30 ms a run, all ten once finished first in CI, the
+    // test's thread behind on the progress lines.)
+    std::fs::write(&suite, "families = [\"blocks\"]\nseeds = 10\nplanners = [\"bdmp\"]\n").expect("suite");
     let out = dir.join("out");
     let mut child = Command::new(env!("CARGO_BIN_EXE_bdmp"))
         .args(["bench", s(&suite), "--out", s(&out), "--no-render"])
