@@ -6,9 +6,19 @@
 //! periods every list a period needs is one a previous period left, with its capacity. Results
 //! do not depend on it in any way: a buffer is always handed out empty. Each element type has
 //! its own pool, declared by [`pooled!`] next to the type.
+//!
+//! On several threads which robots a thread plans depends on timing, so a thread's own history
+//! would not tell it what buffers it will need: a thread that has never planned the one robot in
+//! an emergency would make that robot's lists the first time it met it, whichever run that was.
+//! So the planning threads share what they need ([`top_up`], after every job): each type's most
+//! buffers held at once and largest buffer on any of them ([`Need`]), and every planning thread
+//! keeps that many spare buffers of that type, each that large. A list is then never longer than
+//! its buffer, nor a thread short of one, once every list has been met once on any thread.
 use std::cell::RefCell;
 use std::fmt;
 use std::ops::{Deref, DerefMut};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Mutex, PoisonError};
 use std::thread::LocalKey;
 
 /// The most spare buffers a thread keeps of one type (more are freed).
@@ -23,6 +33,77 @@ pub const MIN_CAPACITY: usize = 64;
 pub trait Pooled: Sized + 'static {
     /// The thread-local pool.
     fn pool() -> &'static LocalKey<RefCell<Vec<Vec<Self>>>>;
+    /// What the planning threads need of this type ([`top_up`]).
+    fn need() -> &'static Need;
+}
+
+/// What the planning threads need of one type, shared by all of them: the most spare buffers
+/// one of them had after a job (buffers are made only when a thread's pool is empty, so that is
+/// the most it held at once) and the largest capacity of any.
+#[derive(Debug)]
+pub struct Need {
+    buffers: AtomicUsize,
+    capacity: AtomicUsize,
+    registered: AtomicBool,
+}
+
+impl Need {
+    /// Nothing needed yet.
+    pub const fn new() -> Self {
+        Need { buffers: AtomicUsize::new(0), capacity: AtomicUsize::new(0), registered: AtomicBool::new(false) }
+    }
+}
+
+impl Default for Need {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The top-up of every type that has had a buffer in a pool, in the order first pooled.
+static TOP_UPS: Mutex<Vec<fn()>> = Mutex::new(Vec::new());
+
+/// Called by a planning thread after each job: for every pooled type, adds this thread's pool to
+/// what the planning threads need ([`Need`]), then makes the pool meet it, with as many spare
+/// buffers as any planning thread held at once, each as large as the largest on any of them.
+/// Once the needs stop growing, a job on any planning thread allocates nothing for a robot
+/// whose lists were all met before on any of them: each list finds a spare buffer, and it fits.
+pub fn top_up() {
+    // Under the lock (no top-up registers a type, and a copy of the list would be allocated).
+    for f in TOP_UPS.lock().unwrap_or_else(PoisonError::into_inner).iter() {
+        f();
+    }
+}
+
+fn top_up_one<T: Pooled>() {
+    let need = T::need();
+    let _ = T::pool().try_with(|p| {
+        let Ok(mut p) = p.try_borrow_mut() else { return };
+        let largest = p.iter().map(Vec::capacity).max().unwrap_or(0);
+        let buffers = need.buffers.fetch_max(p.len(), Ordering::Relaxed).max(p.len()).min(MAX_SPARE);
+        let capacity = need.capacity.fetch_max(largest, Ordering::Relaxed).max(largest);
+        for v in p.iter_mut().filter(|v| v.capacity() < capacity) {
+            v.reserve_exact(capacity);
+        }
+        while p.len() < buffers {
+            p.push(Vec::with_capacity(capacity));
+        }
+    });
+}
+
+/// Lists `T`'s pool for [`top_up`], whenever a buffer of `T` is made for want of a spare one
+/// (every list of a pooled type starts as a buffer taken from its pool or made there, so a type
+/// is listed before any thread holds a buffer of it).
+#[cold]
+#[inline(never)]
+fn register<T: Pooled>() {
+    let need = T::need();
+    if !need.registered.load(Ordering::Relaxed) {
+        let mut top_ups = TOP_UPS.lock().unwrap_or_else(PoisonError::into_inner);
+        if !need.registered.swap(true, Ordering::Relaxed) {
+            top_ups.push(top_up_one::<T>);
+        }
+    }
 }
 
 /// Gives each listed type a per-thread pool of spare buffers ([`Pooled`]).
@@ -37,6 +118,10 @@ macro_rules! pooled {
                     }
                     &POOL
                 }
+                fn need() -> &'static $crate::scratch::Need {
+                    static NEED: $crate::scratch::Need = $crate::scratch::Need::new();
+                    &NEED
+                }
             }
         )*
     };
@@ -48,7 +133,10 @@ pooled!(usize, u32, u64, f64, bool, [f64; 2], crate::Vec2);
 /// An empty buffer from this thread's pool (new, with room for [`MIN_CAPACITY`] elements, where
 /// the pool is empty or gone).
 pub fn take<T: Pooled>() -> Vec<T> {
-    T::pool().try_with(|p| p.borrow_mut().pop()).ok().flatten().unwrap_or_else(|| Vec::with_capacity(MIN_CAPACITY))
+    T::pool().try_with(|p| p.borrow_mut().pop()).ok().flatten().unwrap_or_else(|| {
+        register::<T>();
+        Vec::with_capacity(MIN_CAPACITY)
+    })
 }
 
 /// An empty buffer from this thread's pool with room for `capacity` elements: the smallest spare
@@ -66,7 +154,10 @@ pub fn take_with_capacity<T: Pooled>(capacity: usize) -> Vec<T> {
         })
         .ok()
         .flatten();
-    let mut v: Vec<T> = found.unwrap_or_default();
+    let mut v: Vec<T> = found.unwrap_or_else(|| {
+        register::<T>();
+        Vec::new()
+    });
     if v.capacity() < capacity {
         v.reserve_exact(capacity.next_power_of_two().max(MIN_CAPACITY));
     }
@@ -306,6 +397,43 @@ mod tests {
         drop(b);
         let c: LentVec<Borrowing<'_>> = std::iter::once(Borrowing(&local)).collect();
         assert_eq!(*c[0].0, 7);
+    }
+
+    /// A type no other test pools, so that its needs are this test's alone.
+    struct Wide(#[allow(dead_code)] u64);
+    crate::scratch::pooled!(Wide);
+
+    #[test]
+    fn a_thread_tops_up_to_what_another_thread_needed() {
+        let lists =
+            || -> [ScratchVec<Wide>; 3] { [ScratchVec::with_capacity(1000), ScratchVec::new(), ScratchVec::new()] };
+        let spare = || {
+            Wide::pool().with(|p| p.borrow().iter().map(|v| (v.as_ptr() as usize, v.capacity())).collect::<Vec<_>>())
+        };
+        std::thread::spawn(move || {
+            drop(lists());
+            top_up();
+        })
+        .join()
+        .expect("first thread");
+        std::thread::spawn(move || {
+            // Two short lists of its own, whose buffers stay short until the top-up.
+            drop([ScratchVec::<Wide>::from_iter_in([Wide(1)]), ScratchVec::new()]);
+            assert!(spare().iter().all(|&(_, c)| c < 1000), "short buffers of its own");
+            top_up();
+            let kept = spare();
+            assert_eq!(kept.len(), 3, "as many buffers as the other thread held at once: {kept:?}");
+            assert!(kept.iter().all(|&(_, c)| c >= 1024), "each as large as its largest: {kept:?}");
+            // The same three lists now take the buffers it has, filled to the long one's length.
+            let mut three = lists();
+            for l in &mut three {
+                l.extend((0..1000).map(Wide));
+            }
+            let used: Vec<_> = three.iter().map(|l| l.as_ptr() as usize).collect();
+            assert!(used.iter().all(|p| kept.iter().any(|&(q, _)| q == *p)), "no buffer made or grown");
+        })
+        .join()
+        .expect("second thread");
     }
 
     #[test]

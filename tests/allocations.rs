@@ -4,12 +4,14 @@
 //! The target is none. Sensing, planning and the control steps draw their working lists from
 //! reused buffers: the simulation's kept lists, and each thread's pools of spare buffers
 //! (`bdmp::scratch`), which the clearance fallback of robots in an emergency uses too. A pool's
-//! buffers grow to the longest lists its thread has met, so the first time a thread meets a
-//! longer list than ever it allocates once for it. Steady state is where that no longer
-//! happens: here, after the same crowd has run through the counted periods on the same threads
-//! until a run allocates nothing (a simulation that ends gives its planning threads to the next
-//! one with as many), and 50 periods of the new run. On the first run alone the count is about
-//! 0.001 per robot-period, every one a pool's buffer made or grown for a new longest list.
+//! buffers grow to the longest lists met, so the first time a list is longer than ever one
+//! buffer is made or grown for it. On two threads which robots a thread plans depends on timing,
+//! so after every job each planning thread tops its pools up to what any planning thread needed:
+//! a list met once on either thread is never made again on the other. Steady state is then the
+//! second run of the same crowd on the same threads (a simulation that ends gives its planning
+//! threads to the next one with as many) after its 50 periods of warm-up, and every later run:
+//! what the first run needed, every planning thread has by then. This test counts three runs. On the first run alone the count is about 0.001 (one thread) and 0.002
+//! (two, with the top-ups) per robot-period.
 
 use bdmp::bench::ring_crowd;
 use bdmp::planner::Detail;
@@ -67,21 +69,17 @@ fn a_crowd_period_allocates_nothing_in_steady_state() {
     for threads in [1, 2] {
         let (first, first_bytes) = count(threads);
         println!("{threads} thread(s), first run: {first} allocations, {first_bytes} bytes in {PERIODS} periods");
-        // The first run's growth is rare and bounded: about 0.001 per robot-period.
+        // The first run's growth is rare and bounded: about 0.001-0.002 per robot-period.
         let per = first as f64 / (PERIODS * ROBOTS) as f64;
         assert!(per <= 0.005, "{threads} thread(s): {per:.4} allocations per robot-period on the first run");
-        // Warm-up: runs until one allocates nothing (on two threads which robots each thread
-        // plans depends on timing, so a run can leave a thread short of one long list).
-        let mut warm_ups = 1;
-        while count(threads).0 > 0 && warm_ups < 5 {
-            warm_ups += 1;
+        for run in 1..=3 {
+            let (steady, bytes) = count(threads);
+            println!("{threads} thread(s), steady state, run {run}: {steady} allocations, {bytes} bytes");
+            assert_eq!(
+                (steady, bytes),
+                (0, 0),
+                "{threads} thread(s), steady run {run}: {steady} allocations ({bytes} bytes) in {PERIODS} periods of {ROBOTS} robots"
+            );
         }
-        let (steady, bytes) = count(threads);
-        println!("{threads} thread(s), steady state after {warm_ups} more run(s): {steady} allocations, {bytes} bytes");
-        assert_eq!(
-            (steady, bytes),
-            (0, 0),
-            "{threads} thread(s): {steady} allocations ({bytes} bytes) in {PERIODS} periods of {ROBOTS} robots"
-        );
     }
 }

@@ -1,8 +1,11 @@
 //! A persistent pool of planning threads.
 //!
-//! A crowd's period is planned by the calling thread and `threads - 1` workers that live as
-//! long as the simulation (no thread is started per period), and then wait, idle, for the next
-//! simulation with as many threads ([`Lease`]). Work is shared, not split: the
+//! A crowd's period is planned by `threads` workers that live as long as the simulation (no
+//! thread is started per period), and then wait, idle, for the next simulation with as many
+//! threads ([`Lease`]); the calling thread waits for them. Only planning threads plan, so their
+//! reused working lists hold nothing but a period's lists, and after every job each tops its
+//! lists up to what any of them needed (`crate::scratch::top_up`): which robots a thread plans
+//! depends on timing, the buffers it holds do not. Work is shared, not split: the
 //! robots are cut into chunks of [`CHUNK`] and every thread takes the next chunk from an atomic
 //! counter until none is left. A thread that the machine holds up (a busy core) takes fewer
 //! chunks, so the period waits at most for the chunk that thread holds, not for a fixed half of
@@ -51,7 +54,8 @@ impl Shared {
     }
 }
 
-/// Worker threads that run a closure together with the calling thread.
+/// Worker threads that run a closure while the calling thread waits (none where one thread
+/// plans: the caller runs it).
 pub(crate) struct Pool {
     shared: Arc<Shared>,
     workers: Vec<JoinHandle<()>>,
@@ -64,14 +68,15 @@ impl std::fmt::Debug for Pool {
 }
 
 impl Pool {
-    /// A pool of `threads` threads in all: the caller and `threads - 1` workers.
+    /// A pool of `threads` planning threads: as many workers, or none where `threads` is 1 (the
+    /// caller plans).
     pub(crate) fn new(threads: usize) -> Self {
         let shared = Arc::new(Shared {
             state: Mutex::new(State { job: None, generation: 0, running: 0, panic: None, shutdown: false }),
             start: Condvar::new(),
             done: Condvar::new(),
         });
-        let workers = (1..threads.max(1))
+        let workers = (1..=if threads > 1 { threads } else { 0 })
             .map(|k| {
                 let shared = Arc::clone(&shared);
                 std::thread::Builder::new()
@@ -83,13 +88,13 @@ impl Pool {
         Pool { shared, workers }
     }
 
-    /// Threads in all, the caller's included.
+    /// The planning threads.
     pub(crate) fn threads(&self) -> usize {
-        self.workers.len() + 1
+        self.workers.len().max(1)
     }
 
-    /// Calls `job` on every thread of the pool at once (the caller's too) and returns when all
-    /// calls have returned. A panic in any of them is raised here.
+    /// Calls `job` on every worker at once (on the caller where there are none) and returns when
+    /// all calls have returned. A panic in any of them is raised here.
     pub(crate) fn run(&self, job: &(dyn Fn() + Sync)) {
         if self.workers.is_empty() {
             job();
@@ -105,7 +110,6 @@ impl Pool {
             s.running = self.workers.len();
             self.shared.start.notify_all();
         }
-        let own = std::panic::catch_unwind(std::panic::AssertUnwindSafe(job));
         let mut s = self.shared.lock();
         while s.running > 0 {
             s = self.shared.done.wait(s).unwrap_or_else(PoisonError::into_inner);
@@ -113,9 +117,6 @@ impl Pool {
         s.job = None;
         let worker_panic = s.panic.take();
         drop(s);
-        if let Err(p) = own {
-            std::panic::resume_unwind(p);
-        }
         if let Some(p) = worker_panic {
             std::panic::resume_unwind(p);
         }
@@ -139,7 +140,10 @@ fn worker(shared: &Shared) {
         let result = job.map(|Job(f)| {
             // SAFETY: `Pool::run` keeps the closure alive until this call returns (see `Job`).
             let f = unsafe { &*f };
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
+            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+            // Within the job, so the caller goes on only when every thread is ready for the next.
+            crate::scratch::top_up();
+            result
         });
         let mut s = shared.lock();
         if let Some(Err(p)) = result {
@@ -256,26 +260,30 @@ mod tests {
     }
 
     #[test]
-    fn the_workers_take_part() {
+    fn the_workers_plan_and_the_caller_waits() {
         let pool = Pool::new(2);
         let caller = std::thread::current().id();
         let mut ids = vec![caller; 400 * CHUNK];
         fill_in_order(&pool, &mut ids, &|_, id| {
-            std::thread::sleep(std::time::Duration::from_micros(20));
+            std::thread::sleep(std::time::Duration::from_micros(50));
             *id = std::thread::current().id();
         });
-        assert!(ids.iter().any(|&id| id != caller), "a worker planned some chunks");
+        assert!(ids.iter().all(|&id| id != caller), "only the workers plan");
+        let workers: Vec<_> = pool.workers.iter().map(|w| w.thread().id()).collect();
+        assert!(workers.iter().all(|w| ids.contains(w)), "both workers planned some chunks");
+        let one = Pool::new(1);
+        fill_in_order(&one, &mut ids, &|_, id| *id = std::thread::current().id());
+        assert!(ids.iter().all(|&id| id == caller), "one thread: the caller plans");
     }
 
     #[test]
     fn a_panic_in_a_worker_reaches_the_caller_and_the_pool_goes_on() {
         let pool = Pool::new(2);
-        let caller = std::thread::current().id();
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             let mut items = vec![0usize; 64 * CHUNK];
             fill_in_order(&pool, &mut items, &|i, x| {
                 std::thread::sleep(std::time::Duration::from_micros(50));
-                if std::thread::current().id() != caller {
+                if i == 17 * CHUNK + 3 {
                     panic!("worker fails on {i}");
                 }
                 *x = i;
@@ -293,7 +301,7 @@ mod tests {
         let ids = |lease: &Lease| lease.workers.iter().map(|w| w.thread().id()).collect::<Vec<_>>();
         let first = Lease::new(7);
         let workers = ids(&first);
-        assert_eq!(workers.len(), 6);
+        assert_eq!(workers.len(), 7);
         let other = Lease::new(7);
         assert!(ids(&other).iter().all(|id| !workers.contains(id)), "held: the second lease gets its own");
         drop(other);
