@@ -150,9 +150,17 @@ pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVe
     // poles is `(|cx|^(2/3) + |cy|^(2/3))³ / (wx - wy)² - r²` (Hölder). Where that is clearly
     // positive there is no root, and the search below would find none: skip it (the common
     // case for the speed circle of radius Vmax, which it made cost 0.5 µs a call).
+    // The cube roots cost more than the rest of this test, and mostly the cheap bounds
+    // `(|cx| + |cy|)² <= (|cx|^(2/3) + |cy|^(2/3))³ <= 2 (|cx| + |cy|)²` settle it (the ℓ^(2/3)
+    // quasi-norm is at least the ℓ¹ norm, and at most 2^(1/2) times it). They settle it as the
+    // closed form does except where the least value is within rounding of the threshold, a
+    // relative 1e-6 above r²: there the search finds f's minimum positive, so no root either.
     let d = wx - wy;
-    let least = (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3) / (d * d);
-    if least > r * r * (1.0 + 1e-6) {
+    let threshold = r * r * (1.0 + 1e-6);
+    let l1 = (cx.abs() + cy.abs()).powi(2) / (d * d);
+    let no_root = l1 > threshold
+        || (2.0 * l1 >= threshold && (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3) / (d * d) > threshold);
+    if no_root {
         return out;
     }
     let m = newton_bracketed(df, ddf, -k_hi, -k_lo);
@@ -192,6 +200,29 @@ mod tests {
             let (brute, at) = brute_min(&obj, 0.05);
             assert!(best <= brute + 1e-12, "target ({a}, {b}): exact {best} vs grid {brute} at {at}");
         }
+    }
+
+    #[test]
+    fn the_cheap_bounds_bracket_the_closed_form() {
+        // (|cx| + |cy|)² <= (|cx|^(2/3) + |cy|^(2/3))³ <= 2 (|cx| + |cy|)², equal at the ends.
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..10_000 {
+            let (cx, cy) =
+                ((next() - 0.5) * 10f64.powf(4.0 * next() - 2.0), (next() - 0.5) * 10f64.powf(4.0 * next() - 2.0));
+            let least = (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3);
+            let l1 = (cx.abs() + cy.abs()).powi(2);
+            assert!(l1 <= least * (1.0 + 1e-12) && least <= 2.0 * l1 * (1.0 + 1e-12), "({cx}, {cy}): {l1} {least}");
+        }
+        let (one, equal) = (0.3f64, 0.7f64);
+        let closed = |cx: f64, cy: f64| (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3);
+        assert!((closed(one, 0.0) - one * one).abs() < 1e-15, "one term: the lower bound");
+        assert!((closed(equal, -equal) - 2.0 * (2.0 * equal).powi(2)).abs() < 1e-12, "equal terms: the upper bound");
     }
 
     #[test]
