@@ -18,7 +18,7 @@ use std::cell::RefCell;
 use std::fmt;
 use std::ops::{Deref, DerefMut};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{Mutex, PoisonError};
+use std::sync::{Mutex, OnceLock, PoisonError};
 use std::thread::LocalKey;
 
 /// The most spare buffers a thread keeps of one type (more are freed).
@@ -33,6 +33,8 @@ pub const MIN_CAPACITY: usize = 64;
 pub trait Pooled: Sized + 'static {
     /// The thread-local pool.
     fn pool() -> &'static LocalKey<RefCell<Vec<Vec<Self>>>>;
+    /// The thread's other pool, kept aside while the first is in use ([`swap_pools`]).
+    fn parked() -> &'static LocalKey<RefCell<Vec<Vec<Self>>>>;
     /// What the planning threads need of this type ([`top_up`]).
     fn need() -> &'static Need;
 }
@@ -60,8 +62,24 @@ impl Default for Need {
     }
 }
 
-/// The top-up of every type that has had a buffer in a pool, in the order first pooled.
-static TOP_UPS: Mutex<Vec<fn()>> = Mutex::new(Vec::new());
+/// A listed type's top-up and swap of pools.
+type Listed = (fn(), fn());
+
+/// The most pooled types (the code declares about 30).
+const MAX_TYPES: usize = 256;
+
+/// The top-up and the swap of pools ([`swap_pools`]) of every type that has had a buffer made,
+/// in the order first made: the first [`LISTED`] entries. Read without a lock at the end of
+/// every job, so that a thread held up in a top-up never makes another wait for a lock.
+static TOP_UPS: [OnceLock<Listed>; MAX_TYPES] = [const { OnceLock::new() }; MAX_TYPES];
+static LISTED: AtomicUsize = AtomicUsize::new(0);
+/// Taken only to list a type.
+static LISTING: Mutex<()> = Mutex::new(());
+
+/// The entries listed so far.
+fn listed() -> impl Iterator<Item = &'static Listed> {
+    TOP_UPS[..LISTED.load(Ordering::Acquire).min(MAX_TYPES)].iter().filter_map(OnceLock::get)
+}
 
 /// Called by a planning thread after each job: for every pooled type, adds this thread's pool to
 /// what the planning threads need ([`Need`]), then makes the pool meet it, with as many spare
@@ -69,10 +87,31 @@ static TOP_UPS: Mutex<Vec<fn()>> = Mutex::new(Vec::new());
 /// Once the needs stop growing, a job on any planning thread allocates nothing for a robot
 /// whose lists were all met before on any of them: each list finds a spare buffer, and it fits.
 pub fn top_up() {
-    // Under the lock (no top-up registers a type, and a copy of the list would be allocated).
-    for f in TOP_UPS.lock().unwrap_or_else(PoisonError::into_inner).iter() {
+    for (f, _) in listed() {
         f();
     }
+}
+
+/// Swaps this thread's pools of every type with its parked ones: a thread that plans beside
+/// other work (the caller of a planning pool) keeps its planning lists apart, so that what it
+/// tops up to and publishes ([`top_up`]) is a planning job's, not the long lists of a whole
+/// crowd its other work holds. Called before and after each job; a type first made during the
+/// job had no buffer on this thread before it, so swapping it afterwards parks its planning
+/// buffers as well.
+pub fn swap_pools() {
+    for (_, f) in listed() {
+        f();
+    }
+}
+
+fn swap_one<T: Pooled>() {
+    let _ = T::pool().try_with(|a| {
+        let _ = T::parked().try_with(|b| {
+            if let (Ok(mut a), Ok(mut b)) = (a.try_borrow_mut(), b.try_borrow_mut()) {
+                std::mem::swap(&mut *a, &mut *b);
+            }
+        });
+    });
 }
 
 fn top_up_one<T: Pooled>() {
@@ -98,10 +137,16 @@ fn top_up_one<T: Pooled>() {
 #[inline(never)]
 fn register<T: Pooled>() {
     let need = T::need();
-    if !need.registered.load(Ordering::Relaxed) {
-        let mut top_ups = TOP_UPS.lock().unwrap_or_else(PoisonError::into_inner);
-        if !need.registered.swap(true, Ordering::Relaxed) {
-            top_ups.push(top_up_one::<T>);
+    if !need.registered.load(Ordering::Acquire) {
+        let _listing = LISTING.lock().unwrap_or_else(PoisonError::into_inner);
+        if !need.registered.load(Ordering::Relaxed) {
+            let n = LISTED.load(Ordering::Relaxed);
+            // More pooled types than the code declares cannot be: a type past the end would only
+            // go without top-ups, never wrong.
+            if n < MAX_TYPES && TOP_UPS[n].set((top_up_one::<T>, swap_one::<T>)).is_ok() {
+                LISTED.store(n + 1, Ordering::Release);
+            }
+            need.registered.store(true, Ordering::Release);
         }
     }
 }
@@ -117,6 +162,13 @@ macro_rules! pooled {
                             const { ::std::cell::RefCell::new(Vec::new()) };
                     }
                     &POOL
+                }
+                fn parked() -> &'static ::std::thread::LocalKey<::std::cell::RefCell<Vec<Vec<Self>>>> {
+                    ::std::thread_local! {
+                        static PARKED: ::std::cell::RefCell<Vec<Vec<$t>>> =
+                            const { ::std::cell::RefCell::new(Vec::new()) };
+                    }
+                    &PARKED
                 }
                 fn need() -> &'static $crate::scratch::Need {
                     static NEED: $crate::scratch::Need = $crate::scratch::Need::new();

@@ -10,8 +10,9 @@
 //! a list met once on either thread is never made again on the other. Steady state is then the
 //! second run of the same crowd on the same threads (a simulation that ends gives its planning
 //! threads to the next one with as many) after its 50 periods of warm-up, and every later run:
-//! what the first run needed, every planning thread has by then. This test counts three runs. On the first run alone the count is about 0.001 (one thread) and 0.002
-//! (two, with the top-ups) per robot-period.
+//! what the first run needed, every planning thread has by then. This test counts three runs.
+//! On the first run alone the count is about 0.0007 (one thread) and 0.0015 (two, with the
+//! top-ups) per robot-period.
 
 use bdmp::bench::ring_crowd;
 use bdmp::planner::Detail;
@@ -69,7 +70,7 @@ fn a_crowd_period_allocates_nothing_in_steady_state() {
     for threads in [1, 2] {
         let (first, first_bytes) = count(threads);
         println!("{threads} thread(s), first run: {first} allocations, {first_bytes} bytes in {PERIODS} periods");
-        // The first run's growth is rare and bounded: about 0.001-0.002 per robot-period.
+        // The first run's growth is rare and bounded: about 0.0007-0.0015 per robot-period.
         let per = first as f64 / (PERIODS * ROBOTS) as f64;
         assert!(per <= 0.005, "{threads} thread(s): {per:.4} allocations per robot-period on the first run");
         for run in 1..=3 {

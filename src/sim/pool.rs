@@ -1,11 +1,12 @@
 //! A persistent pool of planning threads.
 //!
-//! A crowd's period is planned by `threads` workers that live as long as the simulation (no
-//! thread is started per period), and then wait, idle, for the next simulation with as many
-//! threads ([`Lease`]); the calling thread waits for them. Only planning threads plan, so their
-//! reused working lists hold nothing but a period's lists, and after every job each tops its
-//! lists up to what any of them needed (`crate::scratch::top_up`): which robots a thread plans
-//! depends on timing, the buffers it holds do not. Work is shared, not split: the
+//! A crowd's period is planned by the calling thread and `threads - 1` workers that live as
+//! long as the simulation (no thread is started per period), and then wait, idle, for the next
+//! simulation with as many threads ([`Lease`]). Which robots a thread plans depends on timing,
+//! so after every job each thread tops its reused working lists up to what any of them needed
+//! (`crate::scratch::top_up`), the caller with its planning lists apart from those of its other
+//! work (`crate::scratch::swap_pools`): the buffers a thread holds do not depend on timing.
+//! Work is shared, not split: the
 //! robots are cut into chunks of [`CHUNK`] and every thread takes the next chunk from an atomic
 //! counter until none is left. A thread that the machine holds up (a busy core) takes fewer
 //! chunks, so the period waits at most for the chunk that thread holds, not for a fixed half of
@@ -54,8 +55,7 @@ impl Shared {
     }
 }
 
-/// Worker threads that run a closure while the calling thread waits (none where one thread
-/// plans: the caller runs it).
+/// Worker threads that run a closure together with the calling thread.
 pub(crate) struct Pool {
     shared: Arc<Shared>,
     workers: Vec<JoinHandle<()>>,
@@ -68,15 +68,14 @@ impl std::fmt::Debug for Pool {
 }
 
 impl Pool {
-    /// A pool of `threads` planning threads: as many workers, or none where `threads` is 1 (the
-    /// caller plans).
+    /// A pool of `threads` threads in all: the caller and `threads - 1` workers.
     pub(crate) fn new(threads: usize) -> Self {
         let shared = Arc::new(Shared {
             state: Mutex::new(State { job: None, generation: 0, running: 0, panic: None, shutdown: false }),
             start: Condvar::new(),
             done: Condvar::new(),
         });
-        let workers = (1..=if threads > 1 { threads } else { 0 })
+        let workers = (1..threads.max(1))
             .map(|k| {
                 let shared = Arc::clone(&shared);
                 std::thread::Builder::new()
@@ -88,13 +87,13 @@ impl Pool {
         Pool { shared, workers }
     }
 
-    /// The planning threads.
+    /// Threads in all, the caller's included.
     pub(crate) fn threads(&self) -> usize {
-        self.workers.len().max(1)
+        self.workers.len() + 1
     }
 
-    /// Calls `job` on every worker at once (on the caller where there are none) and returns when
-    /// all calls have returned. A panic in any of them is raised here.
+    /// Calls `job` on every thread of the pool at once (the caller's too) and returns when all
+    /// calls have returned. A panic in any of them is raised here.
     pub(crate) fn run(&self, job: &(dyn Fn() + Sync)) {
         if self.workers.is_empty() {
             job();
@@ -110,6 +109,10 @@ impl Pool {
             s.running = self.workers.len();
             self.shared.start.notify_all();
         }
+        crate::scratch::swap_pools();
+        let own = std::panic::catch_unwind(std::panic::AssertUnwindSafe(job));
+        crate::scratch::top_up();
+        crate::scratch::swap_pools();
         let mut s = self.shared.lock();
         while s.running > 0 {
             s = self.shared.done.wait(s).unwrap_or_else(PoisonError::into_inner);
@@ -117,6 +120,9 @@ impl Pool {
         s.job = None;
         let worker_panic = s.panic.take();
         drop(s);
+        if let Err(p) = own {
+            std::panic::resume_unwind(p);
+        }
         if let Some(p) = worker_panic {
             std::panic::resume_unwind(p);
         }
@@ -260,30 +266,26 @@ mod tests {
     }
 
     #[test]
-    fn the_workers_plan_and_the_caller_waits() {
+    fn the_workers_take_part() {
         let pool = Pool::new(2);
         let caller = std::thread::current().id();
         let mut ids = vec![caller; 400 * CHUNK];
         fill_in_order(&pool, &mut ids, &|_, id| {
-            std::thread::sleep(std::time::Duration::from_micros(50));
+            std::thread::sleep(std::time::Duration::from_micros(20));
             *id = std::thread::current().id();
         });
-        assert!(ids.iter().all(|&id| id != caller), "only the workers plan");
-        let workers: Vec<_> = pool.workers.iter().map(|w| w.thread().id()).collect();
-        assert!(workers.iter().all(|w| ids.contains(w)), "both workers planned some chunks");
-        let one = Pool::new(1);
-        fill_in_order(&one, &mut ids, &|_, id| *id = std::thread::current().id());
-        assert!(ids.iter().all(|&id| id == caller), "one thread: the caller plans");
+        assert!(ids.iter().any(|&id| id != caller), "a worker planned some chunks");
     }
 
     #[test]
     fn a_panic_in_a_worker_reaches_the_caller_and_the_pool_goes_on() {
         let pool = Pool::new(2);
+        let caller = std::thread::current().id();
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             let mut items = vec![0usize; 64 * CHUNK];
             fill_in_order(&pool, &mut items, &|i, x| {
                 std::thread::sleep(std::time::Duration::from_micros(50));
-                if i == 17 * CHUNK + 3 {
+                if std::thread::current().id() != caller {
                     panic!("worker fails on {i}");
                 }
                 *x = i;
@@ -295,13 +297,47 @@ mod tests {
         assert_eq!(items, vec![1, 2, 3, 4, 5], "still usable");
     }
 
+    /// A type no other test pools.
+    struct Probe(#[allow(dead_code)] u64);
+    crate::scratch::pooled!(Probe);
+
+    #[test]
+    fn the_callers_planning_lists_stay_apart_from_its_own() {
+        use crate::scratch::{Pooled, ScratchVec};
+        let capacities =
+            |p: &std::cell::RefCell<Vec<Vec<Probe>>>| p.borrow().iter().map(Vec::capacity).collect::<Vec<_>>();
+        let pool = Pool::new(2);
+        // The caller's other work has left a long list in its pool.
+        drop(ScratchVec::<Probe>::with_capacity(100_000));
+        let before = Probe::pool().with(capacities);
+        let caller = std::thread::current().id();
+        let planned_here = AtomicUsize::new(0);
+        let mut items = vec![0usize; 64 * CHUNK];
+        fill_in_order(&pool, &mut items, &|i, x| {
+            std::thread::sleep(std::time::Duration::from_micros(20));
+            let mut list: ScratchVec<Probe> = ScratchVec::new();
+            list.extend((0..3).map(Probe));
+            if std::thread::current().id() == caller {
+                planned_here.fetch_add(1, Ordering::Relaxed);
+            }
+            *x = i + list.len();
+        });
+        assert!(planned_here.load(Ordering::Relaxed) > 0, "the caller planned some");
+        assert_eq!(Probe::pool().with(capacities), before, "its own pool as it was");
+        let planning = Probe::parked().with(capacities);
+        assert!(
+            !planning.is_empty() && planning.iter().all(|&c| c < 100_000),
+            "its planning lists apart: {planning:?}"
+        );
+    }
+
     #[test]
     fn a_pool_given_back_is_lent_again() {
         // A thread count no other test uses, so that no other test takes the idle pool.
         let ids = |lease: &Lease| lease.workers.iter().map(|w| w.thread().id()).collect::<Vec<_>>();
         let first = Lease::new(7);
         let workers = ids(&first);
-        assert_eq!(workers.len(), 7);
+        assert_eq!(workers.len(), 6);
         let other = Lease::new(7);
         assert!(ids(&other).iter().all(|id| !workers.contains(id)), "held: the second lease gets its own");
         drop(other);
