@@ -14,6 +14,8 @@
 //! buffers held at once and largest buffer on any of them ([`Need`]), and every planning thread
 //! keeps that many spare buffers of that type, each that large. A list is then never longer than
 //! its buffer, nor a thread short of one, once every list has been met once on any thread.
+//! Other reused state of a planning thread (its perception buffer, whose pieces keep their
+//! lists) is topped up with the pools ([`list_top_up`]).
 use std::cell::RefCell;
 use std::fmt;
 use std::ops::{Deref, DerefMut};
@@ -65,11 +67,12 @@ impl Default for Need {
 /// A listed type's top-up and swap of pools.
 type Listed = (fn(), fn());
 
-/// The most pooled types (the code declares about 30).
+/// The most pooled types and other listed top-ups (the code declares about 30).
 const MAX_TYPES: usize = 256;
 
 /// The top-up and the swap of pools ([`swap_pools`]) of every type that has had a buffer made,
-/// in the order first made: the first [`LISTED`] entries. Read without a lock at the end of
+/// in the order first made, and of the other state listed ([`list_top_up`]): the first
+/// [`LISTED`] entries. Read without a lock at the end of
 /// every job, so that a thread held up in a top-up never makes another wait for a lock.
 static TOP_UPS: [OnceLock<Listed>; MAX_TYPES] = [const { OnceLock::new() }; MAX_TYPES];
 static LISTED: AtomicUsize = AtomicUsize::new(0);
@@ -136,17 +139,25 @@ fn top_up_one<T: Pooled>() {
 #[cold]
 #[inline(never)]
 fn register<T: Pooled>() {
-    let need = T::need();
-    if !need.registered.load(Ordering::Acquire) {
+    list_top_up(&T::need().registered, top_up_one::<T>, swap_one::<T>);
+}
+
+/// Lists a top-up of reused state other than a typed pool (a thread's perception buffer, whose
+/// pieces keep their lists): [`top_up`] calls `top_up` on every planning thread after every
+/// job, [`swap_pools`] calls `swap`, each on that thread's own state. `listed` marks it listed:
+/// later calls do nothing. List it before the first job that uses the state: a top-up then
+/// sees everything that state ever held.
+pub fn list_top_up(listed: &'static AtomicBool, top_up: fn(), swap: fn()) {
+    if !listed.load(Ordering::Acquire) {
         let _listing = LISTING.lock().unwrap_or_else(PoisonError::into_inner);
-        if !need.registered.load(Ordering::Relaxed) {
+        if !listed.load(Ordering::Relaxed) {
             let n = LISTED.load(Ordering::Relaxed);
-            // More pooled types than the code declares cannot be: a type past the end would only
-            // go without top-ups, never wrong.
-            if n < MAX_TYPES && TOP_UPS[n].set((top_up_one::<T>, swap_one::<T>)).is_ok() {
+            // More entries than the code lists cannot be: one past the end would only go without
+            // top-ups, never wrong.
+            if n < MAX_TYPES && TOP_UPS[n].set((top_up, swap)).is_ok() {
                 LISTED.store(n + 1, Ordering::Release);
             }
-            need.registered.store(true, Ordering::Release);
+            listed.store(true, Ordering::Release);
         }
     }
 }

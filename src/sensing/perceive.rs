@@ -9,6 +9,7 @@ use crate::model::{PerceivedObstacle, Perception};
 use crate::scratch::ScratchVec;
 use crate::world::Shape;
 use crate::Vec2;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A robot as others and its own planner see it at the start of a period.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,6 +80,43 @@ pub struct PerceptionBuffer {
     /// The latest perception.
     pub perception: Perception,
     spare: Vec<PerceivedObstacle>,
+}
+
+/// What the perception buffers that are topped up ([`PerceptionBuffer::top_up`]) need, shared
+/// by all of them: the most pieces one held, and the longest name, element list and robot name
+/// any of them had room for.
+static NEED: [AtomicUsize; 4] = [const { AtomicUsize::new(0) }; 4];
+
+impl PerceptionBuffer {
+    /// Adds what this buffer holds to what the buffers that are topped up need, then grows it to
+    /// meet that: as many pieces as any of them held, each with room for the longest name and
+    /// element list of any. A planning thread calls it after every job (through
+    /// `crate::scratch::top_up`): which robots a thread perceives depends on timing, and a thread
+    /// that had never perceived the most crowded robot would otherwise grow its buffer the first
+    /// time it did, whichever run that was. Its perception is left as it was.
+    pub fn top_up(&mut self) {
+        let PerceptionBuffer { perception, spare } = self;
+        let held = perception.obstacles.len() + spare.len();
+        let (name, elements) = perception
+            .obstacles
+            .iter()
+            .chain(spare.iter())
+            .fold((0, 0), |(n, e), o| (n.max(o.name.capacity()), e.max(o.elements.capacity())));
+        let has = [held, name, elements, perception.robot.capacity()];
+        let [pieces, name, elements, robot] =
+            std::array::from_fn(|k| NEED[k].fetch_max(has[k], Ordering::Relaxed).max(has[k]));
+        // `perceive_into` first puts every piece in `spare`, then as many in `obstacles` as it sees.
+        spare.reserve(pieces.saturating_sub(spare.len()));
+        perception.obstacles.reserve(pieces.saturating_sub(perception.obstacles.len()));
+        perception.robot.reserve(robot.saturating_sub(perception.robot.len()));
+        while perception.obstacles.len() + spare.len() < pieces {
+            spare.push(PerceivedObstacle::empty());
+        }
+        for o in perception.obstacles.iter_mut().chain(spare.iter_mut()) {
+            o.name.reserve(name.saturating_sub(o.name.len()));
+            o.elements.reserve(elements.saturating_sub(o.elements.len()));
+        }
+    }
 }
 
 /// As [`perceive`], into `buffer`, reusing its lists: once they have grown, nothing is
@@ -269,6 +307,85 @@ mod tests {
             obstacle_grid: &obstacle_grid,
         };
         perceive(&scene, 0, 1.5, 0.05, occlusion).obstacles.into_iter().map(|o| (o.name, o.is_robot)).collect()
+    }
+
+    /// Every buffer a perception buffer holds, as (address, capacity), sorted.
+    fn buffers(b: &PerceptionBuffer) -> Vec<(usize, usize)> {
+        let mut v = vec![
+            (b.perception.obstacles.as_ptr() as usize, b.perception.obstacles.capacity()),
+            (b.spare.as_ptr() as usize, b.spare.capacity()),
+            (b.perception.robot.as_ptr() as usize, b.perception.robot.capacity()),
+        ];
+        for o in b.perception.obstacles.iter().chain(&b.spare) {
+            v.push((o.name.as_ptr() as usize, o.name.capacity()));
+            v.push((o.elements.as_ptr() as usize, o.elements.capacity()));
+        }
+        v.sort_unstable();
+        v
+    }
+
+    #[test]
+    fn a_topped_up_buffer_perceives_what_another_thread_did_without_growing() {
+        // Robot 0, with a long name, in a ring of twelve with long names and under a zig-zag wall
+        // of twelve segments; robot 13 far away, with one neighbour.
+        let mut robots = vec![robot("the robot in the middle of the ring, named at length", 0.0, 0.0)];
+        robots.extend((0..12).map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 12.0;
+            robot(&format!("neighbour number {k} of the robot in the middle"), 0.9 * a.cos(), 0.9 * a.sin())
+        }));
+        robots.extend([robot("R", 50.0, 0.0), robot("S", 51.0, 0.0)]);
+        let wall =
+            Shape::Polyline((0..13).map(|k| Vec2::new(k as f64 * 0.1 - 0.6, 1.3 + 0.05 * (k % 2) as f64)).collect());
+        let obstacles =
+            [ObstacleView { name: "W", shape: &wall, origin: Vec2::ZERO, velocity: Vec2::ZERO, is_static: true }];
+        let robot_grid = SpatialGrid::build(
+            1.0,
+            robots.iter().enumerate().map(|(i, r)| (i, (r.position - Vec2::splat(0.3), r.position + Vec2::splat(0.3)))),
+        );
+        let obstacle_grid =
+            SpatialGrid::build(1.0, obstacles.iter().enumerate().map(|(i, o)| (i, o.shape.bounds(o.origin))));
+        let scene = SceneView {
+            time_s: 0.0,
+            robots: &robots,
+            obstacles: &obstacles,
+            robot_grid: &robot_grid,
+            obstacle_grid: &obstacle_grid,
+        };
+        std::thread::scope(|s| {
+            s.spawn(|| {
+                let mut b = PerceptionBuffer::default();
+                let seen = perceive_into(&scene, 0, 1.5, 0.05, false, &mut b);
+                assert!(seen.obstacles.len() >= 13, "the ring and the wall: {}", seen.obstacles.len());
+                assert!(
+                    seen.obstacles.iter().any(|o| o.elements.len() >= 10),
+                    "the wall in one piece of many segments"
+                );
+                b.top_up();
+            })
+            .join()
+            .expect("the crowded thread");
+        });
+        // Only the far robot so far, on each of two other threads: one tops up, one does not.
+        for top_up in [true, false] {
+            std::thread::scope(|s| {
+                s.spawn(|| {
+                    let mut b = PerceptionBuffer::default();
+                    assert_eq!(perceive_into(&scene, 13, 1.5, 0.05, false, &mut b).obstacles.len(), 1);
+                    if top_up {
+                        b.top_up();
+                    }
+                    let before = buffers(&b);
+                    perceive_into(&scene, 0, 1.5, 0.05, false, &mut b);
+                    if top_up {
+                        assert_eq!(buffers(&b), before, "topped up: no buffer made or grown");
+                    } else {
+                        assert_ne!(buffers(&b), before, "the control: without the top-up it grows");
+                    }
+                })
+                .join()
+                .expect("the far thread");
+            });
+        }
     }
 
     #[test]

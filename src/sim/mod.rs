@@ -9,5 +9,7 @@ mod state;
 
 pub use contact::{Contact, CONTACT_GAP_M, TOUCH_M};
 pub use metrics::{DecideTiming, Metrics, RobotMetrics, TimingHistogram, TurnSigns, TURN_THRESHOLD_FRACTION};
+#[doc(hidden)]
+pub use pool::{set_planners, Planners};
 pub use simulation::{PeriodOutput, SimError, Simulation};
 pub use state::{ObstacleInstance, RobotState};

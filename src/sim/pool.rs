@@ -14,7 +14,8 @@
 //! are bit-identical for every thread count: a robot's plan depends only on the scene at the
 //! period's start, never on which thread computed it or when.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicU8, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError};
 use std::thread::JoinHandle;
 
@@ -130,6 +131,7 @@ impl Pool {
 }
 
 fn worker(shared: &Shared) {
+    WORKER.with(|w| w.set(true));
     let mut seen = 0;
     loop {
         let job = {
@@ -221,17 +223,67 @@ impl Drop for Lease {
     }
 }
 
+/// A slice's start, shared by the threads that fill it.
+struct Items<T>(*mut T);
+// SAFETY: each chunk of the slice is handed to exactly one thread (`fill_chunks`).
+unsafe impl<T: Send> Sync for Items<T> {}
+
+/// Which threads of a pool take chunks in [`fill_in_order`] ([`set_planners`]).
+#[doc(hidden)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Planners {
+    /// Every thread, as it comes (always, outside tests).
+    All,
+    /// Only the calling thread; the workers still run every job, and top up after it.
+    CallerOnly,
+    /// Only the workers; the caller still runs every job, and tops up after it.
+    WorkersOnly,
+}
+
+static PLANNERS: AtomicU8 = AtomicU8::new(0);
+
+thread_local! {
+    /// Whether this thread is a pool's worker.
+    static WORKER: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Makes only some threads of every pool take chunks from now on: for tests of what a thread
+/// needs when the others did all the work before (`tests/allocations.rs`), which timing alone
+/// would bring about only now and then. Trajectories do not change (nor would they for any
+/// split of the work). Not for use otherwise: it slows the pools down.
+#[doc(hidden)]
+pub fn set_planners(planners: Planners) {
+    PLANNERS.store(planners as u8, Ordering::Relaxed);
+}
+
+/// Whether this thread takes chunks of a job of `pool`.
+fn takes_part(pool: &Pool) -> bool {
+    let worker = WORKER.with(Cell::get);
+    match PLANNERS.load(Ordering::Relaxed) {
+        1 => !worker,
+        2 => worker || pool.workers.is_empty(),
+        _ => true,
+    }
+}
+
 /// Calls `f(i, &mut items[i])` for every item, on the pool's threads in chunks of [`CHUNK`]
 /// taken in turn (each chunk by one thread), so that each item is refilled in place.
 pub(crate) fn fill_in_order<T: Send>(pool: &Pool, items: &mut [T], f: &(dyn Fn(usize, &mut T) + Sync)) {
-    struct Items<T>(*mut T);
-    // SAFETY: each chunk of the slice is handed to exactly one thread (below).
-    unsafe impl<T: Send> Sync for Items<T> {}
     let count = items.len();
     let base = Items(items.as_mut_ptr());
     let base = &base;
     let next = AtomicUsize::new(0);
-    let job = || loop {
+    let job = || {
+        if takes_part(pool) {
+            fill_chunks(&next, count, base, f);
+        }
+    };
+    pool.run(&job);
+}
+
+/// Takes chunks from `next` until none of the `count` items is left, calling `f` on each item.
+fn fill_chunks<T: Send>(next: &AtomicUsize, count: usize, base: &Items<T>, f: &(dyn Fn(usize, &mut T) + Sync)) {
+    loop {
         let chunk = next.fetch_add(1, Ordering::Relaxed);
         let start = chunk * CHUNK;
         if start >= count {
@@ -245,8 +297,7 @@ pub(crate) fn fill_in_order<T: Send>(pool: &Pool, items: &mut [T], f: &(dyn Fn(u
         for (k, item) in part.iter_mut().enumerate() {
             f(start + k, item);
         }
-    };
-    pool.run(&job);
+    }
 }
 
 #[cfg(test)]

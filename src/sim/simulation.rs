@@ -11,11 +11,28 @@ use crate::scratch::ScratchVec;
 use crate::sensing::{perceive_into, ObstacleView, PerceptionBuffer, RobotView, SceneView, SpatialGrid};
 use crate::Vec2;
 use std::cell::RefCell;
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 thread_local! {
-    /// This thread's perception, refilled for each robot it plans (its lists reused).
+    /// This thread's perception, refilled for each robot it plans (its lists reused), and topped
+    /// up after every job of a planning pool ([`PerceptionBuffer::top_up`]).
     static PERCEPTION: RefCell<PerceptionBuffer> = RefCell::new(PerceptionBuffer::default());
+}
+
+/// Lists the planning threads' perceptions for the top-ups after every job of a pool.
+fn list_perception_top_up() {
+    static LISTED: AtomicBool = AtomicBool::new(false);
+    // Only planning uses it, on the caller too: nothing to keep apart (`scratch::swap_pools`).
+    crate::scratch::list_top_up(&LISTED, top_up_perception, || {});
+}
+
+fn top_up_perception() {
+    let _ = PERCEPTION.try_with(|p| {
+        if let Ok(mut p) = p.try_borrow_mut() {
+            p.top_up();
+        }
+    });
 }
 
 /// Why a simulation cannot go on.
@@ -311,7 +328,10 @@ impl Simulation {
         let count = self.views.len();
         let mut decisions = ScratchVec::new();
         if count >= PARALLEL_MIN_ROBOTS && self.threads > 1 {
-            let pool = self.pool.get_or_insert_with(|| super::pool::Lease::new(self.threads));
+            let pool = self.pool.get_or_insert_with(|| {
+                list_perception_top_up();
+                super::pool::Lease::new(self.threads)
+            });
             // Each robot's plan into its own slot, in place: nothing allocated per chunk.
             let mut planned: ScratchVec<Option<(Decision, f64)>> = ScratchVec::new();
             planned.resize_with(count, || None);
