@@ -78,6 +78,12 @@ fn newton_bracketed(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, mut lo: f64
     x
 }
 
+/// `(|cx|^(2/3) + |cy|^(2/3))³`: times `1 / (wx - wy)²`, the least value of
+/// `(cx / (wx + μ))² + (cy / (wy + μ))²` between its poles (Hölder's inequality).
+fn holder_least(cx: f64, cy: f64) -> f64 {
+    (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3)
+}
+
 /// Every stationary point of `J` restricted to the circle `|p| = radius` (up to four, plus
 /// harmless extra circle points in degenerate cases). With `J = wx (x - a)² + wy (y - b)²`,
 /// Lagrange gives `p(μ) = (wx a / (wx + μ), wy b / (wy + μ))` with `|p(μ)| = radius`; the
@@ -158,8 +164,7 @@ pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVe
     let d = wx - wy;
     let threshold = r * r * (1.0 + 1e-6);
     let l1 = (cx.abs() + cy.abs()).powi(2) / (d * d);
-    let no_root = l1 > threshold
-        || (2.0 * l1 >= threshold && (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3) / (d * d) > threshold);
+    let no_root = l1 > threshold || (2.0 * l1 >= threshold && holder_least(cx, cy) / (d * d) > threshold);
     if no_root {
         return out;
     }
@@ -215,14 +220,16 @@ mod tests {
         for _ in 0..10_000 {
             let (cx, cy) =
                 ((next() - 0.5) * 10f64.powf(4.0 * next() - 2.0), (next() - 0.5) * 10f64.powf(4.0 * next() - 2.0));
-            let least = (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3);
+            let least = holder_least(cx, cy);
             let l1 = (cx.abs() + cy.abs()).powi(2);
             assert!(l1 <= least * (1.0 + 1e-12) && least <= 2.0 * l1 * (1.0 + 1e-12), "({cx}, {cy}): {l1} {least}");
         }
         let (one, equal) = (0.3f64, 0.7f64);
-        let closed = |cx: f64, cy: f64| (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3);
-        assert!((closed(one, 0.0) - one * one).abs() < 1e-15, "one term: the lower bound");
-        assert!((closed(equal, -equal) - 2.0 * (2.0 * equal).powi(2)).abs() < 1e-12, "equal terms: the upper bound");
+        assert!((holder_least(one, 0.0) - one * one).abs() < 1e-15, "one term: the lower bound");
+        assert!(
+            (holder_least(equal, -equal) - 2.0 * (2.0 * equal).powi(2)).abs() < 1e-12,
+            "equal terms: the upper bound"
+        );
     }
 
     #[test]
@@ -236,7 +243,7 @@ mod tests {
             let (lo, hi) = if wx < wy { (-wy, -wx) } else { (-wx, -wy) };
             let m = newton_bracketed(df, ddf, lo, hi);
             let d: f64 = wx - wy;
-            let least = (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3) / (d * d);
+            let least = holder_least(cx, cy) / (d * d);
             assert!((f(m) - least).abs() <= 1e-12 * least, "({a}, {b}): {} vs {least}", f(m));
         }
     }
