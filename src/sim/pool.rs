@@ -3,16 +3,17 @@
 //! A crowd's period is planned by the calling thread and `threads - 1` workers that live as
 //! long as the simulation (no thread is started per period), and then wait, idle, for the next
 //! simulation with as many threads ([`Lease`]). Which robots a thread plans depends on timing,
-//! so after every job each thread tops its reused working lists up to what any of them needed
-//! (`crate::scratch::top_up`), the caller with its planning lists apart from those of its other
-//! work (`crate::scratch::swap_pools`): the buffers a thread holds do not depend on timing.
-//! Work is shared, not split: the
-//! robots are cut into chunks of [`CHUNK`] and every thread takes the next chunk from an atomic
-//! counter until none is left. A thread that the machine holds up (a busy core) takes fewer
-//! chunks, so the period waits at most for the chunk that thread holds, not for a fixed half of
-//! the crowd. Each robot's result goes to its own slot ([`fill_in_order`]), so the trajectories
-//! are bit-identical for every thread count: a robot's plan depends only on the scene at the
-//! period's start, never on which thread computed it or when.
+//! so after every job it takes part in each thread tops its reused working lists up to what any
+//! of them needed (`crate::scratch::top_up`; a worker that missed jobs also before it starts),
+//! the caller with its planning lists apart from those of its other work
+//! (`crate::scratch::swap_pools`): the buffers a thread holds do not depend on timing. Work is
+//! shared, not split: the robots are cut into chunks of [`CHUNK`] and every thread takes the
+//! next chunk from an atomic counter until none is left. A thread that the machine holds up (a
+//! busy core) takes fewer chunks, so the period waits at most for the chunk that thread holds,
+//! not for a fixed half of the crowd, and not at all for a worker not yet woken when the caller
+//! has taken the last chunk. Each robot's result goes to its own slot ([`fill_in_order`]), so
+//! the trajectories are bit-identical for every thread count: a robot's plan depends only on
+//! the scene at the period's start, never on which thread computed it or when.
 
 use std::cell::Cell;
 use std::sync::atomic::{AtomicU8, AtomicUsize, Ordering};
@@ -29,14 +30,17 @@ pub(crate) const CHUNK: usize = 16;
 struct Job(*const (dyn Fn() + Sync));
 
 // SAFETY: the closure is `Sync`, and `Pool::run` does not return (so the borrow it erased
-// does not end) before every worker has finished calling it.
+// does not end) before every worker that took it has finished calling it; none takes it after
+// `Pool::run` has unset it.
 unsafe impl Send for Job {}
 
 struct State {
+    /// The current job, while a worker may still join it: `None` once the caller has done its
+    /// part (then every chunk is taken, and a worker that wakes only now has nothing to do).
     job: Option<Job>,
     /// Bumped for every job, so a worker runs each job once.
     generation: u64,
-    /// Workers still running the current job.
+    /// Workers that joined the current job and are still running it.
     running: usize,
     /// The first panic of a worker in the current job.
     panic: Option<Box<dyn std::any::Any + Send>>,
@@ -93,21 +97,25 @@ impl Pool {
         self.workers.len() + 1
     }
 
-    /// Calls `job` on every thread of the pool at once (the caller's too) and returns when all
-    /// calls have returned. A panic in any of them is raised here.
+    /// Calls `job` on the calling thread and on every worker that wakes before that call has
+    /// returned, at once, and returns when all those calls have returned: `job` must do all its
+    /// work on the threads that run it, so the caller's call must not return while any is left
+    /// untaken ([`fill_in_order`]'s takes chunks until none is left). A worker the machine has
+    /// not woken by then (a busy core) is not waited for. A panic in any call is raised here.
     pub(crate) fn run(&self, job: &(dyn Fn() + Sync)) {
         if self.workers.is_empty() {
             job();
             return;
         }
-        // SAFETY: only the lifetime is erased; the borrow outlives every use, because this
-        // function waits below until `running` is 0 (each worker decrements it after its call).
+        // SAFETY: only the lifetime is erased; the borrow outlives every use, because a worker
+        // takes the job only while it is set, and this function unsets it and then waits below
+        // until `running` is 0 (each worker that took it decrements it after its call).
         let erased: &'static (dyn Fn() + Sync) = unsafe { std::mem::transmute(job) };
         {
             let mut s = self.shared.lock();
             s.job = Some(Job(erased));
             s.generation += 1;
-            s.running = self.workers.len();
+            s.running = 0;
             self.shared.start.notify_all();
         }
         crate::scratch::swap_pools();
@@ -115,10 +123,12 @@ impl Pool {
         crate::scratch::top_up();
         crate::scratch::swap_pools();
         let mut s = self.shared.lock();
+        // Closed: a worker the machine has not woken yet (a busy core) is not waited for, only
+        // those still in it, each on the chunk it holds.
+        s.job = None;
         while s.running > 0 {
             s = self.shared.done.wait(s).unwrap_or_else(PoisonError::into_inner);
         }
-        s.job = None;
         let worker_panic = s.panic.take();
         drop(s);
         if let Err(p) = own {
@@ -132,6 +142,8 @@ impl Pool {
 
 fn worker(shared: &Shared) {
     WORKER.with(|w| w.set(true));
+    // The last job this worker took part in.
+    let mut joined = 0;
     let mut seen = 0;
     loop {
         let job = {
@@ -143,18 +155,24 @@ fn worker(shared: &Shared) {
                 return;
             }
             seen = s.generation;
+            if s.job.is_some() {
+                s.running += 1;
+            }
             s.job
         };
-        let result = job.map(|Job(f)| {
-            // SAFETY: `Pool::run` keeps the closure alive until this call returns (see `Job`).
-            let f = unsafe { &*f };
-            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
-            // Within the job, so the caller goes on only when every thread is ready for the next.
+        let Some(Job(f)) = job else { continue };
+        // A new worker, or one that missed jobs, tops up first: others needed more meanwhile.
+        if joined == 0 || joined + 1 != seen {
             crate::scratch::top_up();
-            result
-        });
+        }
+        joined = seen;
+        // SAFETY: `Pool::run` keeps the closure alive until this call returns (see `Job`).
+        let f = unsafe { &*f };
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+        // Within the job, so the caller goes on only when every thread in it is ready for the next.
+        crate::scratch::top_up();
         let mut s = shared.lock();
-        if let Some(Err(p)) = result {
+        if let Err(p) = result {
             s.panic.get_or_insert(p);
         }
         s.running -= 1;
@@ -276,6 +294,12 @@ pub(crate) fn fill_in_order<T: Send>(pool: &Pool, items: &mut [T], f: &(dyn Fn(u
     let job = || {
         if takes_part(pool) {
             fill_chunks(&next, count, base, f);
+        } else {
+            // Only in tests ([`set_planners`]): wait, as a thread that takes part does, until
+            // every chunk is taken (the caller would otherwise close the job first).
+            while next.load(Ordering::Relaxed) * CHUNK < count {
+                std::thread::yield_now();
+            }
         }
     };
     pool.run(&job);
@@ -399,6 +423,7 @@ mod tests {
         again.run(&|| {
             count.fetch_add(1, Ordering::Relaxed);
         });
-        assert_eq!(count.load(Ordering::Relaxed), 7, "a lent pool runs its job on every thread");
+        // The caller's call, and those of the workers woken before it returned.
+        assert!((1..=7).contains(&count.load(Ordering::Relaxed)), "a lent pool runs its job");
     }
 }
