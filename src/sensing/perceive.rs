@@ -270,6 +270,26 @@ mod tests {
         }
     }
 
+    /// The robot and obstacle indexes of a test scene (robots of radius 0.3 m).
+    fn grids(robots: &[RobotView], obstacles: &[ObstacleView<'_>]) -> (SpatialGrid, SpatialGrid) {
+        let robot_grid = SpatialGrid::build(
+            1.0,
+            robots.iter().enumerate().map(|(i, r)| (i, (r.position - Vec2::splat(0.3), r.position + Vec2::splat(0.3)))),
+        );
+        let obstacle_grid =
+            SpatialGrid::build(1.0, obstacles.iter().enumerate().map(|(i, o)| (i, o.shape.bounds(o.origin))));
+        (robot_grid, obstacle_grid)
+    }
+
+    /// A test scene at time 0 over `grids` ([`grids`]).
+    fn scene_at_zero<'a>(
+        robots: &'a [RobotView],
+        obstacles: &'a [ObstacleView<'a>],
+        grids: &'a (SpatialGrid, SpatialGrid),
+    ) -> SceneView<'a> {
+        SceneView { time_s: 0.0, robots, obstacles, robot_grid: &grids.0, obstacle_grid: &grids.1 }
+    }
+
     /// R1 at the origin, R2 1.2 m to its right; optionally a static wall between them (a
     /// segment from (0.6, y0) to (0.6, y1)) and a mover M beside R2.
     fn sensed(wall: Option<(f64, f64)>, occlusion: bool) -> Vec<(String, bool)> {
@@ -293,19 +313,8 @@ mod tests {
                 is_static: true,
             });
         }
-        let robot_grid = SpatialGrid::build(
-            1.0,
-            robots.iter().enumerate().map(|(i, r)| (i, (r.position - Vec2::splat(0.3), r.position + Vec2::splat(0.3)))),
-        );
-        let obstacle_grid =
-            SpatialGrid::build(1.0, obstacles.iter().enumerate().map(|(i, o)| (i, o.shape.bounds(o.origin))));
-        let scene = SceneView {
-            time_s: 0.0,
-            robots: &robots,
-            obstacles: &obstacles,
-            robot_grid: &robot_grid,
-            obstacle_grid: &obstacle_grid,
-        };
+        let grids = grids(&robots, &obstacles);
+        let scene = scene_at_zero(&robots, &obstacles, &grids);
         perceive(&scene, 0, 1.5, 0.05, occlusion).obstacles.into_iter().map(|o| (o.name, o.is_robot)).collect()
     }
 
@@ -338,19 +347,8 @@ mod tests {
             Shape::Polyline((0..13).map(|k| Vec2::new(k as f64 * 0.1 - 0.6, 1.3 + 0.05 * (k % 2) as f64)).collect());
         let obstacles =
             [ObstacleView { name: "W", shape: &wall, origin: Vec2::ZERO, velocity: Vec2::ZERO, is_static: true }];
-        let robot_grid = SpatialGrid::build(
-            1.0,
-            robots.iter().enumerate().map(|(i, r)| (i, (r.position - Vec2::splat(0.3), r.position + Vec2::splat(0.3)))),
-        );
-        let obstacle_grid =
-            SpatialGrid::build(1.0, obstacles.iter().enumerate().map(|(i, o)| (i, o.shape.bounds(o.origin))));
-        let scene = SceneView {
-            time_s: 0.0,
-            robots: &robots,
-            obstacles: &obstacles,
-            robot_grid: &robot_grid,
-            obstacle_grid: &obstacle_grid,
-        };
+        let grids = grids(&robots, &obstacles);
+        let scene = scene_at_zero(&robots, &obstacles, &grids);
         std::thread::scope(|s| {
             s.spawn(|| {
                 let mut b = PerceptionBuffer::default();
