@@ -258,7 +258,7 @@ pub enum Planners {
     WorkersOnly,
 }
 
-static PLANNERS: AtomicU8 = AtomicU8::new(0);
+static PLANNERS: AtomicU8 = AtomicU8::new(Planners::All as u8);
 
 thread_local! {
     /// Whether this thread is a pool's worker.
@@ -277,10 +277,13 @@ pub fn set_planners(planners: Planners) {
 /// Whether this thread takes chunks of a job of `pool`.
 fn takes_part(pool: &Pool) -> bool {
     let worker = WORKER.with(Cell::get);
-    match PLANNERS.load(Ordering::Relaxed) {
-        1 => !worker,
-        2 => worker || pool.workers.is_empty(),
-        _ => true,
+    let planners = PLANNERS.load(Ordering::Relaxed);
+    if planners == Planners::CallerOnly as u8 {
+        !worker
+    } else if planners == Planners::WorkersOnly as u8 {
+        worker || pool.workers.is_empty()
+    } else {
+        true
     }
 }
 
