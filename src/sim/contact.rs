@@ -204,6 +204,23 @@ pub(super) fn overlaps_at_end<'a>(
     any
 }
 
+/// Whether robot `r` overlaps at the end of the step one of the obstacles `near_obstacles`
+/// (`obstacle(k)`) or one of the robots `robots` (`robot(j)`), each robot tested from `r`'s
+/// side by [`overlaps_at_end`]'s test. With `robots` every robot of its candidates that may
+/// come that close, and each robot tested so, it finds at least what [`overlaps_at_end`] finds
+/// for any robot: a pair that one leaves to the other robot's side, the other's call tests
+/// from that side.
+pub(super) fn may_overlap_at_end<'a>(
+    r: &RobotBody,
+    near_obstacles: &[usize],
+    obstacle: impl Fn(usize) -> ObstacleBody<'a>,
+    robots: &[usize],
+    robot: impl Fn(usize) -> RobotBody,
+) -> bool {
+    near_obstacles.iter().any(|&k| obstacle_gap(r, &obstacle(k), 1.0).0 < 0.0)
+        || robots.iter().any(|&j| robot_gap(r, &robot(j), 1.0).0 < 0.0)
+}
+
 /// What resolving one event did to each robot involved: `(robot, first contact if new)`.
 pub(super) type Touched = Vec<(usize, Contact)>;
 

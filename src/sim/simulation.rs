@@ -1,7 +1,7 @@
 //! The simulation loop: every period each robot senses, plans (BDMP) and then tracks its
 //! plan at the control rate; obstacles move; clearances are measured on the true shapes.
 
-use super::contact::{earliest_contact, overlaps_at_end, resolve, Contact, ObstacleBody, Other, RobotBody, TOUCH_M};
+use super::contact::{earliest_contact, may_overlap_at_end, resolve, Contact, ObstacleBody, Other, RobotBody, TOUCH_M};
 use super::metrics::{Metrics, RobotMetrics, TimingHistogram};
 use super::state::{ObstacleInstance, RobotState};
 use crate::dynamics::{computed_torque, reference_at, tracking_control, PlantState, Reference};
@@ -129,7 +129,7 @@ pub struct Simulation {
     obstacle_index: SpatialGrid,
     near: Vec<(Vec<usize>, Vec<usize>)>,
     /// Each robot's states over the period's control steps ([`Simulation::track_ahead`]).
-    tracks: Vec<Vec<PlantState>>,
+    tracks: Vec<Track>,
     /// Each robot's first control step that the loop must take itself.
     first_stop: Vec<u32>,
     /// Whether the control steps run ahead ([`Simulation::track_ahead`]; else one at a time).
@@ -137,6 +137,38 @@ pub struct Simulation {
 }
 
 const ROBOT_ID_BASE: u64 = 1 << 40;
+
+/// One robot's states over a period's control steps, and how far from the first it goes.
+#[derive(Debug, Default)]
+struct Track {
+    /// The state at the period's start, then after each control step.
+    states: Vec<PlantState>,
+    /// At least the greatest distance of a state's position from the first's (finite states).
+    reach_m: f64,
+}
+
+impl Track {
+    /// Sets [`Track::reach_m`] from the states. `max` keeps the number of a NaN and a number:
+    /// the steps from a robot's first state that is not finite on are its own detection's to
+    /// stop at. The square root is correctly rounded, within the margin of
+    /// [`Track::gap_lower_bound`].
+    fn measure_reach(&mut self) {
+        let start = self.states.first().map_or(Vec2::ZERO, |s| s.position);
+        let reach_sq = self.states.iter().map(|s| (s.position - start).length_squared()).fold(0.0, f64::max);
+        self.reach_m = reach_sq.sqrt();
+    }
+
+    /// A lower bound on the gap between the bodies of radii `ra` and `rb` on tracks `a` and `b`
+    /// at every step where both are finite: the distance at the start less how far each goes
+    /// (the triangle inequality), less a margin far above the rounding of the positions and of
+    /// the contact search's and the metrics' gaps (a few units in the last place of the
+    /// coordinates).
+    fn gap_lower_bound(a: &Track, b: &Track, ra: f64, rb: f64) -> f64 {
+        let (pa, pb) = (a.states[0].position, b.states[0].position);
+        let scale = pa.abs().max_element() + pb.abs().max_element() + a.reach_m + b.reach_m + ra + rb;
+        (pa - pb).length() - a.reach_m - b.reach_m - ra - rb - (1e-9 + 1e-12 * scale)
+    }
+}
 
 /// Neighbours a robot's lists have room for from the start.
 const NEAR_ROOM: usize = 64;
@@ -447,11 +479,17 @@ impl Simulation {
     /// steps [`Simulation::step_period`]'s loop would take: each robot's own steps depend only on
     /// its reference and its state as long as no contact changes them. Three passes, each on the
     /// planning threads where the crowd has them: every robot's `n` control steps; the first
-    /// step at which a robot overlaps a candidate at the step's end (exactly when the contact
-    /// search would find one: [`overlaps_at_end`]) or its state is not finite; the metrics of
-    /// every step before the first such step of any robot. The robots are left at that step,
-    /// and its number is returned (`n`: the whole period), from which the loop goes on one step
-    /// at a time. The same operations on the same numbers as the loop: bit-identical.
+    /// step at which a robot may overlap a candidate at the step's end (wherever the contact
+    /// search would find an overlap, and perhaps, by rounding, at a step where it finds none:
+    /// [`may_overlap_at_end`]) or its state is not finite; the metrics of every step before the
+    /// first such step of any robot. The robots are left at that step, and its number is
+    /// returned (`n`: the whole period), from which the loop goes on one step at a time. The
+    /// same operations on the same numbers as the loop: bit-identical.
+    ///
+    /// Two robots whose gap is certainly not negative over the whole period
+    /// ([`Track::gap_lower_bound`]: the gap at the start less how far each goes) are not tested
+    /// at each step, and the metrics leave out a robot whose gap stays at least the least
+    /// clearance so far and at least [`TOUCH_M`]: neither changes what is found or measured.
     fn track_ahead(
         &mut self,
         references: &[Reference],
@@ -466,12 +504,12 @@ impl Simulation {
         let m = self.obstacles.len();
         let pool = self.pool.as_deref().filter(|_| count >= PARALLEL_MIN_ROBOTS && self.threads > 1);
         let (robots, halted, obstacles) = (&self.robots, &self.halted, &self.obstacles);
-        self.tracks.resize_with(count, Vec::new);
-        let integrate = |i: usize, track: &mut Vec<PlantState>| {
+        self.tracks.resize_with(count, Track::default);
+        let integrate = |i: usize, track: &mut Track| {
             let (r, reference) = (&robots[i], &references[i]);
             let mut state = r.state;
-            track.clear();
-            track.push(state);
+            track.states.clear();
+            track.states.push(state);
             for k in 0..n {
                 if halted[i] {
                     state.velocity = Vec2::ZERO;
@@ -481,22 +519,36 @@ impl Simulation {
                     let torque = computed_torque(&r.estimate, u, state.velocity);
                     state = r.plant.step(state, torque, dt);
                 }
-                track.push(state);
+                track.states.push(state);
             }
+            track.measure_reach();
         };
         for_each_robot(pool, &mut self.tracks, &integrate);
         let tracks = &self.tracks;
         let body = |j: usize, k: usize| RobotBody {
-            from: tracks[j][k].position,
-            to: tracks[j][k + 1].position,
-            velocity: tracks[j][k + 1].velocity,
+            from: tracks[j].states[k].position,
+            to: tracks[j].states[k + 1].position,
+            velocity: tracks[j].states[k + 1].velocity,
             radius_m: robots[j].radius_m,
             halted: halted[j],
         };
+        // Whether robots `i` and `j` are certainly at least `floor` apart over the whole period
+        // (false where the bound is not a number).
+        let stays_apart = |i: usize, j: usize, floor: f64| {
+            Track::gap_lower_bound(&tracks[i], &tracks[j], robots[i].radius_m, robots[j].radius_m) >= floor
+        };
         let detect = |i: usize, first: &mut u32| {
             *first = n;
+            // The other robots that can overlap this one at some step's end (a pair certainly
+            // apart never does), each tested from this robot's side: every pair the contact
+            // search tests from either side is tested from that side too, so a step is stopped
+            // at wherever the search would find an overlap (and perhaps, by rounding, at a step
+            // where it finds none: the loop then takes that step itself, the same bits).
+            let close: ScratchVec<usize> =
+                neighbours[i].1.iter().copied().filter(|&j| !stays_apart(i, j, 0.0)).collect();
+            let anything = !neighbours[i].0.is_empty() || !close.is_empty();
             for k in 0..n as usize {
-                let now = tracks[i][k + 1];
+                let now = tracks[i].states[k + 1];
                 let obstacle = |o: usize| ObstacleBody {
                     shape: &obstacles[o].shape,
                     from: timeline[k * m + o].0,
@@ -506,7 +558,7 @@ impl Simulation {
                 };
                 if !now.position.is_finite()
                     || !now.velocity.is_finite()
-                    || overlaps_at_end(i, &body(i, k), obstacle, |j| body(j, k), neighbours, |_| false)
+                    || anything && may_overlap_at_end(&body(i, k), &neighbours[i].0, obstacle, &close, |j| body(j, k))
                 {
                     *first = k as u32;
                     return;
@@ -519,16 +571,30 @@ impl Simulation {
         let gauge = Gauge { scenario: &self.scenario, robots, obstacles };
         let measure = |i: usize, a: &mut Accumulator| {
             let mut touching: ScratchVec<u64> = ScratchVec::new();
+            // A robot whose clearance from this one stays at least the least clearance so far
+            // and at least `TOUCH_M` over the whole period changes neither that least nor the
+            // contacts: it is left out (with no clearance yet, or none that is a number, none
+            // is).
+            let (near_obstacles, near_robots) = &neighbours[i];
+            let mut counted: ScratchVec<usize> = ScratchVec::new();
+            match a.min_clearance_m {
+                Some(least) if !least.is_nan() => {
+                    let floor = least.max(TOUCH_M);
+                    counted.extend(near_robots.iter().copied().filter(|&j| !stays_apart(i, j, floor)));
+                }
+                _ => counted.extend_from_slice(near_robots),
+            }
             for k in 0..ahead as usize {
                 let t = t0 + f64::from(k as u32 + 1) * dt;
                 let states = &timeline[(k + 1) * m..(k + 2) * m];
-                let step = Some((tracks[i][k], dt, false));
-                gauge.measure(i, a, &neighbours[i], t, states, step, |j| tracks[j][k + 1], &mut touching);
+                let step = Some((tracks[i].states[k], dt, false));
+                let state_of = |j: usize| tracks[j].states[k + 1];
+                gauge.measure(i, a, (near_obstacles, &counted), t, states, step, state_of, &mut touching);
             }
         };
         for_each_robot(pool, &mut self.acc, &measure);
         for (r, track) in self.robots.iter_mut().zip(tracks) {
-            r.state = track[ahead as usize];
+            r.state = track.states[ahead as usize];
         }
         ahead
     }
@@ -660,7 +726,16 @@ impl Simulation {
         let mut touching: ScratchVec<u64> = ScratchVec::new();
         for (i, near) in neighbours.iter().enumerate() {
             let step = step.map(|(before, dt)| (before[i], dt, self.struck[i]));
-            gauge.measure(i, &mut self.acc[i], near, t_s, states, step, |j| self.robots[j].state, &mut touching);
+            gauge.measure(
+                i,
+                &mut self.acc[i],
+                (&near.0, &near.1),
+                t_s,
+                states,
+                step,
+                |j| self.robots[j].state,
+                &mut touching,
+            );
         }
     }
 
@@ -720,7 +795,7 @@ impl Gauge<'_> {
         &self,
         i: usize,
         a: &mut Accumulator,
-        (near_obstacles, near_robots): &(Vec<usize>, Vec<usize>),
+        (near_obstacles, near_robots): (&[usize], &[usize]),
         t_s: f64,
         states: &[(Vec2, Vec2)],
         step: Option<(PlantState, f64, bool)>,
@@ -791,5 +866,92 @@ impl std::fmt::Debug for Simulation {
             .field("time_s", &self.time_s())
             .field("robots", &self.robots)
             .finish_non_exhaustive()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A generator of numbers in [0, 1) (xorshift), so the cases are the same on every run.
+    struct Numbers(u64);
+
+    impl Numbers {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// A track of 10 random steps of up to `step_m` from `start` (`along`: each step along that
+    /// unit vector, of a random length).
+    fn track(numbers: &mut Numbers, start: Vec2, step_m: f64, along: Option<Vec2>) -> Track {
+        let mut states = vec![PlantState { position: start, velocity: Vec2::ZERO }];
+        for _ in 0..10 {
+            let last = states[states.len() - 1].position;
+            let step = match along {
+                Some(u) => u * (step_m * numbers.next()),
+                None => Vec2::new(numbers.next() - 0.5, numbers.next() - 0.5) * (2.0 * step_m),
+            };
+            states.push(PlantState { position: last + step, velocity: step / 0.01 });
+        }
+        let mut t = Track { states, reach_m: f64::NAN };
+        t.measure_reach();
+        t
+    }
+
+    #[test]
+    fn the_gap_bound_is_below_every_gap_the_contact_search_and_the_metrics_compute() {
+        let mut numbers = Numbers(0x9e37_79b9_7f4a_7c15);
+        let mut close_calls = 0;
+        for case in 0..20_000 {
+            // Far from the origin too, where the coordinates' rounding is largest.
+            let scale = [1.0, 1e3, 1e5][case % 3];
+            let a_start = Vec2::new(numbers.next() - 0.5, numbers.next() - 0.5) * (2.0 * scale);
+            let step_m = 0.001 + 0.05 * numbers.next();
+            let (ra, rb) = (0.1 + 0.4 * numbers.next(), 0.1 + 0.4 * numbers.next());
+            // Half the cases head straight at each other, where the bound is tight (the least gap
+            // is the start's less both reaches, up to rounding), half wander.
+            let angle = std::f64::consts::TAU * numbers.next();
+            let toward = crate::geometry::unit(angle);
+            let head_on = case % 2 == 0;
+            let a = track(&mut numbers, a_start, step_m, head_on.then_some(toward));
+            // The other placed so that the bound is near zero: just apart, or just not.
+            let mut b = track(&mut numbers, Vec2::ZERO, step_m, head_on.then_some(-toward));
+            let apart = ra + rb + a.reach_m + b.reach_m + (numbers.next() - 0.2) * 1e-8;
+            let offset = a_start + toward * apart;
+            b.states.iter_mut().for_each(|s| s.position += offset);
+            b.measure_reach();
+            let bound = Track::gap_lower_bound(&a, &b, ra, rb);
+            let least = |f: &dyn Fn(usize) -> f64| (0..=10).map(f).fold(f64::INFINITY, f64::min);
+            // The metrics' clearance at each state.
+            let metrics = least(&|k| (b.states[k].position - a.states[k].position).length() - ra - rb);
+            assert!(bound <= metrics, "case {case}: bound {bound} above the metrics' least gap {metrics}");
+            // The contact search's test at each step's end, from either side.
+            for k in 0..10 {
+                let body = |t: &Track, r: f64| RobotBody {
+                    from: t.states[k].position,
+                    to: t.states[k + 1].position,
+                    velocity: t.states[k + 1].velocity,
+                    radius_m: r,
+                    halted: false,
+                };
+                let (ba, bb) = (body(&a, ra), body(&b, rb));
+                let no_obstacle = |_: usize| -> ObstacleBody<'static> { unreachable!("no obstacles listed") };
+                let overlaps = may_overlap_at_end(&ba, &[], no_obstacle, &[1], |_| bb)
+                    || may_overlap_at_end(&bb, &[], no_obstacle, &[0], |_| ba);
+                assert!(
+                    !(overlaps && bound >= 0.0),
+                    "case {case}, step {k}: an overlap where the bound {bound} says apart"
+                );
+            }
+            if bound.abs() < 1e-7 {
+                close_calls += 1;
+            }
+        }
+        // The cases test the bound where it matters: near zero, on both sides.
+        assert!(close_calls > 1000, "{close_calls} cases near zero");
     }
 }
