@@ -204,12 +204,12 @@ pub(super) fn overlaps_at_end<'a>(
     any
 }
 
-/// Whether robot `r` overlaps at the end of the step one of the obstacles `near_obstacles`
-/// (`obstacle(k)`) or one of the robots `robots` (`robot(j)`), each robot tested from `r`'s
-/// side by [`overlaps_at_end`]'s test. With `robots` every robot of its candidates that may
-/// come that close, and each robot tested so, it finds at least what [`overlaps_at_end`] finds
-/// for any robot: a pair that one leaves to the other robot's side, the other's call tests
-/// from that side.
+/// Whether robot `r` overlaps, at the end of the step, one of the obstacles `near_obstacles`
+/// (`obstacle(k)`) or one of the robots `robots` (`robot(j)`), every robot tested from `r`'s
+/// side with [`overlaps_at_end`]'s test (no pair is left to the other robot). Called for every
+/// robot with all of its candidates that may come that close, it finds every overlap that
+/// [`overlaps_at_end`] finds: a pair that one leaves to the other robot's call is tested by
+/// that robot's call here, from the same side.
 pub(super) fn may_overlap_at_end<'a>(
     r: &RobotBody,
     near_obstacles: &[usize],

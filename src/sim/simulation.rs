@@ -143,7 +143,8 @@ const ROBOT_ID_BASE: u64 = 1 << 40;
 struct Track {
     /// The state at the period's start, then after each control step.
     states: Vec<PlantState>,
-    /// At least the greatest distance of a state's position from the first's (finite states).
+    /// The greatest distance of a finite state's position from the first's, to rounding (which
+    /// the margin of [`Track::gap_lower_bound`] covers).
     reach_m: f64,
 }
 
@@ -905,7 +906,7 @@ mod tests {
     #[test]
     fn the_gap_bound_is_below_every_gap_the_contact_search_and_the_metrics_compute() {
         let mut numbers = Numbers(0x9e37_79b9_7f4a_7c15);
-        let mut close_calls = 0;
+        let mut near_zero = 0;
         for case in 0..20_000 {
             // Far from the origin too, where the coordinates' rounding is largest.
             let scale = [1.0, 1e3, 1e5][case % 3];
@@ -948,10 +949,10 @@ mod tests {
                 );
             }
             if bound.abs() < 1e-7 {
-                close_calls += 1;
+                near_zero += 1;
             }
         }
         // The cases test the bound where it matters: near zero, on both sides.
-        assert!(close_calls > 1000, "{close_calls} cases near zero");
+        assert!(near_zero > 1000, "{near_zero} cases near zero");
     }
 }
