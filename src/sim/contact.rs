@@ -165,11 +165,22 @@ pub(super) fn earliest_contact(
     best
 }
 
+/// Whether robot `r` overlaps obstacle `o` at the end of the step: the one test of
+/// [`overlaps_at_end`] and [`may_overlap_at_end`].
+fn overlaps_obstacle_at_end(r: &RobotBody, o: &ObstacleBody<'_>) -> bool {
+    obstacle_gap(r, o, 1.0).0 < 0.0
+}
+
+/// Whether robot `r` overlaps robot `other` at the end of the step, tested from `r`'s side:
+/// the one test of [`overlaps_at_end`] and [`may_overlap_at_end`].
+fn overlaps_robot_at_end(r: &RobotBody, other: &RobotBody) -> bool {
+    robot_gap(r, other, 1.0).0 < 0.0
+}
+
 /// The candidates of robot `i` (its body `r`) that overlap it at the end of the step, as
 /// [`earliest_contact`] tests them from robot `i`'s side (each pair of robots once), handed
 /// to `found` in order until it returns `false`; whether any was found. Bodies are given by
-/// index (`obstacle(k)`, `robot(j)`), so that a caller can test a step without building them
-/// all.
+/// index (`obstacle(k)`, `robot(j)`).
 pub(super) fn overlaps_at_end<'a>(
     i: usize,
     r: &RobotBody,
@@ -183,7 +194,7 @@ pub(super) fn overlaps_at_end<'a>(
     for &k in near_obstacles {
         // A halted robot is met only by what moves, unless something pushed it into a static
         // obstacle (a mover, or another pushed robot): then it is pushed out again.
-        if obstacle_gap(r, &obstacle(k), 1.0).0 < 0.0 {
+        if overlaps_obstacle_at_end(r, &obstacle(k)) {
             any = true;
             if !found(Other::Obstacle(k)) {
                 return true;
@@ -194,7 +205,7 @@ pub(super) fn overlaps_at_end<'a>(
         if j <= i && near.get(j).is_some_and(|n| n.1.contains(&i)) {
             continue;
         }
-        if robot_gap(r, &robot(j), 1.0).0 < 0.0 {
+        if overlaps_robot_at_end(r, &robot(j)) {
             any = true;
             if !found(Other::Robot(j)) {
                 return true;
@@ -206,7 +217,7 @@ pub(super) fn overlaps_at_end<'a>(
 
 /// Whether robot `r` overlaps, at the end of the step, one of the obstacles `near_obstacles`
 /// (`obstacle(k)`) or one of the robots `robots` (`robot(j)`), every robot tested from `r`'s
-/// side with [`overlaps_at_end`]'s test (no pair is left to the other robot). Called for every
+/// side with [`overlaps_at_end`]'s tests (no pair is left to the other robot). Called for every
 /// robot with all of its candidates that may come that close, it finds every overlap that
 /// [`overlaps_at_end`] finds: a pair that one leaves to the other robot's call is tested by
 /// that robot's call here, from the same side.
@@ -217,8 +228,8 @@ pub(super) fn may_overlap_at_end<'a>(
     robots: &[usize],
     robot: impl Fn(usize) -> RobotBody,
 ) -> bool {
-    near_obstacles.iter().any(|&k| obstacle_gap(r, &obstacle(k), 1.0).0 < 0.0)
-        || robots.iter().any(|&j| robot_gap(r, &robot(j), 1.0).0 < 0.0)
+    near_obstacles.iter().any(|&k| overlaps_obstacle_at_end(r, &obstacle(k)))
+        || robots.iter().any(|&j| overlaps_robot_at_end(r, &robot(j)))
 }
 
 /// What resolving one event did to each robot involved: `(robot, first contact if new)`.
