@@ -191,7 +191,7 @@ macro_rules! pooled {
 }
 pub(crate) use pooled;
 
-pooled!(usize, u32, u64, f64, bool, [f64; 2], crate::Vec2);
+pooled!(usize, u32, u64, u128, f64, bool, [f64; 2], crate::Vec2);
 
 /// An empty buffer from this thread's pool (new, with room for [`MIN_CAPACITY`] elements, where
 /// the pool is empty or gone).

@@ -14,7 +14,7 @@ use super::psi_bound::psi_bound;
 use super::record::{CandidateRecord, DecisionRecord, GoalRecord, GuardRecord, ObstacleRecord, WeightsRecord};
 use super::redesigned_angle::redesigned_tangent_angle;
 use super::relative_motion::{relative_angle_alpha, relative_velocity};
-use super::solver::{better, classify, solve, Candidates, DecisionSet};
+use super::solver::{better, classify, same_point, solve, Candidates, DecisionSet};
 use super::stopping_distance::stopping_distance;
 use super::tangent_angles::tangent_angles;
 use crate::geometry::{angle_of, perp, unit};
@@ -379,6 +379,7 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
         virtual_velocity,
         objective: &objective,
         constraints: &constraints,
+        ask_every_tie: false,
     });
     let mut guard_outcome = guard_view.as_ref().map(|view| view.filter(&mut solution.candidates, &mut choice));
     // The clearance fallback, and what it predicts for its point: the clearances of the braking
@@ -536,6 +537,9 @@ struct GuardView<'a> {
     virtual_velocity: bool,
     objective: &'a Objective,
     constraints: &'a [ObstacleConstraint],
+    /// Ask the guard of every tie of the solver's choice before it stands (the rule before
+    /// [`Candidates::avoid_ties_stand`], kept as the reference the tests check it against).
+    ask_every_tie: bool,
 }
 
 impl GuardView<'_> {
@@ -562,7 +566,17 @@ impl GuardView<'_> {
         if outcome.admitted.len() <= i {
             outcome.admitted.resize(i + 1, None);
         }
-        *outcome.admitted[i].get_or_insert_with(|| self.guard.allows(self.change_of(candidates.point(i))))
+        if let Some(known) = outcome.admitted[i] {
+            return known;
+        }
+        let p = candidates.point(i);
+        let admitted = match outcome.recent {
+            Some((q, admitted)) if same_point(q, p) => admitted,
+            _ => self.guard.allows(self.change_of(p)),
+        };
+        outcome.recent = Some((p, admitted));
+        outcome.admitted[i] = Some(admitted);
+        admitted
     }
 
     /// Rules out the candidates the guard does not admit, adds points on its boundary between
@@ -579,8 +593,13 @@ impl GuardView<'_> {
     /// the answer of a scan of every admitted candidate in order, which the added points then
     /// meet in order.
     fn filter(&self, candidates: &mut Candidates<'_>, choice: &mut Choice) -> GuardOutcome {
-        let mut outcome =
-            GuardOutcome { admitted: ScratchVec::new(), added: ScratchVec::new(), changed: false, braked: false };
+        let mut outcome = GuardOutcome {
+            admitted: ScratchVec::new(),
+            added: ScratchVec::new(),
+            changed: false,
+            braked: false,
+            recent: None,
+        };
         outcome.admitted.resize(candidates.listed(), None);
         // With only the candidates near the target listed (the first in order of cost), the walk
         // below ends among them where the first of `Ū_avoid` among them is admitted; else every
@@ -601,14 +620,20 @@ impl GuardView<'_> {
                 outcome.admitted.resize(candidates.listed(), None);
             }
         }
-        // Where the guard admits every candidate the solver chose its point of `Ū_avoid` among
-        // (its least J and the ties), the walk below stops at the first of them, refines
-        // nothing, and picks the solver's point again: it stands.
+        // Where the guard admits what the solver chose its point of `Ū_avoid` by (the first of
+        // its least J and ties in order of cost, and those its scan kept), the walk below stops
+        // at the first of them, refines nothing, and picks the solver's point again: it stands
+        // ([`Candidates::avoid_ties_stand`]).
         if choice.set == DecisionSet::Avoid {
-            if let Some(ties) = candidates.avoid_ties() {
-                if ties.iter().all(|&i| self.admits(candidates, &mut outcome, i)) {
-                    return outcome;
-                }
+            let stands = if self.ask_every_tie {
+                candidates
+                    .avoid_ties()
+                    .is_some_and(|ties| ties.iter().all(|&i| self.admits(candidates, &mut outcome, i)))
+            } else {
+                candidates.avoid_ties_stand(|i| self.admits(candidates, &mut outcome, i))
+            };
+            if stands {
+                return outcome;
             }
         }
         let mut removed: ScratchVec<usize> = ScratchVec::new();
@@ -710,6 +735,9 @@ struct GuardOutcome {
     changed: bool,
     /// Whether it made the robot brake.
     braked: bool,
+    /// The last point asked and the answer: a candidate at the same point, bit for bit, gets
+    /// the same (the guard's test is a function of the point alone).
+    recent: Option<(Vec2, bool)>,
 }
 
 /// Every candidate with its set, the guard's rejects set to none and its points added: the
@@ -978,6 +1006,23 @@ mod tests {
         assert_eq!(mover.dl_speed_mps, mover.relative_speed_mps);
     }
 
+    /// The guard applied to a decision space's candidates, as `decide_with` applies it.
+    fn view_of<'a>(
+        space: &'a DecisionSpace,
+        guard: &'a Guard,
+        frame: &'a DecisionFrame,
+        ask_every_tie: bool,
+    ) -> GuardView<'a> {
+        GuardView {
+            guard,
+            frame,
+            virtual_velocity: space.virtual_velocity,
+            objective: &space.objective,
+            constraints: &space.constraints,
+            ask_every_tie,
+        }
+    }
+
     /// The guard refines the candidates it rules out before the first it admits, in order of
     /// (set, J), and no others. Over robots met close by at many bearings, every added point
     /// lies on the segment from braking to one of those; and in some of the scenes a candidate
@@ -996,13 +1041,7 @@ mod tests {
                 let mut solution = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
                 let guard = guard_for(&p, &params).expect("a robot in sight");
                 let frame = DecisionFrame::along(space.planning_velocity, space.e_v, space.omega.radius);
-                let view = GuardView {
-                    guard: &guard,
-                    frame: &frame,
-                    virtual_velocity: space.virtual_velocity,
-                    objective: &space.objective,
-                    constraints: &space.constraints,
-                };
+                let view = view_of(&space, &guard, &frame, false);
                 // The candidates of each set in order of J, each with whether the guard admits it.
                 let c = &mut solution.candidates;
                 let order: Vec<usize> = (0..c.len()).filter_map(|k| c.nth_by_cost(k)).collect();
@@ -1044,6 +1083,140 @@ mod tests {
         assert!(told_apart > 0, "no scene where the two rules differ");
         assert!(refined > 0, "no scene where the guard refined anything");
         println!("{told_apart} of {scenes} scenes tell the rules apart; {refined} points added");
+    }
+
+    /// The guard's shortcut ([`Candidates::avoid_ties_stand`]) leaves every choice as asking
+    /// the guard of every tie does: the same point, set and cost, bit for bit, the same points
+    /// added and the same flags. Over flocks (robots around this one moving with it, exactly or
+    /// up to a perturbation, or all at rest; half of them mirrored about the line to the goal,
+    /// with a wall on one side), where many lines cross at one point and the solver's ties are
+    /// many. (In these scenes the guard admits all of a choice's ties or none, which lie within
+    /// rounding of one another: that the shortcut is right where it admits only some is
+    /// [`the_ties_shortcut_holds_for_any_admission_rule`]'s part.)
+    #[test]
+    fn the_guards_shortcut_over_the_ties_chooses_as_asking_of_every_tie() {
+        let params = PlannerParams::default();
+        let mut rng = crate::bench::Rng::new("shortcut", 0);
+        let mut next = move || rng.uniform(0.0, 1.0);
+        let (mut scenes, mut shortcut, mut many_ties) = (0, 0, 0);
+        let names: Vec<String> = (0..24).map(|k| format!("B{k}")).collect();
+        for case in 0..800 {
+            let p = flock(&mut next, &names, case);
+            let space = decision_space(&p, &params);
+            let guard = guard_for(&p, &params).expect("robots in sight");
+            let frame = DecisionFrame::along(space.planning_velocity, space.e_v, space.omega.radius);
+            let mut answers = Vec::new();
+            for ask_every_tie in [false, true] {
+                let view = view_of(&space, &guard, &frame, ask_every_tie);
+                let mut solution = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
+                if !ask_every_tie {
+                    if let Some(ties) = solution.candidates.avoid_ties() {
+                        many_ties += usize::from(ties.len() > 100);
+                        let c = &solution.candidates;
+                        shortcut += usize::from(c.avoid_ties_stand(|i| guard.allows(view.change_of(c.point(i)))));
+                    }
+                }
+                let mut choice = Choice { point: solution.point, cost: solution.cost, set: solution.set };
+                let outcome = view.filter(&mut solution.candidates, &mut choice);
+                let added: Vec<_> = outcome.added.iter().map(|&(q, set)| (q.x.to_bits(), q.y.to_bits(), set)).collect();
+                answers.push((
+                    [choice.point.x.to_bits(), choice.point.y.to_bits(), choice.cost.to_bits()],
+                    choice.set,
+                    added,
+                    outcome.changed,
+                    outcome.braked,
+                ));
+            }
+            assert_eq!(answers[0], answers[1], "case {case}");
+            scenes += 1;
+        }
+        assert_eq!(scenes, 800);
+        assert!(many_ties > 0, "no scene with more than 100 ties");
+        assert!(shortcut > 0, "no scene took the shortcut");
+        println!("{shortcut} of {scenes} scenes took the shortcut; {many_ties} with > 100 ties");
+    }
+
+    /// Flocks as [`the_guards_shortcut_over_the_ties_chooses_as_asking_of_every_tie`] has them:
+    /// robot R moving at `speed` (case by case in a random direction, or towards the goal with
+    /// every robot mirrored about that line and a wall on one side), 2 to 23 robots around it
+    /// moving with it up to a spread of 0 to 0.1 m/s.
+    fn flock(next: &mut impl FnMut() -> f64, names: &[String], case: usize) -> Perception {
+        let speed = [0.0, 0.2, 0.4, 0.5][case % 4];
+        let spread = [0.0, 1e-3, 1e-2, 0.1][case / 4 % 4];
+        let n = 2 + (next() * 22.0) as usize;
+        let mirrored = case % 2 == 1;
+        let velocity = if mirrored { Vec2::new(speed, 0.0) } else { unit(next() * std::f64::consts::TAU) * speed };
+        let mut robots: Vec<(&str, Vec2, Vec2)> = Vec::new();
+        while robots.len() < n {
+            let at = unit(next() * std::f64::consts::TAU) * (0.8 + 0.65 * next());
+            let v = velocity + unit(next() * std::f64::consts::TAU) * (spread * next());
+            robots.push((names[robots.len()].as_str(), at, v));
+            if mirrored && robots.len() < n {
+                robots.push((names[robots.len()].as_str(), Vec2::new(at.x, -at.y), Vec2::new(v.x, -v.y)));
+            }
+        }
+        let side = 0.45 + next();
+        let walls = [(Vec2::new(-2.0, side), Vec2::new(2.0, side))];
+        scene(velocity, if mirrored { &walls } else { &[] }, &robots)
+    }
+
+    /// What the guard's walk relies on where the shortcut stands, for any rule of admission,
+    /// not only the guard's: with the shortcut standing, the first candidate of `Ū_avoid` in
+    /// order of cost is admitted, and the best admitted one ([`Candidates::best`], the walk's
+    /// pick) is the solver's choice. Rules that admit about two candidates in three, by a hash
+    /// of the point, over flocks; in many cases they rule out a tie the shortcut does not ask
+    /// of (so that the test tells the shortcut from asking of every tie).
+    #[test]
+    fn the_ties_shortcut_holds_for_any_admission_rule() {
+        let params = PlannerParams::default();
+        let mut rng = crate::bench::Rng::new("any rule", 0);
+        let mut next = move || rng.uniform(0.0, 1.0);
+        let names: Vec<String> = (0..24).map(|k| format!("B{k}")).collect();
+        let (mut stood, mut told_apart) = (0, 0);
+        for case in 0..400 {
+            let p = flock(&mut next, &names, case);
+            let space = decision_space(&p, &params);
+            for rule in 0..8u64 {
+                let mut solution = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
+                if solution.set != DecisionSet::Avoid {
+                    break;
+                }
+                let admits = |q: Vec2| {
+                    let h = (q.x.to_bits() ^ q.y.to_bits().rotate_left(17) ^ rule.wrapping_mul(0x9e37_79b9_7f4a_7c15))
+                        .wrapping_mul(0xff51_afd7_ed55_8ccd);
+                    !(h >> 40).is_multiple_of(3)
+                };
+                let c = &mut solution.candidates;
+                if !c.avoid_ties_stand(|i| admits(c.point(i))) {
+                    continue;
+                }
+                stood += 1;
+                let ties = c.avoid_ties().expect("an avoid choice has ties").to_vec();
+                told_apart += usize::from(!ties.iter().all(|&i| admits(c.point(i))));
+                let mut k = 0;
+                let first = loop {
+                    let i = c.nth_by_cost(k).expect("one in Ū_avoid");
+                    if c.is_avoid(i) {
+                        break i;
+                    }
+                    k += 1;
+                };
+                assert!(
+                    admits(c.point(first)),
+                    "case {case}, rule {rule}: the first of Ū_avoid in order of cost ruled out"
+                );
+                let best = c.best(|c, i| c.is_avoid(i) && admits(c.point(i))).expect("an admitted one");
+                let (q, j) = (c.point(best), c.cost(best));
+                assert_eq!(
+                    [q.x.to_bits(), q.y.to_bits(), j.to_bits()],
+                    [solution.point.x.to_bits(), solution.point.y.to_bits(), solution.cost.to_bits()],
+                    "case {case}, rule {rule}: the walk would pick another point"
+                );
+            }
+        }
+        assert!(stood > 0, "the shortcut never stood");
+        assert!(told_apart > 0, "no case where the shortcut left out a tie the rule rules out");
+        println!("the shortcut stood {stood} times, {told_apart} of them with a tie ruled out");
     }
 
     /// A perception of robot R at the origin moving at `velocity`, with a static wall piece and

@@ -332,6 +332,15 @@ pub struct Candidates<'a> {
     /// Where the solver chose from `Ū_avoid`: the candidates its visit admitted, the least J of
     /// `Ū_avoid` and those within its tie window, in enumeration order ([`Candidates::best`]).
     avoid_ties: Option<ScratchVec<usize>>,
+    /// The last class computed and its point: a candidate at the same point, bit for bit (the
+    /// enumeration lists a point once per pair of lines crossing there, and many lines cross
+    /// at one point where the other robots move with this one), has the same class.
+    recent: Option<(Vec2, Known)>,
+}
+
+/// Whether two points are the same, bit for bit.
+pub(super) fn same_point(a: Vec2, b: Vec2) -> bool {
+    a.x.to_bits() == b.x.to_bits() && a.y.to_bits() == b.y.to_bits()
 }
 
 crate::scratch::pooled!(Known, DecisionLine);
@@ -367,24 +376,49 @@ fn cost_order(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
     // finds the first pair, and the runs are put in order from there.
     match packed.windows(2).position(|w| (w[0] ^ w[1]) & !low == 0) {
         None => order,
-        Some(first) => order_runs(order, &packed, first, low, |i| (key(i), total_order_key(points[i].y), i)),
+        Some(first) => order_runs(order, &packed, first, low, key, |i| points[i].y),
     }
 }
 
+/// Runs longer than this are put in order through one integer per candidate ([`order_runs`]).
+const LONG_RUN: usize = 16;
+
 /// Puts each run of `order` whose `packed` keys share their high bits (above `low`) in order of
-/// `full`, from position `from` on.
+/// (J, y, index), from position `from` on.
+///
+/// Within a run the J keys differ only in their low bits (below `low`, as many as an index
+/// needs), so one integer holds the whole order: those bits of J, then y's key (made unsigned
+/// keeping its order), then the index, each in its own bits (an index needs at most 32 and the
+/// three at most 128). Sorting those integers orders the run by (J, y, index), as sorting by
+/// the three keys does for a short run. (Where many lines cross at one point a run holds
+/// hundreds of candidates, whose y often differ only in the sign of zero.)
 fn order_runs(
     mut order: ScratchVec<u32>,
     packed: &[u64],
     mut from: usize,
     low: u64,
-    full: impl Fn(usize) -> (u64, i64, usize),
+    key: impl Fn(usize) -> u64,
+    y: impl Fn(usize) -> f64,
 ) -> ScratchVec<u32> {
+    let bits = u64::BITS - low.leading_zeros();
+    let mut run: Option<ScratchVec<u128>> = None;
     while from < packed.len() {
         let high = packed[from] & !low;
         let to = from + packed[from..].iter().take_while(|&&p| p & !low == high).count();
-        if to - from > 1 {
-            order[from..to].sort_unstable_by_key(|&i| full(i as usize));
+        if to - from > LONG_RUN {
+            let run = run.get_or_insert_with(ScratchVec::new);
+            run.clear();
+            run.extend(order[from..to].iter().map(|&i| {
+                let i = i as usize;
+                let y_key = total_order_key(y(i)) as u64 ^ (1 << 63);
+                (((key(i) & low) as u128) << (64 + bits)) | ((y_key as u128) << bits) | i as u128
+            }));
+            run.sort_unstable();
+            for (slot, &p) in order[from..to].iter_mut().zip(run.iter()) {
+                *slot = (p as u64 & low) as u32;
+            }
+        } else if to - from > 1 {
+            order[from..to].sort_unstable_by_key(|&i| (key(i as usize), total_order_key(y(i as usize)), i));
         }
         from = to;
     }
@@ -397,7 +431,7 @@ impl<'a> Candidates<'a> {
         let order = cost_order(&costs, &points);
         let mut known = ScratchVec::new();
         known.resize(points.len(), Known::Nothing);
-        Candidates { known, points, costs, order, constraints, partial: None, avoid_ties: None }
+        Candidates { known, points, costs, order, constraints, partial: None, avoid_ties: None, recent: None }
     }
 
     /// Lists every candidate where only those near the target were ([`enumerate_near`]); the
@@ -468,8 +502,15 @@ impl<'a> Candidates<'a> {
     pub fn is_avoid(&mut self, i: usize) -> bool {
         if self.known[i] == Known::Nothing {
             let p = self.points[i];
-            self.known[i] =
-                if self.constraints.iter().all(|c| c.allows_avoid(p)) { Known::Avoid } else { Known::NotAvoid };
+            self.known[i] = match self.recent {
+                Some((q, known)) if same_point(q, p) => known,
+                _ => {
+                    let avoid = self.constraints.iter().all(|c| c.allows_avoid(p));
+                    let known = if avoid { Known::Avoid } else { Known::NotAvoid };
+                    self.recent = Some((p, known));
+                    known
+                }
+            };
         }
         self.known[i] == Known::Avoid
     }
@@ -481,8 +522,15 @@ impl<'a> Candidates<'a> {
         }
         if self.known[i] == Known::NotAvoid {
             let p = self.points[i];
-            self.known[i] =
-                if self.constraints.iter().all(|c| c.allows_safe(p)) { Known::Safe } else { Known::Neither };
+            self.known[i] = match self.recent {
+                Some((q, known)) if same_point(q, p) && known != Known::NotAvoid => known,
+                _ => {
+                    let safe = self.constraints.iter().all(|c| c.allows_safe(p));
+                    let known = if safe { Known::Safe } else { Known::Neither };
+                    self.recent = Some((p, known));
+                    known
+                }
+            };
         }
         (self.known[i] == Known::Safe).then_some(DecisionSet::Safe)
     }
@@ -522,6 +570,48 @@ impl<'a> Candidates<'a> {
     /// not choose from `Ū_avoid`, or the candidates have been listed since.
     pub fn avoid_ties(&self) -> Option<&[usize]> {
         self.avoid_ties.as_ref().map(|t| &t[..])
+    }
+
+    /// Whether a guard `admits` leaves the solver's choice from `Ū_avoid` as it is: whether the
+    /// guard's walk (`GuardView::filter`) would stop at its first candidate and pick it again.
+    /// Asks `admits` of only some of the ties ([`Candidates::avoid_ties`]) where they lie within
+    /// one tie window of their least J: the first of them in order of cost and each that the
+    /// scan of the ties in enumeration order keeps at some step (it is the same answer as
+    /// asking of every tie, and where many lines cross at one point the ties are hundreds of
+    /// copies of it). Else it asks of every tie, and true means that all are admitted.
+    ///
+    /// Why the shortcut is sound. Let `M` be the ties, `K ⊆ M` the candidates the scan of `M`
+    /// keeps at some step, and `A` the admitted. The guard's visit of `Ū_avoid ∩ A` in order of
+    /// cost ([`Candidates::best`]) meets `M` in the same order and stops no later than the
+    /// solver's visit (its last admitted J is never above the solver's, and the tie window
+    /// only widens as that J grows), so its members are within `M ∩ A`. Once it admits one,
+    /// its last admitted J is at least the least J of `M`, and every J of `M` within the window
+    /// of that least J is within the window of any larger one (the difference is no larger,
+    /// rounding being monotone, and the tolerance is the same, both taken at the larger J), so
+    /// it reaches every member of `M`: its members are `M ∩ A ⊇ K`. A scan of any `S` with
+    /// `K ⊆ S ⊆ M` ends where the scan of `M` does: a candidate of `M` not in `K` takes no
+    /// one's place there, so leaving it out changes no step. And with the first of `M` in
+    /// order of cost admitted, the walk stops there, refines nothing and adds no point.
+    pub fn avoid_ties_stand(&self, mut admits: impl FnMut(usize) -> bool) -> bool {
+        let Some(ties) = self.avoid_ties.as_ref() else { return false };
+        let least = ties.iter().map(|&i| self.costs[i]).fold(f64::INFINITY, f64::min);
+        if ties.is_empty() || !ties.iter().all(|&i| within_tie_window(least, self.costs[i])) {
+            return ties.iter().all(|&i| admits(i));
+        }
+        let key = |i: usize| (total_order_key(self.costs[i]), total_order_key(self.points[i].y), i);
+        if !ties.iter().copied().min_by_key(|&i| key(i)).is_some_and(&mut admits) {
+            return false;
+        }
+        let mut kept: Option<usize> = None;
+        for &i in ties.iter() {
+            if kept.is_none_or(|b| better((self.costs[i], self.points[i]), (self.costs[b], self.points[b]))) {
+                if !admits(i) {
+                    return false;
+                }
+                kept = Some(i);
+            }
+        }
+        true
     }
 
     /// [`Candidates::best`], and the admitted candidates it chose among, in enumeration order.
@@ -656,7 +746,8 @@ mod tests {
     #[test]
     fn the_cost_order_is_that_of_j_then_y_then_index() {
         // J from a few values, each moved by 0 to 69 units in its last place (so that runs of
-        // equal high bits hold unequal J), y with ties, at sizes either side of a power of two.
+        // equal high bits hold unequal J), y with ties and both signs of zero, at sizes either
+        // side of a power of two.
         let mut seed = 0x2545_f491_4f6c_dd1d_u64;
         let mut next = |m: u64| {
             seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
@@ -666,7 +757,7 @@ mod tests {
             let bases: [f64; 6] = [0.0, 1e-20, 2.5e-18, 0.37, 0.37 + 1e-12, 4.0];
             let costs: Vec<f64> =
                 (0..n).map(|_| f64::from_bits(bases[next(6) as usize].to_bits() + next(70) * (next(3) / 2))).collect();
-            let points: Vec<Vec2> = (0..n).map(|_| Vec2::new(0.0, [-0.5, 0.0, 0.25][next(3) as usize])).collect();
+            let points: Vec<Vec2> = (0..n).map(|_| Vec2::new(0.0, [-0.5, -0.0, 0.0, 0.25][next(4) as usize])).collect();
             let mut expected: Vec<u32> = (0..n as u32).collect();
             expected.sort_by(|&a, &b| {
                 let (a, b) = (a as usize, b as usize);
