@@ -6,7 +6,7 @@
 mod crowd;
 mod families;
 
-pub use crowd::{decide_perception, ring_crowd};
+pub use crowd::{decide_perception, flock_perception, ring_crowd};
 pub use families::{case_text, Rng, FAMILIES};
 
 use crate::model::PlannerKind;
