@@ -14,7 +14,7 @@ use super::psi_bound::psi_bound;
 use super::record::{CandidateRecord, DecisionRecord, GoalRecord, GuardRecord, ObstacleRecord, WeightsRecord};
 use super::redesigned_angle::redesigned_tangent_angle;
 use super::relative_motion::{relative_angle_alpha, relative_velocity};
-use super::solver::{better, classify, same_point, solve, Candidates, DecisionSet};
+use super::solver::{better, classify, same_point, solve, Candidates, DecisionSet, MANY_CANDIDATES};
 use super::stopping_distance::stopping_distance;
 use super::tangent_angles::tangent_angles;
 use crate::geometry::{angle_of, perp, unit};
@@ -574,7 +574,9 @@ impl GuardView<'_> {
             Some((q, admitted)) if same_point(q, p) => admitted,
             _ => self.guard.allows(self.change_of(p)),
         };
-        outcome.recent = Some((p, admitted));
+        if candidates.listed() >= MANY_CANDIDATES {
+            outcome.recent = Some((p, admitted));
+        }
         outcome.admitted[i] = Some(admitted);
         admitted
     }
@@ -684,7 +686,14 @@ impl GuardView<'_> {
                     if want == DecisionSet::Avoid {
                         c.is_avoid(i) && self.admits(c, outcome, i)
                     } else {
-                        !c.is_avoid(i) && self.admits(c, outcome, i) && c.class(i) == Some(want)
+                        // The cheaper test first: the class where it is known (in an emergency
+                        // every class is), else the guard's (both are pure, so the order does
+                        // not change the answer).
+                        !c.is_avoid(i)
+                            && match c.known_class(i) {
+                                Some(class) => class == Some(want) && self.admits(c, outcome, i),
+                                None => self.admits(c, outcome, i) && c.class(i) == Some(want),
+                            }
                     }
                 })
                 .map(|i| (candidates.cost(i), candidates.point(i)));
@@ -735,8 +744,9 @@ struct GuardOutcome {
     changed: bool,
     /// Whether it made the robot brake.
     braked: bool,
-    /// The last point asked and the answer: a candidate at the same point, bit for bit, gets
-    /// the same (the guard's test is a function of the point alone).
+    /// The last point asked and the answer, where there are many candidates
+    /// ([`MANY_CANDIDATES`]): a candidate at the same point, bit for bit, gets the same (the
+    /// guard's test is a function of the point alone).
     recent: Option<(Vec2, bool)>,
 }
 

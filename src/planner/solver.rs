@@ -332,11 +332,16 @@ pub struct Candidates<'a> {
     /// Where the solver chose from `Ū_avoid`: the candidates its visit admitted, the least J of
     /// `Ū_avoid` and those within its tie window, in enumeration order ([`Candidates::best`]).
     avoid_ties: Option<ScratchVec<usize>>,
-    /// The last class computed and its point: a candidate at the same point, bit for bit (the
-    /// enumeration lists a point once per pair of lines crossing there, and many lines cross
-    /// at one point where the other robots move with this one), has the same class.
-    recent: Option<(Vec2, Known)>,
+    /// Where there are at least [`MANY_CANDIDATES`], the candidate whose class was computed last
+    /// (`u32::MAX`: none): a candidate at the same point, bit for bit (the enumeration lists a
+    /// point once per pair of lines crossing there, and many lines cross at one point where
+    /// the other robots move with this one), has the same class.
+    recent: u32,
 }
+
+/// From this many candidates on, the last class computed (and the guard's last answer) is kept
+/// for a candidate at the same point.
+pub(super) const MANY_CANDIDATES: usize = 64;
 
 /// Whether two points are the same, bit for bit.
 pub(super) fn same_point(a: Vec2, b: Vec2) -> bool {
@@ -376,7 +381,7 @@ fn cost_order(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
     // finds the first pair, and the runs are put in order from there.
     match packed.windows(2).position(|w| (w[0] ^ w[1]) & !low == 0) {
         None => order,
-        Some(first) => order_runs(order, &packed, first, low, key, |i| points[i].y),
+        Some(first) => order_runs(order, &packed, first, low, |i| (key(i), total_order_key(points[i].y), i)),
     }
 }
 
@@ -397,32 +402,37 @@ fn order_runs(
     packed: &[u64],
     mut from: usize,
     low: u64,
-    key: impl Fn(usize) -> u64,
-    y: impl Fn(usize) -> f64,
+    full: impl Fn(usize) -> (u64, i64, usize),
 ) -> ScratchVec<u32> {
-    let bits = u64::BITS - low.leading_zeros();
-    let mut run: Option<ScratchVec<u128>> = None;
     while from < packed.len() {
         let high = packed[from] & !low;
         let to = from + packed[from..].iter().take_while(|&&p| p & !low == high).count();
         if to - from > LONG_RUN {
-            let run = run.get_or_insert_with(ScratchVec::new);
-            run.clear();
-            run.extend(order[from..to].iter().map(|&i| {
-                let i = i as usize;
-                let y_key = total_order_key(y(i)) as u64 ^ (1 << 63);
-                (((key(i) & low) as u128) << (64 + bits)) | ((y_key as u128) << bits) | i as u128
-            }));
-            run.sort_unstable();
-            for (slot, &p) in order[from..to].iter_mut().zip(run.iter()) {
-                *slot = (p as u64 & low) as u32;
-            }
+            order_long_run(&mut order[from..to], low, &full);
         } else if to - from > 1 {
-            order[from..to].sort_unstable_by_key(|&i| (key(i as usize), total_order_key(y(i as usize)), i));
+            order[from..to].sort_unstable_by_key(|&i| full(i as usize));
         }
         from = to;
     }
     order
+}
+
+/// Puts a long run (see [`order_runs`]) in order through one `u128` per candidate.
+#[inline(never)]
+fn order_long_run(run: &mut [u32], low: u64, full: &impl Fn(usize) -> (u64, i64, usize)) {
+    let bits = u64::BITS - low.leading_zeros();
+    let mut keys: ScratchVec<u128> = run
+        .iter()
+        .map(|&i| {
+            let (j_key, y_key, i) = full(i as usize);
+            let y_key = y_key as u64 ^ (1 << 63);
+            (((j_key & low) as u128) << (64 + bits)) | ((y_key as u128) << bits) | i as u128
+        })
+        .collect();
+    keys.sort_unstable();
+    for (slot, &k) in run.iter_mut().zip(keys.iter()) {
+        *slot = (k as u64 & low) as u32;
+    }
 }
 
 impl<'a> Candidates<'a> {
@@ -431,7 +441,7 @@ impl<'a> Candidates<'a> {
         let order = cost_order(&costs, &points);
         let mut known = ScratchVec::new();
         known.resize(points.len(), Known::Nothing);
-        Candidates { known, points, costs, order, constraints, partial: None, avoid_ties: None, recent: None }
+        Candidates { known, points, costs, order, constraints, partial: None, avoid_ties: None, recent: u32::MAX }
     }
 
     /// Lists every candidate where only those near the target were ([`enumerate_near`]); the
@@ -498,18 +508,33 @@ impl<'a> Candidates<'a> {
         self.costs[i]
     }
 
+    /// What is known of the class of the candidate computed last, where it lies at `p` (bit for
+    /// bit) and there are many candidates; `i` becomes the one computed last.
+    #[inline]
+    fn recall(&mut self, i: usize, p: Vec2) -> Known {
+        if self.points.len() < MANY_CANDIDATES {
+            return Known::Nothing;
+        }
+        let last = std::mem::replace(&mut self.recent, i as u32) as usize;
+        match self.points.get(last) {
+            Some(&q) if same_point(q, p) => self.known[last],
+            _ => Known::Nothing,
+        }
+    }
+
     /// Whether candidate `i` is in `Ū_avoid` (the cheap half of its class).
     pub fn is_avoid(&mut self, i: usize) -> bool {
         if self.known[i] == Known::Nothing {
             let p = self.points[i];
-            self.known[i] = match self.recent {
-                Some((q, known)) if same_point(q, p) => known,
-                _ => {
-                    let avoid = self.constraints.iter().all(|c| c.allows_avoid(p));
-                    let known = if avoid { Known::Avoid } else { Known::NotAvoid };
-                    self.recent = Some((p, known));
-                    known
+            self.known[i] = match self.recall(i, p) {
+                Known::Nothing => {
+                    if self.constraints.iter().all(|c| c.allows_avoid(p)) {
+                        Known::Avoid
+                    } else {
+                        Known::NotAvoid
+                    }
                 }
+                known => known,
             };
         }
         self.known[i] == Known::Avoid
@@ -522,17 +547,28 @@ impl<'a> Candidates<'a> {
         }
         if self.known[i] == Known::NotAvoid {
             let p = self.points[i];
-            self.known[i] = match self.recent {
-                Some((q, known)) if same_point(q, p) && known != Known::NotAvoid => known,
+            self.known[i] = match self.recall(i, p) {
+                known @ (Known::Safe | Known::Neither) => known,
                 _ => {
-                    let safe = self.constraints.iter().all(|c| c.allows_safe(p));
-                    let known = if safe { Known::Safe } else { Known::Neither };
-                    self.recent = Some((p, known));
-                    known
+                    if self.constraints.iter().all(|c| c.allows_safe(p)) {
+                        Known::Safe
+                    } else {
+                        Known::Neither
+                    }
                 }
             };
         }
         (self.known[i] == Known::Safe).then_some(DecisionSet::Safe)
+    }
+
+    /// Candidate `i`'s class where it is known already (`None`: not yet computed).
+    pub fn known_class(&self, i: usize) -> Option<Option<DecisionSet>> {
+        match self.known[i] {
+            Known::Nothing | Known::NotAvoid => None,
+            Known::Avoid => Some(Some(DecisionSet::Avoid)),
+            Known::Safe => Some(Some(DecisionSet::Safe)),
+            Known::Neither => Some(None),
+        }
     }
 
     /// Every candidate with its class, in enumeration order.
@@ -594,6 +630,9 @@ impl<'a> Candidates<'a> {
     /// order of cost admitted, the walk stops there, refines nothing and adds no point.
     pub fn avoid_ties_stand(&self, mut admits: impl FnMut(usize) -> bool) -> bool {
         let Some(ties) = self.avoid_ties.as_ref() else { return false };
+        if let [only] = ties[..] {
+            return admits(only);
+        }
         let least = ties.iter().map(|&i| self.costs[i]).fold(f64::INFINITY, f64::min);
         if ties.is_empty() || !ties.iter().all(|&i| within_tie_window(least, self.costs[i])) {
             return ties.iter().all(|&i| admits(i));
