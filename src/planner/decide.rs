@@ -1016,6 +1016,15 @@ mod tests {
         assert_eq!(mover.dl_speed_mps, mover.relative_speed_mps);
     }
 
+    /// Uniform numbers in [0, 1) from `seed` (a linear congruential generator: the planner's
+    /// layer may not use `bench::Rng`).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// The guard applied to a decision space's candidates, as `decide_with` applies it.
     fn view_of<'a>(
         space: &'a DecisionSpace,
@@ -1106,8 +1115,7 @@ mod tests {
     #[test]
     fn the_guards_shortcut_over_the_ties_chooses_as_asking_of_every_tie() {
         let params = PlannerParams::default();
-        let mut rng = crate::bench::Rng::new("shortcut", 0);
-        let mut next = move || rng.uniform(0.0, 1.0);
+        let mut next = uniform(0x9e37_79b9_7f4a_7c15);
         let (mut scenes, mut shortcut, mut many_ties) = (0, 0, 0);
         let names: Vec<String> = (0..24).map(|k| format!("B{k}")).collect();
         for case in 0..800 {
@@ -1179,8 +1187,7 @@ mod tests {
     #[test]
     fn the_ties_shortcut_holds_for_any_admission_rule() {
         let params = PlannerParams::default();
-        let mut rng = crate::bench::Rng::new("any rule", 0);
-        let mut next = move || rng.uniform(0.0, 1.0);
+        let mut next = uniform(0x2545_f491_4f6c_dd1d);
         let names: Vec<String> = (0..24).map(|k| format!("B{k}")).collect();
         let (mut stood, mut told_apart) = (0, 0);
         for case in 0..400 {
