@@ -143,14 +143,18 @@ fn runs_are_bit_identical() {
 /// clearance 0.051 m, no emergency. Re-pinned for the searches of J's stationary points on a
 /// circle that start near their roots and stop where Newton has converged (the roots land on a
 /// neighbouring float): no coordinate of the trajectory moved by more than 9.4e-14, and the
-/// facts above hold (15.35 s each, 0.051 m, no emergency).
+/// facts above hold (15.35 s each, 0.051 m, no emergency). Re-pinned for directions kept as
+/// vectors (a whole circle's nearest point and tangents in closed form, `e(γi)`, `e(αi)` and the
+/// cone's rays from the velocities, not from `sin_cos` of their angles): no coordinate moved by
+/// more than 2.9e-14 (accelerations 2.9e-13), and the facts above hold (15.35 s each, R1 down
+/// to y = -0.412 m, 0.051 m, no emergency).
 #[test]
 fn numeric_golden_head_on() {
     let d = digest_of("head_on");
     assert_eq!(d, HEAD_ON_DIGEST, "trajectory digest changed: {d:#018x}");
 }
 
-const HEAD_ON_DIGEST: u64 = 0xe31d_8e1b_53dd_bd52;
+const HEAD_ON_DIGEST: u64 = 0xad86_3ac8_9d2f_731f;
 
 /// `planner.speed_limit = "paper"` is the planner as it was before the exact speed disc, bit for
 /// bit, but for the start rule at rest (README choice 5), which came after it: pinned with both
@@ -159,6 +163,9 @@ const HEAD_ON_DIGEST: u64 = 0xe31d_8e1b_53dd_bd52;
 /// pinned before them. Re-pinned for the root searches of J's stationary points on a circle
 /// (as `numeric_golden_head_on`): no coordinate moved by more than 6.9e-14; at the goals at
 /// 15.57 and 16.26 s, clearance 0.0516 m, no emergency, as before (0xa296_3900_9789_10f3).
+/// Re-pinned for directions kept as vectors (as `numeric_golden_head_on`): no coordinate moved
+/// by more than 9.5e-10, and the facts hold (15.57 and 16.26 s, 0.0516 m, no emergency;
+/// it was 0x86ca_a706_4e2e_5430).
 #[test]
 fn numeric_golden_head_on_paper_speed_cap() {
     let mut s = scenario("head_on");
@@ -167,7 +174,7 @@ fn numeric_golden_head_on_paper_speed_cap() {
     s.planner.speed_demand = SpeedDemand::Distance;
     s.planner.pass_right_rad = 0.0;
     let d = digest_of_scenario("head_on_paper", &s);
-    assert_eq!(d, 0x86ca_a706_4e2e_5430, "trajectory digest changed: {d:#018x}");
+    assert_eq!(d, 0x57da_d527_12a9_060a, "trajectory digest changed: {d:#018x}");
 }
 
 /// What the tracking may add to Vmax with the exact speed disc. With an exact model the

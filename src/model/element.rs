@@ -84,6 +84,12 @@ impl SensedElement {
                 Nearest { point: closest_point_on_segment(Vec2::ZERO, a, b), bearing_rad: None }
             }
             SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+                let d = center.length();
+                if span_rad >= TAU && d > 0.0 {
+                    // A whole circle: its nearest point lies on the line through its centre,
+                    // `center - R center / d` (from inside as from outside), no angle needed.
+                    return Nearest { point: center * (1.0 - radius_m / d), bearing_rad: None };
+                }
                 let toward = angle_of(-center);
                 let point = if Self::arc_contains_angle(start_rad, span_rad, toward) {
                     center + unit(toward) * radius_m
@@ -160,15 +166,26 @@ impl SensedElement {
                 let d = center.length();
                 let big = radius_m + rho;
                 if d > big {
-                    // The bearing `nearest` found, `angle_of(-center)`.
-                    let psi = nearest.bearing_rad.unwrap_or_else(|| angle_of(-center));
-                    let beta = (big / d).acos();
-                    for side in [-1.0, 1.0] {
-                        let at = psi + side * beta;
-                        if Self::arc_contains_angle(start_rad, span_rad, at) {
-                            let o = wrap_angle(angle_of(center + unit(at) * big) - reference);
-                            lo = lo.min(o);
-                            hi = hi.max(o);
+                    // The tangents from the robot's centre to the enlarged circle leave at
+                    // `φ ± w` (φ the centre's direction, `w = asin((R + ρ) / d)`), touching it
+                    // at the circle's angles `ψ ∓ β` about the centre (ψ = φ + π the bearing of
+                    // the robot, `β = acos((R + ρ) / d) = π/2 - w`). A whole circle is just
+                    // that cone; an arc keeps a tangent only where it touches the arc.
+                    let w = (big / d).asin();
+                    if span_rad >= TAU {
+                        lo = lo.min(-w);
+                        hi = hi.max(w);
+                    } else {
+                        // The bearing `nearest` found, `angle_of(-center)`.
+                        let psi = nearest.bearing_rad.unwrap_or_else(|| angle_of(-center));
+                        let phi = angle_of(center);
+                        let beta = (big / d).acos();
+                        for side in [-1.0, 1.0] {
+                            if Self::arc_contains_angle(start_rad, span_rad, psi + side * beta) {
+                                let o = wrap_angle(phi - side * w - reference);
+                                lo = lo.min(o);
+                                hi = hi.max(o);
+                            }
                         }
                     }
                 } else {
@@ -235,6 +252,92 @@ mod tests {
         let w = (0.75f64 / 2.0).asin();
         assert!((start_rad + w).abs() < 1e-12, "symmetric about the x axis: {start_rad}");
         assert!((width_rad - 2.0 * w).abs() < 1e-12, "width 2 asin(0.375): {width_rad}");
+    }
+
+    /// A pseudo-random number in [0, 1) (a linear congruential step).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// The extent of an arc as the definition builds it: the angular hull of the end discs and
+    /// of the tangent points `center + (R + ρ) e(ψ ± β)` that lie on the arc, each by its own
+    /// angle (no closed form), about the direction of the nearest point
+    /// `center + R e(ψ)` (`ψ = angle_of(-center)` on the arc).
+    fn extent_by_tangent_points(center: Vec2, radius_m: f64, start_rad: f64, span_rad: f64, rho: f64) -> (f64, f64) {
+        let psi = angle_of(-center);
+        let on_arc = |a: f64| span_rad >= TAU || (a - start_rad).rem_euclid(TAU) <= span_rad;
+        let ends = [center + unit(start_rad) * radius_m, center + unit(start_rad + span_rad) * radius_m];
+        let near = if on_arc(psi) {
+            center + unit(psi) * radius_m
+        } else if ends[0].length() <= ends[1].length() {
+            ends[0]
+        } else {
+            ends[1]
+        };
+        let reference = angle_of(near);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        if span_rad < TAU {
+            for e in ends {
+                let o = wrap_angle(angle_of(e) - reference);
+                let w = (rho / e.length()).min(1.0).asin();
+                (lo, hi) = (lo.min(o - w), hi.max(o + w));
+            }
+        }
+        let big = radius_m + rho;
+        let beta = (big / center.length()).acos();
+        for side in [-1.0, 1.0] {
+            if on_arc(psi + side * beta) {
+                let o = wrap_angle(angle_of(center + unit(psi + side * beta) * big) - reference);
+                (lo, hi) = (lo.min(o), hi.max(o));
+            }
+        }
+        (reference + lo, (hi - lo).min(TAU))
+    }
+
+    #[test]
+    fn the_closed_forms_of_a_circles_nearest_point_and_tangents_are_the_construction() {
+        // Whole circles and arcs (clipped to a sensor range, so centred on the robot's side, and
+        // arbitrary ones), at every bearing, outside their enlargement: the nearest point
+        // `center (1 - R / d)` and the tangents at `φ ∓ w` give what the construction by tangent
+        // points gives, to rounding.
+        let mut next = uniform(11);
+        let mut tangents_on_arcs = 0;
+        for case in 0..4000 {
+            let radius_m = 0.05 + 0.6 * next();
+            let rho = 0.4 * next();
+            let d = (radius_m + rho) * (1.0 + 1e-6 + 4.0 * next());
+            let center = unit(TAU * next() - std::f64::consts::PI) * d;
+            let (start_rad, span_rad) = match case % 3 {
+                0 => (0.0, TAU),
+                1 => {
+                    let beta = 0.05 + 3.0 * next();
+                    (angle_of(-center) - beta, 2.0 * beta)
+                }
+                _ => (TAU * next(), 0.05 + 6.2 * next()),
+            };
+            let el = SensedElement::Arc { center, radius_m, start_rad, span_rad };
+            let Extent::Cone { start_rad: start, width_rad: width } = el.extent(rho) else {
+                panic!("case {case}: outside the enlargement, {el:?} by {rho}")
+            };
+            let (start_ref, width_ref) = extent_by_tangent_points(center, radius_m, start_rad, span_rad, rho);
+            assert!(
+                wrap_angle(start - start_ref).abs() < 1e-11,
+                "case {case}: start {start} against {start_ref}, {el:?}"
+            );
+            assert!((width - width_ref).abs() < 1e-11, "case {case}: width {width} against {width_ref}, {el:?}");
+            let psi = angle_of(-center);
+            let beta = ((radius_m + rho) / d).acos();
+            let on_arc = |a: f64| (a - start_rad).rem_euclid(TAU) <= span_rad;
+            tangents_on_arcs += usize::from(span_rad < TAU && (on_arc(psi - beta) || on_arc(psi + beta)));
+            if span_rad >= TAU || on_arc(psi) {
+                let near = el.nearest_point();
+                assert!((near - (center + unit(psi) * radius_m)).length() < 1e-12 * d, "case {case}: nearest {near}");
+            }
+        }
+        assert!(tangents_on_arcs > 1000, "arcs that keep a tangent: {tangents_on_arcs}");
     }
 
     #[test]

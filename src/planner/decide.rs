@@ -133,7 +133,8 @@ fn decision_space_with(perception: &Perception, params: &PlannerParams, full: bo
     let v = if virtual_velocity { to_goal.normalize_or(Vec2::X) * radius } else { perception.velocity };
     let speed = v.length();
     let heading = angle_of(v);
-    let e_v = unit(heading);
+    // `e(θr)`, from `v` itself (the same direction as `unit(heading)`, without its `sin_cos`).
+    let e_v = if speed > 0.0 { v / speed } else { unit(heading) };
 
     // The heading demand answers locks between robots (SpeedDemand::Heading); with no other
     // robot in sight the robot keeps the distance demand, and its momentum round obstacles.
@@ -234,7 +235,10 @@ fn obstacle_terms(
     let gamma_i = if vi > ZERO_RELATIVE_SPEED_MPS { angle_of(vi_vec) } else { heading };
     let alpha = relative_angle_alpha(gamma_i, heading);
     let (gamma_plus, gamma_minus) = tangent_angles(o.cone_center_rad, o.cone_half_width_rad, gamma_i);
-    let e_vi = unit(gamma_i);
+    // `e(γi)` and, in the decision frame, `e(αi)`, from the vectors (the directions of
+    // `unit(γi)` and `unit(αi)`, without their `sin_cos`).
+    let e_vi = if vi > ZERO_RELATIVE_SPEED_MPS { vi_vec / vi } else { e_v };
+    let e_alpha = to_frame(e_vi);
     let li = c_distance(o, e_vi);
     // Stopping is a matter of the robot's real motion: at rest the virtual velocity of
     // Sec. 3.3 sets the frame and the goal terms, but a robot at rest can stop within no
@@ -262,7 +266,7 @@ fn obstacle_terms(
     let dl_speed = if reciprocal { 0.5 * vi } else { vi };
     let use_cone = params.low_speed_model == LowSpeedModel::Cone && dl_speed < 2.0 * radius;
     (dl_plus, dl_minus) = cut_to_facing_half_plane(gamma_plus, gamma_minus, dl_plus, dl_minus);
-    let band = DangerousBand::new(alpha, dl_speed, dl_plus, dl_minus);
+    let band = DangerousBand::along(e_alpha, dl_speed, dl_plus, dl_minus);
     // Ψ needs a distance to stop within. Off a collision course the ray misses (li = ∞);
     // there the distance to the enlarged boundary is used instead, so that a decision that
     // turns into the obstacle is only "safe" if stopping is still possible (the paper
@@ -270,7 +274,7 @@ fn obstacle_terms(
     let li_psi = if li.is_finite() { li } else { (o.distance_m - o.enlarge_m).max(0.0) };
     let exact_bound = psi_bound(stop_speed, li_psi, amax, t1);
     let slack_bound = psi_bound(stop_speed, li_psi + PSI_DISTANCE_SLACK_M, amax, t1);
-    let psi_direction = unit(alpha);
+    let psi_direction = e_alpha;
     let brake_point = slack_bound.is_some_and(|b| b >= -radius).then(|| -psi_direction * radius);
     let bound = exact_bound.or(brake_point.map(|_| f64::NEG_INFINITY));
     let considered = !o.is_static || o.distance_m < params.static_range_m;
@@ -295,7 +299,7 @@ fn obstacle_terms(
     };
     let constraint = considered.then(|| ObstacleConstraint {
         band,
-        cone: use_cone.then(|| ExactCone::new(alpha, dl_speed, dl_plus, dl_minus)),
+        cone: use_cone.then(|| ExactCone::along(alpha, e_alpha, dl_speed, dl_plus, dl_minus)),
         safe: bound.map(|b| SafePart { direction: psi_direction, bound: b, brake_point }),
         mutual,
     });
@@ -1271,6 +1275,41 @@ mod tests {
     /// The world-frame velocity change of a decision.
     fn change(d: &Decision) -> Vec2 {
         d.acceleration * 0.1
+    }
+
+    #[test]
+    fn the_directions_built_from_velocities_are_those_of_the_angles() {
+        // `e(θr)`, `e(γi)` and `e(αi)` come from the velocities, not from `sin_cos` of the angles
+        // the record gives: each DL's normal is `(-sin αi, cos αi)` and Ψ's direction
+        // `(cos αi, sin αi)` to rounding, at rest (the virtual velocity) and moving, for robots
+        // and walls all round.
+        let mut next = uniform(23);
+        let names = ["A", "B", "C", "D"];
+        let mut compared = 0;
+        for case in 0..400 {
+            let velocity =
+                if case % 4 == 0 { Vec2::ZERO } else { unit(next() * std::f64::consts::TAU) * (0.5 * next()) };
+            let robots: Vec<(&str, Vec2, Vec2)> = names[..1 + case % 4]
+                .iter()
+                .map(|&n| {
+                    let at = unit(next() * std::f64::consts::TAU) * (0.8 + 0.65 * next());
+                    (n, at, unit(next() * std::f64::consts::TAU) * (0.5 * next()))
+                })
+                .collect();
+            let walls = if case % 2 == 0 { vec![(Vec2::new(-3.0, 0.9), Vec2::new(3.0, 0.9))] } else { vec![] };
+            let space = decision_space(&scene(velocity, &walls, &robots), &PlannerParams::default());
+            assert!((space.e_v - unit(space.heading_rad)).length() < 1e-15, "case {case}: e(θr)");
+            for r in &space.obstacle_records {
+                let e = unit(r.alpha_rad);
+                let normal = Vec2::from_array(r.normal);
+                assert!((normal - perp(e)).length() < 1e-14, "case {case}: normal {normal} against α {}", r.alpha_rad);
+                if let Some(d) = r.psi_direction {
+                    assert!((Vec2::from_array(d) - e).length() < 1e-14, "case {case}: Ψ direction {d:?}");
+                }
+                compared += 1;
+            }
+        }
+        assert!(compared > 600, "records compared: {compared}");
     }
 
     #[test]

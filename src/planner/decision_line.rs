@@ -1,5 +1,6 @@
 //! Decision-making lines (25), (27), their normal points (Prop. 3) and the dangerous band (28).
 
+use crate::geometry::{perp, unit};
 use crate::Vec2;
 
 /// A line `normal · p = offset` in the decision-making space (`p = (x, y)`, robot velocity
@@ -23,8 +24,13 @@ impl DecisionLine {
 /// changes that turn the relative velocity (speed `V`, angle `α` from the robot's velocity) by
 /// `γ`.
 pub fn decision_line(alpha_rad: f64, relative_speed_mps: f64, gamma_rad: f64) -> DecisionLine {
-    let (s, c) = alpha_rad.sin_cos();
-    DecisionLine { normal: Vec2::new(-s, c), offset: relative_speed_mps * gamma_rad }
+    decision_line_along(unit(alpha_rad), relative_speed_mps, gamma_rad)
+}
+
+/// [`decision_line`] from the direction `e(α) = (cos α, sin α)` instead of `α` (its normal is
+/// `e(α)` turned by +90°), for a caller that has the direction as a vector.
+pub fn decision_line_along(e_alpha: Vec2, relative_speed_mps: f64, gamma_rad: f64) -> DecisionLine {
+    DecisionLine { normal: perp(e_alpha), offset: relative_speed_mps * gamma_rad }
 }
 
 /// Normal point of a DL (Prop. 3): its point nearest the origin, `V γ (-sin α, cos α)`; for the
@@ -47,8 +53,13 @@ pub struct DangerousBand {
 impl DangerousBand {
     /// The band of obstacle i from its relative motion and (redesigned) tangent angles.
     pub fn new(alpha_rad: f64, relative_speed_mps: f64, gamma_plus_rad: f64, gamma_minus_rad: f64) -> Self {
-        let plus = decision_line(alpha_rad, relative_speed_mps, gamma_plus_rad);
-        let minus = decision_line(alpha_rad, relative_speed_mps, gamma_minus_rad);
+        Self::along(unit(alpha_rad), relative_speed_mps, gamma_plus_rad, gamma_minus_rad)
+    }
+
+    /// [`DangerousBand::new`] from the direction `e(αi)` instead of `αi`.
+    pub fn along(e_alpha: Vec2, relative_speed_mps: f64, gamma_plus_rad: f64, gamma_minus_rad: f64) -> Self {
+        let plus = decision_line_along(e_alpha, relative_speed_mps, gamma_plus_rad);
+        let minus = decision_line_along(e_alpha, relative_speed_mps, gamma_minus_rad);
         DangerousBand { normal: plus.normal, lo: minus.offset, hi: plus.offset }
     }
 

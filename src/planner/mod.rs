@@ -31,7 +31,7 @@ pub use decide::{
     cut_to_facing_half_plane, decide, decide_with, decision_space, emergency_point, Decision, DecisionSpace, Detail,
     VIRTUAL_SPEED_THRESHOLD_MPS,
 };
-pub use decision_line::{decision_line, normal_point, DangerousBand, DecisionLine};
+pub use decision_line::{decision_line, decision_line_along, normal_point, DangerousBand, DecisionLine};
 pub use fallback::{fallback_point, predicted_clearances, Hazard, Manoeuvre};
 pub use guard::{braking_distance, Guard, GuardLine};
 pub use mutual_stop::MutualStop;

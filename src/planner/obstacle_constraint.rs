@@ -25,6 +25,9 @@ pub struct ExactCone {
     pub half_width_rad: f64,
     /// `e(center_rad)`, precomputed for [`ExactCone::contains`].
     axis: Vec2,
+    /// `e(half_width_rad) = (cos, sin)` of the half-opening, precomputed for the boundary rays
+    /// (each `axis` turned by `±half_width_rad`) and `cos_limit`.
+    half: Vec2,
     /// `cos(half_width_rad - ANGLE_EPS)`, precomputed for [`ExactCone::contains`].
     cos_limit: f64,
 }
@@ -32,15 +35,30 @@ pub struct ExactCone {
 impl ExactCone {
     /// The cone for relative velocity `Vi` at angle `αi`, and redesigned angles `γ̄±`.
     pub fn new(alpha_rad: f64, relative_speed_mps: f64, gamma_plus_rad: f64, gamma_minus_rad: f64) -> Self {
+        Self::along(alpha_rad, unit(alpha_rad), relative_speed_mps, gamma_plus_rad, gamma_minus_rad)
+    }
+
+    /// [`ExactCone::new`] given the direction `e(αi)` as well as `αi` (`e_alpha` is
+    /// `(cos αi, sin αi)`, for a caller that has it as a vector).
+    pub fn along(
+        alpha_rad: f64,
+        e_alpha: Vec2,
+        relative_speed_mps: f64,
+        gamma_plus_rad: f64,
+        gamma_minus_rad: f64,
+    ) -> Self {
         let center_rad = alpha_rad + 0.5 * (gamma_plus_rad + gamma_minus_rad);
         let half_width_rad = 0.5 * (gamma_plus_rad - gamma_minus_rad);
-        let limit = half_width_rad - ANGLE_EPS;
+        let half = unit(half_width_rad);
+        // `cos(w - ε) = cos w cos ε + sin w sin ε`, and in f64 `cos ε = 1`, `sin ε = ε` (ε = 1e-9).
+        let cos_limit = if half_width_rad - ANGLE_EPS > 0.0 { half.x + half.y * ANGLE_EPS } else { 2.0 };
         ExactCone {
-            relative_velocity: unit(alpha_rad) * relative_speed_mps,
+            relative_velocity: e_alpha * relative_speed_mps,
             center_rad,
             half_width_rad,
             axis: unit(center_rad),
-            cos_limit: if limit > 0.0 { limit.cos() } else { 2.0 },
+            half,
+            cos_limit,
         }
     }
 
@@ -68,8 +86,12 @@ impl ExactCone {
     pub fn lines(&self) -> impl Iterator<Item = DecisionLine> {
         let edges = (self.half_width_rad < PI).then(|| {
             let apex = self.apex();
-            [self.center_rad + self.half_width_rad, self.center_rad - self.half_width_rad].map(|a| {
-                let normal = perp(unit(a));
+            // `e(center ± w)`: the axis turned by `±w`.
+            let (a, h) = (self.axis, self.half);
+            let plus = Vec2::new(a.x * h.x - a.y * h.y, a.x * h.y + a.y * h.x);
+            let minus = Vec2::new(a.x * h.x + a.y * h.y, a.y * h.x - a.x * h.y);
+            [plus, minus].map(|e| {
+                let normal = perp(e);
                 DecisionLine { normal, offset: normal.dot(apex) }
             })
         });
@@ -166,6 +188,41 @@ mod tests {
         assert!(!cone.contains(Vec2::new(-0.05, 0.0)), "backing off");
         for l in cone.lines() {
             assert!(l.side(cone.apex()).abs() < 1e-15, "rays pass through the apex");
+        }
+    }
+
+    #[test]
+    fn the_cones_rays_and_limit_from_vectors_are_those_of_the_angles() {
+        // The boundary rays (the axis turned by ±w) and the cosine limit (from cos w and sin w)
+        // against the lines through `e(center ± w)` and `cos(w - ε)`, for cones of every
+        // opening up to π and every direction.
+        let mut seed = 5u64;
+        let mut next = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..2000 {
+            let alpha = (2.0 * next() - 1.0) * PI;
+            let (plus, minus) = (PI * next(), -PI * next());
+            let cone = ExactCone::new(alpha, 0.5 * next(), plus, minus);
+            let lines: Vec<DecisionLine> = cone.lines().collect();
+            assert_eq!(lines.len(), 2, "case {case}");
+            for (l, a) in
+                lines.iter().zip([cone.center_rad + cone.half_width_rad, cone.center_rad - cone.half_width_rad])
+            {
+                let normal = perp(unit(a));
+                assert!((l.normal - normal).length() < 1e-15, "case {case}: normal {} against {normal}", l.normal);
+                assert!((l.offset - normal.dot(cone.apex())).abs() < 1e-15, "case {case}: offset");
+            }
+            let limit = cone.half_width_rad - ANGLE_EPS;
+            if limit > 0.0 {
+                assert!(
+                    (cone.cos_limit - limit.cos()).abs() < 1e-15,
+                    "case {case}: {} against {}",
+                    cone.cos_limit,
+                    limit.cos()
+                );
+            }
         }
     }
 
