@@ -7,8 +7,27 @@ use crate::Vec2;
 #[derive(Debug, Clone, Default)]
 pub struct SpatialGrid {
     cell_m: f64,
+    /// `(cell key, item)` for every cell an item's bounds overlap, sorted.
     entries: Vec<(i64, usize)>,
     large: Vec<usize>,
+    /// Each occupied cell's run of `entries`, by cell key: an open-addressing table (linear
+    /// probing, a power of two at least twice the occupied cells), so that a query looks a cell
+    /// up in constant time instead of searching the entries.
+    cells: Vec<CellRun>,
+}
+
+/// One slot of [`SpatialGrid`]'s cell table: the cell's key and its run `entries[start..end]`
+/// (`end == 0`: an empty slot; an occupied cell's run is never empty).
+#[derive(Debug, Clone, Copy, Default)]
+struct CellRun {
+    key: i64,
+    start: u32,
+    end: u32,
+}
+
+/// The first slot to probe for `key` in a table of `mask + 1` slots.
+fn slot_of(key: i64, mask: usize) -> usize {
+    ((key as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 32) as usize & mask
 }
 
 const MAX_CELLS_PER_ITEM: i64 = 4096;
@@ -50,6 +69,47 @@ impl SpatialGrid {
             }
         }
         grid.entries.sort_unstable();
+        grid.index_cells();
+    }
+
+    /// Fills the cell table from the sorted entries (none where there are none, or more than
+    /// a `u32` counts: queries then scan the entries).
+    fn index_cells(&mut self) {
+        self.cells.clear();
+        let n = self.entries.len();
+        if n == 0 || u32::try_from(n).is_err() {
+            return;
+        }
+        let occupied = 1 + self.entries.windows(2).filter(|w| w[0].0 != w[1].0).count();
+        let mask = (2 * occupied).next_power_of_two() - 1;
+        self.cells.resize(mask + 1, CellRun::default());
+        let mut start = 0;
+        while start < n {
+            let key = self.entries[start].0;
+            let end = start + self.entries[start..].iter().take_while(|e| e.0 == key).count();
+            let mut slot = slot_of(key, mask);
+            while self.cells[slot].end != 0 {
+                slot = (slot + 1) & mask;
+            }
+            self.cells[slot] = CellRun { key, start: start as u32, end: end as u32 };
+            start = end;
+        }
+    }
+
+    /// The entries of the cell `key` (none where it holds no item).
+    fn cell_entries(&self, key: i64) -> &[(i64, usize)] {
+        let mask = self.cells.len() - 1;
+        let mut slot = slot_of(key, mask);
+        loop {
+            let run = self.cells[slot];
+            if run.end == 0 {
+                return &[];
+            }
+            if run.key == key {
+                return &self.entries[run.start as usize..run.end as usize];
+            }
+            slot = (slot + 1) & mask;
+        }
     }
 
     fn cell_of(&self, p: Vec2) -> (i64, i64) {
@@ -73,9 +133,10 @@ impl SpatialGrid {
         out.clear();
         out.extend_from_slice(&self.large);
         let cells = (x1 - x0 + 1).saturating_mul(y1 - y0 + 1);
-        if cells > self.entries.len() as i64 {
+        if cells > self.entries.len() as i64 || self.cells.is_empty() {
             // More cells than entries (a large radius): one pass over the entries costs less,
-            // so a query never costs more than O(entries) whatever the radius.
+            // so a query never costs more than O(entries) whatever the radius. (Without a cell
+            // table, too.)
             out.extend(
                 self.entries
                     .iter()
@@ -86,14 +147,10 @@ impl SpatialGrid {
                     .map(|e| e.1),
             );
         } else {
-            // A column's cells are one run of keys (two where its rows cross from negative to
-            // not: the row is the key's low 32 bits, unsigned): one binary search per run.
-            let runs = if y0 < 0 && y1 >= 0 { [(y0, -1), (0, y1)] } else { [(y0, y1), (1, 0)] };
+            // Each cell of the box looked up in the table.
             for ix in x0..=x1 {
-                for &(from, to) in runs.iter().filter(|r| r.0 <= r.1) {
-                    let (first, last) = (cell_key(ix, from), cell_key(ix, to));
-                    let start = self.entries.partition_point(|e| e.0 < first);
-                    out.extend(self.entries[start..].iter().take_while(|e| e.0 <= last).map(|e| e.1));
+                for iy in y0..=y1 {
+                    out.extend(self.cell_entries(cell_key(ix, iy)).iter().map(|e| e.1));
                 }
             }
         }
@@ -116,6 +173,46 @@ mod tests {
         let q = g.query(Vec2::new(50.0, 0.0), 1.5);
         assert!(q.contains(&49) && q.contains(&50) && q.contains(&51), "neighbours found: {q:?}");
         assert!(!q.contains(&10) && q.len() <= 6, "far ones left out: {q:?}");
+    }
+
+    #[test]
+    fn a_query_returns_exactly_the_items_whose_cells_meet_its_box() {
+        // Random items (small and large, on both sides of both axes) in random grids: every
+        // query returns, ascending and each once, the large items and those whose box of cells
+        // meets the query's box of cells, as the definition says, by the cell table and by the
+        // scan of the entries alike.
+        let mut seed = 3u64;
+        let mut next = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..200 {
+            let cell = 0.3 + 2.0 * next();
+            let items: Vec<(usize, (Vec2, Vec2))> = (0..1 + case % 40)
+                .map(|i| {
+                    let p = Vec2::new(60.0 * next() - 30.0, 60.0 * next() - 30.0);
+                    let half = Vec2::new(next(), next()) * if i % 13 == 0 { 200.0 * cell } else { 1.5 * cell };
+                    (i, (p - half, p + half))
+                })
+                .collect();
+            let g = SpatialGrid::build(cell, items.clone());
+            let cells_of = |(lo, hi): (Vec2, Vec2)| (g.cell_of(lo), g.cell_of(hi));
+            for _ in 0..20 {
+                let center = Vec2::new(70.0 * next() - 35.0, 70.0 * next() - 35.0);
+                let radius = if next() < 0.1 { 100.0 * next() } else { 3.0 * next() };
+                let ((qx0, qy0), (qx1, qy1)) = cells_of((center - Vec2::splat(radius), center + Vec2::splat(radius)));
+                let expected: Vec<usize> = items
+                    .iter()
+                    .filter(|(_, b)| {
+                        let ((x0, y0), (x1, y1)) = cells_of(*b);
+                        let large = (x1 - x0 + 1) * (y1 - y0 + 1) > MAX_CELLS_PER_ITEM;
+                        large || (x0 <= qx1 && qx0 <= x1 && y0 <= qy1 && qy0 <= y1)
+                    })
+                    .map(|(i, _)| *i)
+                    .collect();
+                assert_eq!(g.query(center, radius), expected, "case {case}: query about {center}, radius {radius}");
+            }
+        }
     }
 
     #[test]
