@@ -13,10 +13,14 @@
 //! not for a fixed half of the crowd, and not at all for a worker not yet woken when the caller
 //! has taken the last chunk. Each robot's result goes to its own slot ([`fill_in_order`]), so
 //! the trajectories are bit-identical for every thread count: a robot's plan depends only on
-//! the scene at the period's start, never on which thread computed it or when.
+//! the scene at the period's start, never on which thread computed it or when. A worker waits
+//! for the next job, and the caller for a worker's last chunk, awake for up to [`SPIN`] before
+//! it sleeps: a period is five jobs a few microseconds apart, and waking a sleeping thread took
+//! about as long as that here, each time (two threads idled 4-6 % of a crowd's run; 3-4 % with
+//! the spin).
 
 use std::cell::Cell;
-use std::sync::atomic::{AtomicU8, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicU8, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError};
 use std::thread::JoinHandle;
 
@@ -51,6 +55,35 @@ struct Shared {
     state: Mutex<State>,
     start: Condvar,
     done: Condvar,
+    /// Copies of `State::generation` (`u64::MAX` once `shutdown` is set) and `State::running`,
+    /// written under the lock with them, read without it while a thread spins before it sleeps
+    /// ([`spin_until`]). Only hints: every decision is taken again under the lock.
+    generation_hint: AtomicU64,
+    running_hint: AtomicUsize,
+}
+
+/// How long a thread spins, polling a hint, before it sleeps on a condition variable: about the
+/// time the operating system takes to wake a sleeping thread here (tens of microseconds), so
+/// that a worker is in a job that follows within that time from its start, and the caller goes
+/// on at once when the worker finishes its last chunk. A job lasts 0.1-5 ms for a crowd of 1000
+/// on two threads, the gaps between them a few microseconds; a machine whose other cores are
+/// busy loses at most this long per job to the spin.
+const SPIN: std::time::Duration = std::time::Duration::from_micros(50);
+
+/// Spins until `done()` holds or [`SPIN`] has passed; whether it held.
+fn spin_until(done: impl Fn() -> bool) -> bool {
+    let started = std::time::Instant::now();
+    loop {
+        for _ in 0..64 {
+            if done() {
+                return true;
+            }
+            std::hint::spin_loop();
+        }
+        if started.elapsed() >= SPIN {
+            return done();
+        }
+    }
 }
 
 impl Shared {
@@ -79,6 +112,8 @@ impl Pool {
             state: Mutex::new(State { job: None, generation: 0, running: 0, panic: None, shutdown: false }),
             start: Condvar::new(),
             done: Condvar::new(),
+            generation_hint: AtomicU64::new(0),
+            running_hint: AtomicUsize::new(0),
         });
         let workers = (1..threads.max(1))
             .map(|k| {
@@ -116,6 +151,8 @@ impl Pool {
             s.job = Some(Job(erased));
             s.generation += 1;
             s.running = 0;
+            self.shared.generation_hint.store(s.generation, Ordering::Release);
+            self.shared.running_hint.store(0, Ordering::Release);
             self.shared.start.notify_all();
         }
         crate::scratch::swap_pools();
@@ -126,6 +163,12 @@ impl Pool {
         // Closed: a worker the machine has not woken yet (a busy core) is not waited for, only
         // those still in it, each on the chunk it holds.
         s.job = None;
+        if s.running > 0 {
+            // Most often the worker is on its last chunk: wait for it awake, briefly.
+            drop(s);
+            spin_until(|| self.shared.running_hint.load(Ordering::Acquire) == 0);
+            s = self.shared.lock();
+        }
         while s.running > 0 {
             s = self.shared.done.wait(s).unwrap_or_else(PoisonError::into_inner);
         }
@@ -146,6 +189,9 @@ fn worker(shared: &Shared) {
     let mut joined = 0;
     let mut seen = 0;
     loop {
+        // The next job most often starts within microseconds of this one's end: wait for it
+        // awake, briefly, before sleeping.
+        spin_until(|| shared.generation_hint.load(Ordering::Acquire) != seen);
         let job = {
             let mut s = shared.lock();
             while !s.shutdown && s.generation == seen {
@@ -157,6 +203,7 @@ fn worker(shared: &Shared) {
             seen = s.generation;
             if s.job.is_some() {
                 s.running += 1;
+                shared.running_hint.store(s.running, Ordering::Release);
             }
             s.job
         };
@@ -176,6 +223,7 @@ fn worker(shared: &Shared) {
             s.panic.get_or_insert(p);
         }
         s.running -= 1;
+        shared.running_hint.store(s.running, Ordering::Release);
         if s.running == 0 {
             shared.done.notify_all();
         }
@@ -185,6 +233,7 @@ fn worker(shared: &Shared) {
 impl Drop for Pool {
     fn drop(&mut self) {
         self.shared.lock().shutdown = true;
+        self.shared.generation_hint.store(u64::MAX, Ordering::Release);
         self.shared.start.notify_all();
         for w in self.workers.drain(..) {
             let _ = w.join();
