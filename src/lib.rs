@@ -26,6 +26,8 @@ pub mod scenario;
 pub mod scratch;
 pub mod sensing;
 pub mod sim;
+#[cfg(test)]
+mod test_support;
 #[cfg(feature = "render")]
 pub mod video;
 pub mod world;

@@ -6,7 +6,7 @@ use std::path::Path;
 
 /// The layers, bottom first. A module may use only modules of earlier rows.
 const LAYERS: &[&[&str]] = &[
-    &["geometry", "digest", "interrupt", "scratch"],
+    &["geometry", "digest", "interrupt", "scratch", "test_support"],
     &["model"],
     &["world", "dynamics"],
     &["sensing"],

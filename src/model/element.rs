@@ -243,6 +243,7 @@ impl SensedElement {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::uniform;
 
     #[test]
     fn full_circle_extent_is_the_closed_form_cone() {
@@ -252,14 +253,6 @@ mod tests {
         let w = (0.75f64 / 2.0).asin();
         assert!((start_rad + w).abs() < 1e-12, "symmetric about the x axis: {start_rad}");
         assert!((width_rad - 2.0 * w).abs() < 1e-12, "width 2 asin(0.375): {width_rad}");
-    }
-
-    /// A pseudo-random number in [0, 1) (a linear congruential step).
-    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
-        move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        }
     }
 
     /// The extent of an arc as the definition builds it: the angular hull of the end discs and

@@ -971,6 +971,7 @@ mod tests {
     use crate::model::SpeedLimit;
     use crate::planner::PerceivedObstacle;
     use crate::sensing::{clip_to_range, tangent_cones};
+    use crate::test_support::uniform;
     use crate::world::Shape;
 
     /// A robot at the origin at 0.5 m/s along x and, 1.2 m ahead and 0.1 m to the left, a disc
@@ -1018,15 +1019,6 @@ mod tests {
         // A moving obstacle that is not a robot keeps the full speed under either setting.
         let mover = &decision_space(&head_on(false), &PlannerParams::default()).obstacle_records[0];
         assert_eq!(mover.dl_speed_mps, mover.relative_speed_mps);
-    }
-
-    /// Uniform numbers in [0, 1) from `seed` (a linear congruential generator: the planner's
-    /// layer may not use `bench::Rng`).
-    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
-        move || {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        }
     }
 
     /// The guard applied to a decision space's candidates, as `decide_with` applies it.

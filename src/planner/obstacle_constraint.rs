@@ -196,11 +196,7 @@ mod tests {
         // The boundary rays (the axis turned by ±w) and the cosine limit (from cos w and sin w)
         // against the lines through `e(center ± w)` and `cos(w - ε)`, for cones of every
         // opening up to π and every direction.
-        let mut seed = 5u64;
-        let mut next = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_support::uniform(5);
         for case in 0..2000 {
             let alpha = (2.0 * next() - 1.0) * PI;
             let (plus, minus) = (PI * next(), -PI * next());

@@ -181,11 +181,7 @@ mod tests {
         // query returns, ascending and each once, the large items and those whose box of cells
         // meets the query's box of cells, as the definition says, by the cell table and by the
         // scan of the entries alike.
-        let mut seed = 3u64;
-        let mut next = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_support::uniform(3);
         for case in 0..200 {
             let cell = 0.3 + 2.0 * next();
             let items: Vec<(usize, (Vec2, Vec2))> = (0..1 + case % 40)
