@@ -36,7 +36,8 @@ pub enum SensedElement {
 pub struct Nearest {
     /// The point (robot-local).
     pub point: Vec2,
-    /// For an arc, the bearing from its centre to the robot's centre, `angle_of(-center)`.
+    /// For an arc that is not a whole circle, the bearing from its centre to the robot's centre,
+    /// `angle_of(-center)` (a whole circle's nearest point needs no angle: `None`).
     pub bearing_rad: Option<f64>,
 }
 
