@@ -1,5 +1,6 @@
 //! A uniform grid over bounding boxes, so that sensing costs about linear time in the number
-//! of robots. Entries are kept in a sorted `Vec`, so queries are deterministic.
+//! of robots. Entries are grouped by cell in a deterministic order, and queries return their
+//! items sorted, so queries are deterministic.
 
 use crate::Vec2;
 
@@ -7,12 +8,15 @@ use crate::Vec2;
 #[derive(Debug, Clone, Default)]
 pub struct SpatialGrid {
     cell_m: f64,
-    /// `(cell key, item)` for every cell an item's bounds overlap, sorted.
+    /// `(cell key, item)` for every cell an item's bounds overlap, grouped by cell (each cell's
+    /// run in the cell table, its entries in the order made).
     entries: Vec<(i64, usize)>,
+    /// The entries as made, before [`SpatialGrid::group_by_cell`] (kept for its buffer).
+    made: Vec<(i64, usize)>,
     large: Vec<usize>,
     /// Each occupied cell's run of `entries`, by cell key: an open-addressing table (linear
-    /// probing, a power of two at least twice the occupied cells), so that a query looks a cell
-    /// up in constant time instead of searching the entries.
+    /// probing, a power of two at least twice the entries), so that a query looks a cell up in
+    /// constant time instead of searching the entries.
     cells: Vec<CellRun>,
 }
 
@@ -52,7 +56,7 @@ impl SpatialGrid {
     /// As [`SpatialGrid::build`], in place: the grid's lists are cleared and reused.
     pub fn rebuild(&mut self, cell_m: f64, items: impl IntoIterator<Item = (usize, (Vec2, Vec2))>) {
         self.cell_m = if cell_m.is_finite() && cell_m > 0.0 { cell_m } else { 1.0 };
-        self.entries.clear();
+        self.made.clear();
         self.large.clear();
         let grid = self;
         for (i, (lo, hi)) in items {
@@ -64,35 +68,62 @@ impl SpatialGrid {
             }
             for ix in x0..=x1 {
                 for iy in y0..=y1 {
-                    grid.entries.push((cell_key(ix, iy), i));
+                    grid.made.push((cell_key(ix, iy), i));
                 }
             }
         }
-        grid.entries.sort_unstable();
-        grid.index_cells();
+        grid.group_by_cell();
     }
 
-    /// Fills the cell table from the sorted entries (none where there are none, or more than
-    /// a `u32` counts: queries then scan the entries).
-    fn index_cells(&mut self) {
+    /// The slot of cell `key` in a table of `mask + 1` slots: its own, or the empty one where
+    /// it would go.
+    fn slot_for(cells: &[CellRun], key: i64, mask: usize) -> usize {
+        let mut slot = slot_of(key, mask);
+        while cells[slot].end != 0 && cells[slot].key != key {
+            slot = (slot + 1) & mask;
+        }
+        slot
+    }
+
+    /// Groups the entries made by cell, a counting sort through the cell table, and leaves the
+    /// table with each cell's run: the cells in the table's slot order, each cell's entries in
+    /// the order made (so the same items give the same grid). Without a table (no entries, or
+    /// more than a `u32` counts) the entries stay as made, and queries scan them.
+    fn group_by_cell(&mut self) {
         self.cells.clear();
-        let n = self.entries.len();
+        let n = self.made.len();
         if n == 0 || u32::try_from(n).is_err() {
+            std::mem::swap(&mut self.entries, &mut self.made);
             return;
         }
-        let occupied = 1 + self.entries.windows(2).filter(|w| w[0].0 != w[1].0).count();
-        let mask = (2 * occupied).next_power_of_two() - 1;
+        let mask = (2 * n).next_power_of_two() - 1;
         self.cells.resize(mask + 1, CellRun::default());
-        let mut start = 0;
-        while start < n {
-            let key = self.entries[start].0;
-            let end = start + self.entries[start..].iter().take_while(|e| e.0 == key).count();
-            let mut slot = slot_of(key, mask);
-            while self.cells[slot].end != 0 {
-                slot = (slot + 1) & mask;
-            }
-            self.cells[slot] = CellRun { key, start: start as u32, end: end as u32 };
-            start = end;
+        // Each cell's count, in `end` (a slot of count 0 is empty).
+        for &(key, _) in &self.made {
+            let slot = Self::slot_for(&self.cells, key, mask);
+            self.cells[slot].key = key;
+            self.cells[slot].end += 1;
+        }
+        // Each run's place, in slot order: `end` its end, `start` the next entry's place.
+        let mut at = 0;
+        for run in self.cells.iter_mut().filter(|r| r.end != 0) {
+            run.start = at;
+            at += run.end;
+            run.end = at;
+        }
+        self.entries.clear();
+        self.entries.resize(n, (0, 0));
+        for &e in &self.made {
+            let slot = Self::slot_for(&self.cells, e.0, mask);
+            let place = &mut self.cells[slot].start;
+            self.entries[*place as usize] = e;
+            *place += 1;
+        }
+        // Every `start` is now its run's end, which is the next run's start: put them back.
+        let mut at = 0;
+        for run in self.cells.iter_mut().filter(|r| r.end != 0) {
+            run.start = at;
+            at = run.end;
         }
     }
 
