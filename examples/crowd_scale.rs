@@ -6,7 +6,6 @@
 //! costs (under callgrind, instruction counts that do not depend on the machine's load).
 
 use bdmp::bench::ring_crowd;
-use bdmp::digest::TrajectoryDigest;
 use bdmp::model::PlannerKind;
 use bdmp::planner::Detail;
 use bdmp::sim::Simulation;
@@ -65,15 +64,12 @@ fn main() {
     }
     let wall_s = started.elapsed().as_secs_f64();
     // The final states' exact bits: the same for every thread count and every run.
-    let mut digest = TrajectoryDigest::default();
-    for r in &sim.robots {
-        digest.add(&[r.state.position.x, r.state.position.y, r.state.velocity.x, r.state.velocity.y]);
-    }
+    let digest = sim.state_digest();
     let per_us = wall_s * 1e6 / (periods as f64 * n as f64);
     println!(
         "planner {kind:?}  robots {n}  periods {periods}  threads {}  setup {setup_s:.2} s  wall {wall_s:.2} s  {per_us:.2} us/robot-period  peak {:.1} MiB  digest {:#018x}",
         sim.threads(),
         peak_rss_kib().map_or(f64::NAN, |k| k as f64 / 1024.0),
-        digest.value()
+        digest
     );
 }

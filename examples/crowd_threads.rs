@@ -9,7 +9,6 @@
 //! (trajectories do not depend on the thread count).
 
 use bdmp::bench::ring_crowd;
-use bdmp::digest::TrajectoryDigest;
 use bdmp::planner::Detail;
 use bdmp::sim::Simulation;
 use std::time::Instant;
@@ -67,16 +66,7 @@ fn main() {
         done += k;
         round += 1;
     }
-    let digests: Vec<u64> = sims
-        .iter()
-        .map(|sim| {
-            let mut digest = TrajectoryDigest::default();
-            for r in &sim.robots {
-                digest.add(&[r.state.position.x, r.state.position.y, r.state.velocity.x, r.state.velocity.y]);
-            }
-            digest.value()
-        })
-        .collect();
+    let digests: Vec<u64> = sims.iter().map(Simulation::state_digest).collect();
     ratios.sort_by(f64::total_cmp);
     let per_us = |s: f64| s * 1e6 / (periods as f64 * n as f64);
     println!(

@@ -45,6 +45,28 @@ fn one_two_and_three_threads_give_bit_identical_trajectories() {
     }
 }
 
+/// `Simulation::state_digest`, which the crowd benchmarks print, follows the states bit for
+/// bit: equal for equal states (two runs, one and two threads), different for one bit.
+#[test]
+fn the_state_digest_follows_every_bit_of_the_states() {
+    let s = ring_crowd(100);
+    let run = |threads: usize| {
+        let mut sim = Simulation::new(&s);
+        sim.set_threads(threads);
+        for _ in 0..20 {
+            sim.step_period().expect("finite");
+        }
+        sim
+    };
+    let (mut one, two) = (run(1), run(2));
+    assert_eq!(one.state_digest(), two.state_digest(), "the same states");
+    let before = one.state_digest();
+    let last = one.robots.len() - 1;
+    let v = &mut one.robots[last].state.velocity;
+    v.y = f64::from_bits(v.y.to_bits() ^ 1);
+    assert_ne!(one.state_digest(), before, "one bit of one velocity");
+}
+
 #[test]
 fn lean_records_give_the_trajectories_of_full_ones() {
     for name in ["crowd/ring_16_s2", "crowd/bottleneck_gap3", "paper/fig11_multi_robot", "beyond/circle_8"] {

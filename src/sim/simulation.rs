@@ -237,6 +237,16 @@ impl Simulation {
         self.threads
     }
 
+    /// A digest of every robot's state now, its position and velocity bit for bit, in robot
+    /// order: the same for every thread count and every run of the same scene.
+    pub fn state_digest(&self) -> u64 {
+        let mut digest = crate::digest::TrajectoryDigest::default();
+        for r in &self.robots {
+            digest.add(&[r.state.position.x, r.state.position.y, r.state.velocity.x, r.state.velocity.y]);
+        }
+        digest.value()
+    }
+
     /// The scenario being run.
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
