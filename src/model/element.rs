@@ -1,7 +1,7 @@
 //! A piece of sensed boundary in robot-local coordinates, its distance, its enlarged angular
 //! extent and ray casts against its enlargement.
 
-use crate::geometry::{angle_of, closest_point_on_segment, unit, wrap_angle};
+use crate::geometry::{angle_of, closest_point_on_segment, rem_euclid_tau, unit, wrap_angle};
 use crate::Vec2;
 use parry2d_f64::query::{Ray, RayCast};
 use parry2d_f64::shape::{Ball, Capsule};
@@ -61,7 +61,7 @@ pub enum Extent {
 
 impl SensedElement {
     fn arc_contains_angle(start_rad: f64, span_rad: f64, angle_rad: f64) -> bool {
-        span_rad >= TAU || (angle_rad - start_rad).rem_euclid(TAU) <= span_rad
+        span_rad >= TAU || rem_euclid_tau(angle_rad - start_rad) <= span_rad
     }
 
     fn arc_ends(center: Vec2, radius_m: f64, start_rad: f64, span_rad: f64) -> [Vec2; 2] {
