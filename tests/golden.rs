@@ -169,12 +169,7 @@ fn baseline_perception() -> bdmp::model::Perception {
         enlarge_m: 0.35,
         elements: vec![e],
     };
-    let other = SensedElement::Arc {
-        center: Vec2::new(2.4, 0.45),
-        radius_m: 0.3,
-        start_rad: 0.0,
-        span_rad: std::f64::consts::TAU,
-    };
+    let other = SensedElement::circle(Vec2::new(2.4, 0.45), 0.3);
     let wall = SensedElement::Segment { a: Vec2::new(0.9, -1.0), b: Vec2::new(0.9, -0.4) };
     Perception {
         robot: "R1".into(),

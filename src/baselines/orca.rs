@@ -27,7 +27,7 @@ fn to_f64(v: dodgy_2d::Vec2) -> Vec2 {
 fn chain(e: &SensedElement) -> Vec<Vec2> {
     match e {
         SensedElement::Segment { a, b } => vec![*a, *b],
-        SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+        SensedElement::Arc { center, radius_m, start_rad, span_rad, .. } => {
             let step = 2.0 * (1.0 - CHORD_ERROR_M / radius_m.max(CHORD_ERROR_M)).clamp(-1.0, 1.0).acos();
             let pieces = (span_rad / step.max(1e-3)).ceil().clamp(1.0, 4096.0) as usize;
             (0..=pieces)

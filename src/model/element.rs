@@ -18,7 +18,8 @@ pub enum SensedElement {
         b: Vec2,
     },
     /// A piece of a circle: angles about `center`, from `start_rad` anticlockwise over
-    /// `span_rad` (2π: the whole circle).
+    /// `span_rad` (2π: the whole circle). Build one with [`SensedElement::arc`] or
+    /// [`SensedElement::circle`], which also fill in the unit vectors of its ends.
     Arc {
         /// Circle centre.
         center: Vec2,
@@ -28,6 +29,11 @@ pub enum SensedElement {
         start_rad: f64,
         /// Angular length, in (0, 2π].
         span_rad: f64,
+        /// The directions of its ends from the centre, `e(start_rad)` and
+        /// `e(start_rad + span_rad)`, computed once: the nearest point, the extent, the ray
+        /// casts and the fallback's bounds each need them (a whole circle has no ends, and
+        /// none of them reads these).
+        ends: [Vec2; 2],
     },
 }
 
@@ -64,8 +70,21 @@ impl SensedElement {
         span_rad >= TAU || rem_euclid_tau(angle_rad - start_rad) <= span_rad
     }
 
-    fn arc_ends(center: Vec2, radius_m: f64, start_rad: f64, span_rad: f64) -> [Vec2; 2] {
-        [center + unit(start_rad) * radius_m, center + unit(start_rad + span_rad) * radius_m]
+    /// The arc of the circle of `radius_m` about `center` from `start_rad` anticlockwise over
+    /// `span_rad` (2π: the whole circle).
+    pub fn arc(center: Vec2, radius_m: f64, start_rad: f64, span_rad: f64) -> Self {
+        let ends = [unit(start_rad), unit(start_rad + span_rad)];
+        SensedElement::Arc { center, radius_m, start_rad, span_rad, ends }
+    }
+
+    /// The whole circle of `radius_m` about `center` (no ends: `e(0)` twice, never read).
+    pub fn circle(center: Vec2, radius_m: f64) -> Self {
+        SensedElement::Arc { center, radius_m, start_rad: 0.0, span_rad: TAU, ends: [Vec2::X; 2] }
+    }
+
+    /// An arc's end points, from its end directions `ends`.
+    fn arc_ends(center: Vec2, radius_m: f64, ends: [Vec2; 2]) -> [Vec2; 2] {
+        [center + ends[0] * radius_m, center + ends[1] * radius_m]
     }
 
     /// The element's point nearest to the robot's centre (the origin).
@@ -84,7 +103,7 @@ impl SensedElement {
             SensedElement::Segment { a, b } => {
                 Nearest { point: closest_point_on_segment(Vec2::ZERO, a, b), bearing_rad: None }
             }
-            SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+            SensedElement::Arc { center, radius_m, start_rad, span_rad, ends } => {
                 let d = center.length();
                 if span_rad >= TAU && d > 0.0 {
                     // A whole circle: its nearest point lies on the line through its centre,
@@ -95,7 +114,7 @@ impl SensedElement {
                 let point = if Self::arc_contains_angle(start_rad, span_rad, toward) {
                     center + unit(toward) * radius_m
                 } else {
-                    let [e0, e1] = Self::arc_ends(center, radius_m, start_rad, span_rad);
+                    let [e0, e1] = Self::arc_ends(center, radius_m, ends);
                     if e0.length_squared() <= e1.length_squared() {
                         e0
                     } else {
@@ -118,8 +137,8 @@ impl SensedElement {
     pub fn shifted(&self, offset: Vec2) -> SensedElement {
         match *self {
             SensedElement::Segment { a, b } => SensedElement::Segment { a: a + offset, b: b + offset },
-            SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
-                SensedElement::Arc { center: center + offset, radius_m, start_rad, span_rad }
+            SensedElement::Arc { center, radius_m, start_rad, span_rad, ends } => {
+                SensedElement::Arc { center: center + offset, radius_m, start_rad, span_rad, ends }
             }
         }
     }
@@ -158,9 +177,9 @@ impl SensedElement {
                 cap(a);
                 cap(b);
             }
-            SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+            SensedElement::Arc { center, radius_m, start_rad, span_rad, ends } => {
                 if span_rad < TAU {
-                    let [e0, e1] = Self::arc_ends(center, radius_m, start_rad, span_rad);
+                    let [e0, e1] = Self::arc_ends(center, radius_m, ends);
                     cap(e0);
                     cap(e1);
                 }
@@ -203,7 +222,7 @@ impl SensedElement {
         let ray = Ray::new(Vec2::ZERO, dir);
         match *self {
             SensedElement::Segment { a, b } => Capsule::new(a, b, rho).cast_local_ray(&ray, f64::MAX, true),
-            SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+            SensedElement::Arc { center, radius_m, start_rad, span_rad, ends } => {
                 let mut best: Option<f64> = None;
                 let mut take = |t: f64| {
                     if t >= 0.0 && best.is_none_or(|b| t < b) {
@@ -227,7 +246,7 @@ impl SensedElement {
                     }
                 }
                 if span_rad < TAU {
-                    for e in Self::arc_ends(center, radius_m, start_rad, span_rad) {
+                    for e in Self::arc_ends(center, radius_m, ends) {
                         let ball = Ball::new(rho);
                         let local = Ray::new(-e, dir);
                         if let Some(t) = ball.cast_local_ray(&local, f64::MAX, true) {
@@ -249,7 +268,7 @@ mod tests {
     #[test]
     fn full_circle_extent_is_the_closed_form_cone() {
         // A disc of radius 0.4 at distance 2, enlarged by 0.35: half-width asin(0.75 / 2).
-        let el = SensedElement::Arc { center: Vec2::new(2.0, 0.0), radius_m: 0.4, start_rad: 0.0, span_rad: TAU };
+        let el = SensedElement::circle(Vec2::new(2.0, 0.0), 0.4);
         let Extent::Cone { start_rad, width_rad } = el.extent(0.35) else { panic!("outside") };
         let w = (0.75f64 / 2.0).asin();
         assert!((start_rad + w).abs() < 1e-12, "symmetric about the x axis: {start_rad}");
@@ -312,7 +331,7 @@ mod tests {
                 }
                 _ => (TAU * next(), 0.05 + 6.2 * next()),
             };
-            let el = SensedElement::Arc { center, radius_m, start_rad, span_rad };
+            let el = SensedElement::arc(center, radius_m, start_rad, span_rad);
             let Extent::Cone { start_rad: start, width_rad: width } = el.extent(rho) else {
                 panic!("case {case}: outside the enlargement, {el:?} by {rho}")
             };
@@ -335,6 +354,22 @@ mod tests {
     }
 
     #[test]
+    fn an_arcs_ends_are_the_directions_of_its_angles_bit_for_bit() {
+        // What the nearest point, the extent, the ray casts and the fallback read instead of
+        // computing `e(start)` and `e(start + span)` each time: the same bits, moved or not.
+        let mut next = uniform(3);
+        for _ in 0..500 {
+            let (start, span) = (TAU * next() - std::f64::consts::PI, 0.01 + 6.2 * next());
+            let el = SensedElement::arc(Vec2::new(next(), next()), 0.3, start, span);
+            for e in [el, el.shifted(Vec2::new(next(), -next()))] {
+                let SensedElement::Arc { ends, .. } = e else { panic!("an arc") };
+                let same = |a: Vec2, b: Vec2| a.x.to_bits() == b.x.to_bits() && a.y.to_bits() == b.y.to_bits();
+                assert!(same(ends[0], unit(start)) && same(ends[1], unit(start + span)), "{e:?}");
+            }
+        }
+    }
+
+    #[test]
     fn segment_extent_touches_end_discs() {
         let el = SensedElement::Segment { a: Vec2::new(1.0, -1.0), b: Vec2::new(1.0, 1.0) };
         let Extent::Cone { start_rad, width_rad } = el.extent(0.3) else { panic!("outside") };
@@ -344,7 +379,7 @@ mod tests {
 
     #[test]
     fn ray_cast_hits_enlarged_disc_front() {
-        let el = SensedElement::Arc { center: Vec2::new(2.0, 0.0), radius_m: 0.4, start_rad: 0.0, span_rad: TAU };
+        let el = SensedElement::circle(Vec2::new(2.0, 0.0), 0.4);
         let t = el.ray_cast(Vec2::X, 0.35).expect("hits");
         assert!((t - 1.25).abs() < 1e-12, "2 - 0.75 = 1.25, got {t}");
         assert!(el.ray_cast(Vec2::Y, 0.35).is_none(), "perpendicular ray misses");

@@ -54,6 +54,6 @@ pub(crate) mod test_support {
 
     /// A whole disc of `radius` at `center`.
     pub(crate) fn disc(center: Vec2, radius: f64) -> SensedElement {
-        SensedElement::Arc { center, radius_m: radius, start_rad: 0.0, span_rad: std::f64::consts::TAU }
+        SensedElement::circle(center, radius)
     }
 }

@@ -22,10 +22,9 @@ mod tests {
     use super::*;
     use crate::sensing::{tangent_cones, SensedElement};
     use crate::Vec2;
-    use std::f64::consts::TAU;
 
     fn disc_at(x: f64, y: f64) -> PerceivedObstacle {
-        let els = vec![SensedElement::Arc { center: Vec2::new(x, y), radius_m: 0.4, start_rad: 0.0, span_rad: TAU }];
+        let els = vec![SensedElement::circle(Vec2::new(x, y), 0.4)];
         let g = tangent_cones(&els, 0.35).remove(0);
         PerceivedObstacle::from_cone("O1", 0, true, Vec2::ZERO, 0.35, g)
     }

@@ -311,14 +311,9 @@ impl<'a> Piece<'a> {
             SensedElement::Arc { center, radius_m, span_rad, .. } if span_rad >= std::f64::consts::TAU => {
                 Piece::Circle { center, radius: radius_m }
             }
-            SensedElement::Arc { center, radius_m, start_rad, span_rad } => Piece::Arc {
-                center,
-                radius: radius_m,
-                from: crate::geometry::unit(start_rad),
-                to: crate::geometry::unit(start_rad + span_rad),
-                wide: span_rad > std::f64::consts::PI,
-                element: e,
-            },
+            SensedElement::Arc { center, radius_m, span_rad, ends: [from, to], .. } => {
+                Piece::Arc { center, radius: radius_m, from, to, wide: span_rad > std::f64::consts::PI, element: e }
+            }
         }
     }
 

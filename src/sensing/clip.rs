@@ -5,7 +5,6 @@ use crate::geometry::{angle_of, segment_circle_crossings};
 use crate::model::SensedElement;
 use crate::world::Shape;
 use crate::Vec2;
-use std::f64::consts::TAU;
 
 /// The sensed elements of `shape` placed at `origin`, as seen by a sensor at `sensor` with
 /// range `range_m`, in coordinates relative to `sensor`.
@@ -44,7 +43,7 @@ fn clip_segment(a: Vec2, b: Vec2, range_m: f64) -> Option<SensedElement> {
 fn clip_circle(center: Vec2, radius_m: f64, range_m: f64) -> Option<SensedElement> {
     let d = center.length();
     if d + radius_m <= range_m {
-        return Some(SensedElement::Arc { center, radius_m, start_rad: 0.0, span_rad: TAU });
+        return Some(SensedElement::circle(center, radius_m));
     }
     if d - radius_m >= range_m || d + range_m <= radius_m {
         return None;
@@ -53,7 +52,7 @@ fn clip_circle(center: Vec2, radius_m: f64, range_m: f64) -> Option<SensedElemen
     let cos_beta = ((d * d + radius_m * radius_m - range_m * range_m) / (2.0 * d * radius_m)).clamp(-1.0, 1.0);
     let beta = cos_beta.acos();
     let toward = angle_of(-center);
-    Some(SensedElement::Arc { center, radius_m, start_rad: toward - beta, span_rad: 2.0 * beta })
+    Some(SensedElement::arc(center, radius_m, toward - beta, 2.0 * beta))
 }
 
 #[cfg(test)]

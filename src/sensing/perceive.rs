@@ -225,7 +225,7 @@ fn sight_points(elements: &[SensedElement]) -> Vec<Vec2> {
         points.push(e.nearest_point());
         match *e {
             SensedElement::Segment { a, b } => points.extend([a, b, 0.5 * (a + b)]),
-            SensedElement::Arc { center, radius_m, start_rad, span_rad } => {
+            SensedElement::Arc { center, radius_m, start_rad, span_rad, .. } => {
                 points.extend([0.0, 0.5, 1.0].map(|f| center + unit(start_rad + f * span_rad) * radius_m))
             }
         }
