@@ -1232,6 +1232,45 @@ mod tests {
         println!("the shortcut stood {stood} times, {told_apart} of them with a tie ruled out");
     }
 
+    /// Among flocks, where the candidates are hundreds of copies of a few points and the solver
+    /// orders them through the distinct points: its choice is the full enumeration's, bit for
+    /// bit, as are the benchmark's flocks of 16 to 32 (moving with the robot, and at rest).
+    #[test]
+    fn among_flocks_the_cost_ordered_solver_equals_the_full_enumeration() {
+        let params = PlannerParams::default();
+        let mut next = uniform(0x5851_f42d_4c95_7f2d);
+        let names: Vec<String> = (0..24).map(|k| format!("B{k}")).collect();
+        let mut perceptions: Vec<Perception> = (0..200).map(|case| flock(&mut next, &names, case)).collect();
+        for n in [16, 24, 32] {
+            perceptions.push(crate::bench::flock_perception(n, false));
+            perceptions.push(crate::bench::flock_perception(n, true));
+        }
+        let mut with_copies = 0;
+        for (case, p) in perceptions.iter().enumerate() {
+            let space = decision_space(p, &params);
+            let mut fast = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
+            let full = super::super::solve_by_full_enumeration(
+                &space.objective,
+                &space.omega,
+                &space.constraints,
+                space.emergency,
+            );
+            assert_eq!(fast.set, full.set, "case {case}");
+            assert_eq!(
+                [fast.point.x.to_bits(), fast.point.y.to_bits(), fast.cost.to_bits()],
+                [full.point.x.to_bits(), full.point.y.to_bits(), full.cost.to_bits()],
+                "case {case}"
+            );
+            let points = fast.candidates.points();
+            let mut distinct: Vec<(u64, u64)> = points.iter().map(|q| (q.x.to_bits(), q.y.to_bits())).collect();
+            distinct.sort_unstable();
+            distinct.dedup();
+            with_copies += usize::from(points.len() >= 256 && 2 * distinct.len() < points.len());
+        }
+        assert!(with_copies >= 20, "flocks with 256 candidates or more, most of them copies: {with_copies}");
+        println!("{with_copies} of {} flocks had 256 candidates or more, most of them copies", perceptions.len());
+    }
+
     /// A perception of robot R at the origin moving at `velocity`, with a static wall piece and
     /// robots (name, centre, velocity), all sensed as the simulator's sensing would.
     fn scene(velocity: Vec2, walls: &[(Vec2, Vec2)], robots: &[(&str, Vec2, Vec2)]) -> Perception {

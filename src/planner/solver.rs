@@ -370,7 +370,18 @@ fn within_tie_window(top: f64, j: f64) -> bool {
 /// candidates in order of the keys' high bits and then of index. Each run of equal high bits
 /// (J equal, or in one aligned block of `2^b` units in its last place, `2^b` the least power
 /// of two above the number of candidates) is then put in order of the whole (J, y, index). Runs of unequal high bits are already in order of J, so the whole list is.
+/// From [`MANY_COPIES`] candidates on, where copies of a point are many, it orders the
+/// distinct points instead ([`cost_order_by_point`]): the same order.
 fn cost_order(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
+    if costs.len() >= MANY_COPIES {
+        cost_order_by_point(costs, points)
+    } else {
+        cost_order_sorted(costs, points)
+    }
+}
+
+/// [`cost_order`] by one sort of every candidate.
+fn cost_order_sorted(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
     let n = costs.len();
     let low = u64::MAX >> (u64::BITS - (usize::BITS - n.leading_zeros()).max(1));
     let key = |i: usize| total_order_key(costs[i]) as u64 ^ (1 << 63);
@@ -383,6 +394,133 @@ fn cost_order(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
         None => order,
         Some(first) => order_runs(order, &packed, first, low, |i| (key(i), total_order_key(points[i].y), i)),
     }
+}
+
+/// From this many candidates on, [`cost_order`] looks for copies of a point: the candidates of
+/// a robot among 32 others that do not move with it are about 120, and hardly a copy among them.
+const MANY_COPIES: usize = 256;
+
+/// [`cost_order_by_point`] goes on past this many candidates only where at least an eighth of
+/// them were copies of an earlier one (else one sort of them all is the cheaper).
+const COPIES_PROBE: usize = 256;
+
+/// Groups of equal (J, y) up to this many are merged by index, more are sorted
+/// ([`cost_order_by_point`]; where many lines cross at one point, the groups of equal (J, y)
+/// are that point with the signs of its zeros: a few).
+const MERGED_GROUPS: usize = 4;
+
+/// A hash of a candidate's point and J, bit for bit ([`cost_order_by_point`]).
+fn point_hash(x: u64, y: u64, j: u64) -> u64 {
+    let h = x.wrapping_mul(0x9e37_79b9_7f4a_7c15)
+        ^ y.rotate_left(29).wrapping_mul(0xc2b2_ae3d_27d4_eb4f)
+        ^ j.rotate_left(47);
+    (h ^ (h >> 29)).wrapping_mul(0x1656_67b1_9e37_79f9)
+}
+
+/// An entry of [`cost_order_by_point`]'s working list: a type of its own, so that its buffer
+/// sits in a pool of its own and the lists of `u32` the rest of a period takes are not
+/// searched past it.
+#[derive(Debug, Clone, Copy)]
+struct Slot(u32);
+
+crate::scratch::pooled!(Slot);
+
+/// [`cost_order`] through the distinct candidates: where many lines cross at one point the
+/// enumeration lists that point once per pair (a thousand copies among two thousand
+/// candidates, where 32 robots move with this one), and sorting the copies costs more than the
+/// rest of the choice.
+///
+/// The candidates are grouped by their point and J, bit for bit (an open-addressing table),
+/// each group's indices chained in enumeration order; the groups are put in order of (J, y,
+/// first index) by [`cost_order_sorted`] over one candidate of each, and each group's chain is
+/// written out in turn. Why that is the order of (J, y, index): two candidates of unequal
+/// (J, y) are in order of (J, y), as their groups are; two of equal (J, y) must be in order of
+/// index. Within a group the chain is. Groups of equal (J, y) (points that differ in x only,
+/// or in the sign of a zero x) are next to one another in the groups' order, and their
+/// chains are merged by index (each chain is in order of index).
+#[inline(never)]
+fn cost_order_by_point(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
+    const NONE: u32 = u32::MAX;
+    let n = costs.len();
+    if u32::try_from(n).map_or(true, |n| n == NONE) {
+        return cost_order_sorted(costs, points);
+    }
+    let bits = |i: usize| (points[i].x.to_bits(), points[i].y.to_bits(), costs[i].to_bits());
+    let mask = (2 * n).next_power_of_two() - 1;
+    // One list: the table (a group per slot), each group's first and last candidate, and each
+    // candidate's next of its group.
+    let mut work: ScratchVec<Slot> = ScratchVec::with_capacity(mask + 1 + 3 * n);
+    work.resize(mask + 1 + 3 * n, Slot(NONE));
+    let (table, rest) = work.split_at_mut(mask + 1);
+    let (first, rest) = rest.split_at_mut(n);
+    let (last, next) = rest.split_at_mut(n);
+    let mut count = 0;
+    for i in 0..n {
+        if i == COPIES_PROBE && 8 * (i - count) < i {
+            return cost_order_sorted(costs, points);
+        }
+        let b = bits(i);
+        let mut slot = (point_hash(b.0, b.1, b.2) >> 32) as usize & mask;
+        loop {
+            let g = table[slot].0 as usize;
+            if g == NONE as usize {
+                table[slot] = Slot(count as u32);
+                first[count] = Slot(i as u32);
+                last[count] = Slot(i as u32);
+                count += 1;
+                break;
+            }
+            if bits(first[g].0 as usize) == b {
+                next[last[g].0 as usize] = Slot(i as u32);
+                last[g] = Slot(i as u32);
+                break;
+            }
+            slot = (slot + 1) & mask;
+        }
+    }
+    if count == n {
+        return cost_order_sorted(costs, points);
+    }
+    let at = |g: usize| first[g].0 as usize;
+    let group_costs: ScratchVec<f64> = (0..count).map(|g| costs[at(g)]).collect();
+    let group_points: ScratchVec<Vec2> = (0..count).map(|g| points[at(g)]).collect();
+    // The groups' order, kept where their last candidates were (no longer needed).
+    let groups = &mut last[..count];
+    for (slot, &g) in groups.iter_mut().zip(cost_order_sorted(&group_costs, &group_points).iter()) {
+        *slot = Slot(g);
+    }
+    let mut order: ScratchVec<u32> = ScratchVec::with_capacity(n);
+    let key = |g: Slot| (costs[at(g.0 as usize)].to_bits(), points[at(g.0 as usize)].y.to_bits());
+    let mut k = 0;
+    while k < count {
+        let same = key(groups[k]);
+        let end = k + 1 + groups[k + 1..].iter().take_while(|&&g| key(g) == same).count();
+        if end - k <= MERGED_GROUPS {
+            // The chains merged by index: the least of their heads, in turn.
+            let mut heads = [NONE; MERGED_GROUPS];
+            for (head, &g) in heads.iter_mut().zip(&groups[k..end]) {
+                *head = first[g.0 as usize].0;
+            }
+            loop {
+                let least = heads.iter().copied().min().unwrap_or(NONE);
+                let Some(h) = heads.iter().position(|&i| i == least).filter(|_| least != NONE) else { break };
+                order.push(least);
+                heads[h] = next[least as usize].0;
+            }
+        } else {
+            let from = order.len();
+            for &g in &groups[k..end] {
+                let mut i = first[g.0 as usize].0;
+                while i != NONE {
+                    order.push(i);
+                    i = next[i as usize].0;
+                }
+            }
+            order[from..].sort_unstable();
+        }
+        k = end;
+    }
+    order
 }
 
 /// Runs longer than this are put in order through one integer per candidate ([`order_runs`]).
@@ -653,6 +791,27 @@ impl<'a> Candidates<'a> {
         true
     }
 
+    /// Sorts `members`, distinct candidates (many: where many lines cross at one point they are
+    /// a thousand copies of it), into enumeration order through one bit per candidate.
+    #[inline(never)]
+    fn sort_many_into_enumeration_order(&self, members: &mut ScratchVec<usize>) {
+        let mut words: ScratchVec<u64> = ScratchVec::with_capacity(self.points.len().div_ceil(64));
+        words.resize(self.points.len().div_ceil(64), 0);
+        for &i in members.iter() {
+            words[i / 64] |= 1 << (i % 64);
+        }
+        let count = members.len();
+        members.clear();
+        for (w, &word) in words.iter().enumerate() {
+            let mut rest = word;
+            while rest != 0 {
+                members.push(w * 64 + rest.trailing_zeros() as usize);
+                rest &= rest - 1;
+            }
+        }
+        debug_assert_eq!(members.len(), count, "the members are distinct");
+    }
+
     /// [`Candidates::best`], and the admitted candidates it chose among, in enumeration order.
     fn best_among(&mut self, mut admits: impl FnMut(&mut Self, usize) -> bool) -> (Option<usize>, ScratchVec<usize>) {
         let mut members: ScratchVec<usize> = ScratchVec::new();
@@ -678,7 +837,11 @@ impl<'a> Candidates<'a> {
                 top = Some(j);
             }
         }
-        members.sort_unstable();
+        if members.len() < MANY_CANDIDATES {
+            members.sort_unstable();
+        } else {
+            self.sort_many_into_enumeration_order(&mut members);
+        }
         let mut kept: Option<usize> = None;
         for &i in members.iter() {
             if kept.is_none_or(|b| better((self.costs[i], self.points[i]), (self.costs[b], self.points[b]))) {
@@ -750,6 +913,7 @@ pub fn solve<'a>(
 mod tests {
     use super::*;
     use crate::planner::{DangerousBand, SafePart};
+    use crate::test_support::uniform;
 
     fn obj(target: Vec2) -> Objective {
         Objective { weight_x: 0.8, weight_y: 1.0, target }
@@ -797,12 +961,48 @@ mod tests {
             let costs: Vec<f64> =
                 (0..n).map(|_| f64::from_bits(bases[next(6) as usize].to_bits() + next(70) * (next(3) / 2))).collect();
             let points: Vec<Vec2> = (0..n).map(|_| Vec2::new(0.0, [-0.5, -0.0, 0.0, 0.25][next(4) as usize])).collect();
-            let mut expected: Vec<u32> = (0..n as u32).collect();
-            expected.sort_by(|&a, &b| {
-                let (a, b) = (a as usize, b as usize);
-                costs[a].total_cmp(&costs[b]).then(points[a].y.total_cmp(&points[b].y)).then(a.cmp(&b))
-            });
-            assert_eq!(&cost_order(&costs, &points)[..], &expected[..], "{n} candidates");
+            assert_eq!(&cost_order(&costs, &points)[..], &reference_order(&costs, &points)[..], "{n} candidates");
+        }
+    }
+
+    /// The order of (J, y, index), J and y by [`f64::total_cmp`], by a plain sort.
+    fn reference_order(costs: &[f64], points: &[Vec2]) -> Vec<u32> {
+        let mut expected: Vec<u32> = (0..costs.len() as u32).collect();
+        expected.sort_by(|&a, &b| {
+            let (a, b) = (a as usize, b as usize);
+            costs[a].total_cmp(&costs[b]).then(points[a].y.total_cmp(&points[b].y)).then(a.cmp(&b))
+        });
+        expected
+    }
+
+    #[test]
+    fn the_cost_order_through_distinct_points_is_that_of_j_then_y_then_index() {
+        // Points from a few, x with both signs of zero (groups of equal J and y that differ in
+        // x), J a function of the point (as in the solver) or drawn on its own (groups of one
+        // point with several J); sizes either side of where copies are looked for, and lists
+        // with no copies (the sort of them all).
+        let mut next = uniform(0x9e37_79b9_7f4a_7c15);
+        let mut pick = |m: usize| ((next() * m as f64) as usize).min(m - 1);
+        let xs = [-0.0, 0.0, 0.5, -0.5, 1e-300];
+        let ys = [-0.25, -0.0, 0.0, 0.25];
+        let js = [0.0, 0.37, 0.37 + 1e-12, 4.0];
+        for n in [0, 1, 2, 63, 64, 255, 256, 257, 600, 3000] {
+            for case in 0..4 {
+                let points: Vec<Vec2> = (0..n)
+                    .map(|i| if case == 3 { Vec2::new(i as f64, 0.5) } else { Vec2::new(xs[pick(5)], ys[pick(4)]) })
+                    .collect();
+                let costs: Vec<f64> = points
+                    .iter()
+                    .map(|p| match case {
+                        0 => p.y * p.y + 0.1 * p.x.abs(),
+                        1 => p.y * p.y,
+                        _ => js[pick(4)],
+                    })
+                    .collect();
+                let expected = reference_order(&costs, &points);
+                assert_eq!(&cost_order_by_point(&costs, &points)[..], &expected[..], "{n} candidates, case {case}");
+                assert_eq!(&cost_order(&costs, &points)[..], &expected[..], "{n} candidates, case {case}");
+            }
         }
     }
 
