@@ -247,3 +247,33 @@ fn check_guard(p: &Perception, params: &PlannerParams) -> Result<(), TestCaseErr
     }
     Ok(())
 }
+
+/// The benchmark's flocks of 16, 24 and 32 robots, moving with this one and at rest, where the
+/// candidates are up to about 2300, most of them copies of a few points (the solver orders them
+/// through the distinct points): the cost-ordered solver is the full enumeration, bit for bit,
+/// under both speed limits and with the guard on and off.
+#[test]
+fn among_the_benchmarks_flocks_the_solver_equals_the_full_enumeration() {
+    for n in [16, 24, 32] {
+        for at_rest in [false, true] {
+            let p = bdmp::bench::flock_perception(n, at_rest);
+            for speed_limit in [SpeedLimit::Exact, SpeedLimit::Paper] {
+                for guard in [GuardMode::None, GuardMode::Passive] {
+                    let params = PlannerParams { speed_limit, guard, ..PlannerParams::default() };
+                    let space = decision_space(&p, &params);
+                    let fast = solve(&space.objective, &space.omega, &space.constraints, space.emergency);
+                    let full =
+                        solve_by_full_enumeration(&space.objective, &space.omega, &space.constraints, space.emergency);
+                    let case = format!("{n} robots, at rest {at_rest}, {speed_limit:?}, {guard:?}");
+                    assert!(full.candidates.len() >= 256, "{case}: {} candidates", full.candidates.len());
+                    assert_eq!(fast.set, full.set, "{case}");
+                    assert_eq!(
+                        [fast.point.x.to_bits(), fast.point.y.to_bits(), fast.cost.to_bits()],
+                        [full.point.x.to_bits(), full.point.y.to_bits(), full.cost.to_bits()],
+                        "{case}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -1234,17 +1234,13 @@ mod tests {
 
     /// Among flocks, where the candidates are hundreds of copies of a few points and the solver
     /// orders them through the distinct points: its choice is the full enumeration's, bit for
-    /// bit, as are the benchmark's flocks of 16 to 32 (moving with the robot, and at rest).
+    /// bit (the benchmark's flocks of 16 to 32: `tests/planner_property.rs`).
     #[test]
     fn among_flocks_the_cost_ordered_solver_equals_the_full_enumeration() {
         let params = PlannerParams::default();
         let mut next = uniform(0x5851_f42d_4c95_7f2d);
         let names: Vec<String> = (0..24).map(|k| format!("B{k}")).collect();
-        let mut perceptions: Vec<Perception> = (0..200).map(|case| flock(&mut next, &names, case)).collect();
-        for n in [16, 24, 32] {
-            perceptions.push(crate::bench::flock_perception(n, false));
-            perceptions.push(crate::bench::flock_perception(n, true));
-        }
+        let perceptions: Vec<Perception> = (0..200).map(|case| flock(&mut next, &names, case)).collect();
         let mut with_copies = 0;
         for (case, p) in perceptions.iter().enumerate() {
             let space = decision_space(p, &params);
