@@ -323,8 +323,11 @@ pub struct Candidates<'a> {
     points: ScratchVec<Vec2>,
     costs: ScratchVec<f64>,
     known: ScratchVec<Known>,
-    /// The indices in order of (J, y, index).
+    /// The indices in order of (J, y, index), once asked for ([`Candidates::ordered`]).
     order: ScratchVec<u32>,
+    /// Whether `order` holds the order (it is computed only when a visit in order of cost is
+    /// asked for: the solver's choice from `Ū_avoid` usually needs none, [`Candidates::sole_best_avoid`]).
+    ordered: bool,
     constraints: &'a [ObstacleConstraint],
     /// While only the candidates near the target are listed ([`enumerate_near`]): what the
     /// enumeration of the rest needs, run when they are asked for ([`Candidates::complete`]).
@@ -576,10 +579,28 @@ fn order_long_run(run: &mut [u32], low: u64, full: &impl Fn(usize) -> (u64, i64,
 impl<'a> Candidates<'a> {
     fn new(objective: &Objective, points: ScratchVec<Vec2>, constraints: &'a [ObstacleConstraint]) -> Self {
         let costs: ScratchVec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
-        let order = cost_order(&costs, &points);
         let mut known = ScratchVec::new();
         known.resize(points.len(), Known::Nothing);
-        Candidates { known, points, costs, order, constraints, partial: None, avoid_ties: None, recent: u32::MAX }
+        Candidates {
+            known,
+            points,
+            costs,
+            order: ScratchVec::new(),
+            ordered: false,
+            constraints,
+            partial: None,
+            avoid_ties: None,
+            recent: u32::MAX,
+        }
+    }
+
+    /// Puts the candidates in order of (J, y, index), where they are not yet.
+    #[inline]
+    fn ordered(&mut self) {
+        if !self.ordered {
+            self.order = cost_order(&self.costs, &self.points);
+            self.ordered = true;
+        }
     }
 
     /// Lists every candidate where only those near the target were ([`enumerate_near`]); the
@@ -601,6 +622,7 @@ impl<'a> Candidates<'a> {
     /// beyond them lists the rest.
     #[inline]
     pub fn nth_by_cost(&mut self, k: usize) -> Option<usize> {
+        self.ordered();
         if k >= self.order.len() {
             self.complete();
         }
@@ -609,13 +631,14 @@ impl<'a> Candidates<'a> {
 
     /// The `k`-th listed candidate in order of (J, y, index), the rest not listed if they are
     /// not ([`Candidates::nth_by_cost`] lists them).
-    pub fn listed_by_cost(&self, k: usize) -> Option<usize> {
+    pub fn listed_by_cost(&mut self, k: usize) -> Option<usize> {
+        self.ordered();
         self.order.get(k).map(|&i| i as usize)
     }
 
     /// How many candidates are listed (all of them, unless only those near the target are).
     pub fn listed(&self) -> usize {
-        self.order.len()
+        self.points.len()
     }
 
     /// How many candidates there are.
@@ -812,11 +835,52 @@ impl<'a> Candidates<'a> {
         debug_assert_eq!(members.len(), count, "the members are distinct");
     }
 
+    /// [`Candidates::best_among`] for `Ū_avoid` without the order of cost, where its answer is
+    /// one candidate alone or none: the candidates are classified in enumeration order (each
+    /// but those after the first of `Ū_avoid` found so far in order of (J, y, index)), and the
+    /// first of `Ū_avoid` in that order is the answer where no candidate after it in that order
+    /// has J within its tie window; where none is in `Ū_avoid`, there is none. `None` (ask
+    /// [`Candidates::best_among`]) where some candidate after it has, where only the
+    /// candidates near the target are listed, or from [`MANY_COPIES`] candidates on (there the
+    /// order through their distinct points is the cheaper).
+    ///
+    /// Why it is that visit's answer. The visit meets the candidates in order of (J, y, index)
+    /// and admits first the first of `Ū_avoid` in that order, `a`, with J `m` (a candidate
+    /// left unclassified here comes after a candidate of `Ū_avoid` in that order, so it is not
+    /// `a`); it then meets the candidate next after `a`, if there is one, and stops there,
+    /// since that candidate's J is not within the window of `m`. So it admits `a` alone and
+    /// keeps it. Where no candidate is in `Ū_avoid` (then every one was classified), the visit
+    /// admits none.
+    fn sole_best_avoid(&mut self) -> Option<(Option<usize>, ScratchVec<usize>)> {
+        let n = self.points.len();
+        if self.is_partial() || n >= MANY_COPIES {
+            return None;
+        }
+        let key = |c: &Self, i: usize| (total_order_key(c.costs[i]), total_order_key(c.points[i].y), i);
+        let mut first: Option<usize> = None;
+        for i in 0..n {
+            // A candidate after the first found so far cannot be the first: its class is not
+            // needed.
+            if first.is_none_or(|b| key(self, i) < key(self, b)) && self.is_avoid(i) {
+                first = Some(i);
+            }
+        }
+        let mut members = ScratchVec::new();
+        let Some(a) = first else { return Some((None, members)) };
+        let (m, after) = (self.costs[a], key(self, a));
+        if (0..n).any(|i| within_tie_window(m, self.costs[i]) && key(self, i) > after) {
+            return None;
+        }
+        members.push(a);
+        Some((Some(a), members))
+    }
+
     /// [`Candidates::best`], and the admitted candidates it chose among, in enumeration order.
     fn best_among(&mut self, mut admits: impl FnMut(&mut Self, usize) -> bool) -> (Option<usize>, ScratchVec<usize>) {
         let mut members: ScratchVec<usize> = ScratchVec::new();
         let mut top: Option<f64> = None;
         let mut k = 0;
+        self.ordered();
         loop {
             if k == self.order.len() && self.is_partial() {
                 if top.is_some() {
@@ -895,7 +959,7 @@ pub fn solve<'a>(
         }
         None => Candidates::new(objective, enumerate(objective, omega, constraints), constraints),
     };
-    let chosen = match candidates.best_among(|c, i| c.is_avoid(i)) {
+    let chosen = match candidates.sole_best_avoid().unwrap_or_else(|| candidates.best_among(|c, i| c.is_avoid(i))) {
         (Some(i), ties) => {
             candidates.avoid_ties = Some(ties);
             Some((DecisionSet::Avoid, i))
@@ -1007,6 +1071,58 @@ mod tests {
     }
 
     #[test]
+    fn the_choice_from_avoid_without_the_order_is_that_of_the_visit_in_order() {
+        // Cones with their apices scattered, flocks (several cones through one apex, whose lines
+        // cross there, so that copies of a point tie), and cones symmetric about the x axis
+        // with J's target on it (mirrored candidates tie), under both speed limits: where
+        // the visit without the order answers, it chooses and admits what the visit in order
+        // of cost does; each of its three answers (one candidate, none, ask the visit) is met.
+        let mut next = uniform(0x5851_f42d_4c95_7f2d);
+        let mut seen = [0usize; 3];
+        for case in 0..3000 {
+            let (flock, mirrored) = (case % 3 == 0, case % 3 == 1);
+            let apex_speed = if flock { 0.02 * next() } else { 0.0 };
+            let constraints: Vec<ObstacleConstraint> = (0..1 + (next() * 6.0) as usize)
+                .map(|_| {
+                    let alpha = if mirrored {
+                        [0.0, std::f64::consts::PI][usize::from(next() < 0.5)]
+                    } else {
+                        (2.0 * next() - 1.0) * 3.1
+                    };
+                    let speed = if flock { apex_speed } else { 0.1 * next() };
+                    let (plus, minus) = (0.05 + 1.2 * next(), -0.05 - 1.2 * next());
+                    let (plus, minus) = if mirrored { (plus, -plus) } else { (plus, minus) };
+                    let band = DangerousBand::new(alpha, speed, plus, minus);
+                    let cone = Some(crate::planner::ExactCone::new(alpha, speed, plus, minus));
+                    ObstacleConstraint { band, cone, safe: None, mutual: None }
+                })
+                .collect();
+            let omega = if case % 2 == 0 {
+                FeasibleSet::with_disc(0.05, 0.5, 0.48 + 0.04 * next())
+            } else {
+                FeasibleSet::with_cap(0.05, 0.05 * next())
+            };
+            let target = Vec2::new(0.12 * next() - 0.06, if mirrored { 0.0 } else { 0.12 * next() - 0.06 });
+            let objective = obj(target);
+            let points = enumerate(&objective, &omega, &constraints);
+            let mut unordered = Candidates::new(&objective, points.clone(), &constraints);
+            let mut ordered = Candidates::new(&objective, points, &constraints);
+            let reference = ordered.best_among(|c, i| c.is_avoid(i));
+            match unordered.sole_best_avoid() {
+                Some((kept, members)) => {
+                    seen[usize::from(kept.is_none())] += 1;
+                    assert_eq!((kept, &members[..]), (reference.0, &reference.1[..]), "case {case}");
+                }
+                None => {
+                    seen[2] += 1;
+                    assert!(reference.1.len() > 1 || unordered.points.len() >= MANY_COPIES, "case {case}");
+                }
+            }
+        }
+        assert!(seen.iter().all(|&n| n >= 50), "one, none, ask: {seen:?}");
+    }
+
+    #[test]
     fn free_space_takes_the_target() {
         let s = solve(&obj(Vec2::new(0.01, 0.02)), &FeasibleSet::with_cap(0.05, 0.1), &[], Vec2::ZERO);
         assert_eq!(s.set, DecisionSet::Avoid, "no obstacles");
@@ -1068,7 +1184,7 @@ mod tests {
         let along = Vec2::new(-line.normal.y, line.normal.x) * 0.01;
         let off = line.normal * (line.offset + 5e-11) + along;
         assert!(omega.contains(off) && c.allows_avoid(off), "the target is clear: {off}");
-        let fast = solve(&obj(off), &omega, std::slice::from_ref(&c), Vec2::ZERO);
+        let mut fast = solve(&obj(off), &omega, std::slice::from_ref(&c), Vec2::ZERO);
         let full = solve_by_full_enumeration(&obj(off), &omega, std::slice::from_ref(&c), Vec2::ZERO);
         assert!(fast.candidates.is_partial());
         let listed = (0..).map_while(|k| fast.candidates.listed_by_cost(k)).count();
