@@ -90,6 +90,24 @@ fn holder_least(cx: f64, cy: f64) -> f64 {
 /// secular function is monotone left and right of its two poles and convex between them, so
 /// each root is bracketed and found by safeguarded Newton steps to machine precision.
 pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVec<Vec2> {
+    stationary_points(objective, radius, None)
+}
+
+/// [`circle_stationary_points`] as far as those within `delta / 2` of J's target go: where the
+/// weights are unequal, the target off both axes and `(w_min / w_max) r > 2 delta`, J's minimiser
+/// on the circle alone (the root right of both poles, computed as there), else all of them.
+///
+/// Why no other stationary point lies within `delta / 2` of the target `t`. A stationary point
+/// is `q = p(μ)`, `q_i = w_i t_i / (w_i + μ)`, so `q_i - t_i = -μ q_i / w_i`. Every root but the
+/// one right of both poles has `μ < -w_min`, so `|μ| > w_min` and
+/// `|q - t|² = Σ (μ / w_i)² q_i² >= (w_min / w_max)² |q|²`: `|q - t| >= (w_min / w_max) r`,
+/// more than `2 delta`. Computed, each lies within rounding of that (machine precision), far
+/// below `delta`.
+pub(super) fn circle_stationary_points_near(objective: &Objective, radius: f64, delta: f64) -> ScratchVec<Vec2> {
+    stationary_points(objective, radius, Some(delta))
+}
+
+fn stationary_points(objective: &Objective, radius: f64, near_delta: Option<f64>) -> ScratchVec<Vec2> {
     let (wx, wy) = (objective.weight_x, objective.weight_y);
     let (a, b) = (objective.target.x, objective.target.y);
     let r = radius;
@@ -144,6 +162,9 @@ pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVe
     let lo = -k_lo + (SHY * c_lo.abs() / r).max(SHY * c_hi.abs() / r - delta);
     let hi = -k_lo + 2.0 * c_norm / r;
     out.push(point(convex_root(f, df, lo.min(hi), hi, true)));
+    if near_delta.is_some_and(|delta| k_lo / k_hi * r > 2.0 * delta) {
+        return out;
+    }
     // Left of both poles: f rises from -r² to +∞.
     let hi = -k_hi - (SHY * c_hi.abs() / r).max(SHY * c_lo.abs() / r - delta);
     let lo = -k_hi - 2.0 * c_norm / r;
@@ -191,6 +212,40 @@ mod tests {
                 (obj.eval(p), p)
             })
             .fold((f64::INFINITY, Vec2::ZERO), |a, b| if b.0 < a.0 { b } else { a })
+    }
+
+    #[test]
+    fn near_the_target_only_the_minimiser_is_within_the_weights_ratio_of_the_radius() {
+        // Targets on or beside circles of every size, weights from equal to a thousandfold
+        // apart: where the near list is the minimiser alone, it is the full list's first point
+        // bit for bit, and every other stationary point lies at least (w_min / w_max) r from
+        // the target, the bound its doc comment proves (a bound three times as large fails).
+        let mut next = crate::test_support::uniform(0x2f1b_77e3_0c41_9a5d);
+        let mut shortened = 0;
+        for case in 0..5000 {
+            let r = 10f64.powf(-3.0 + 3.0 * next());
+            let (wx, wy) = (10f64.powf(1.5 * next() - 0.75), 10f64.powf(1.5 * next() - 0.75));
+            let angle = std::f64::consts::TAU * next();
+            let off = [0.0, 1e-7, -1e-7, 1e-3, 0.3][case % 5] * r;
+            let target = Vec2::new(angle.cos(), angle.sin()) * (r + off);
+            let obj = Objective { weight_x: wx, weight_y: wy, target };
+            let delta = 1e-6 * r;
+            let all = circle_stationary_points(&obj, r);
+            let near = circle_stationary_points_near(&obj, r, delta);
+            if near.len() == all.len() {
+                assert_eq!(&near[..], &all[..], "case {case}");
+                continue;
+            }
+            shortened += 1;
+            assert_eq!(near.len(), 1, "case {case}");
+            assert_eq!(near[0].to_array().map(f64::to_bits), all[0].to_array().map(f64::to_bits), "case {case}");
+            let ratio = wx.min(wy) / wx.max(wy);
+            for q in &all[1..] {
+                assert!((*q - target).length() >= ratio * r * (1.0 - 1e-9), "case {case}: {q} near {target}");
+                assert!((*q - target).length() > 2.0 * delta, "case {case}");
+            }
+        }
+        assert!(shortened > 2500, "{shortened} shortened");
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! [`solve`] tests the candidates in order of J and stops where the answer is certain;
 //! [`solve_by_full_enumeration`] tests them all (the reference it equals).
 
-use super::circle_stationary::circle_stationary_points;
+use super::circle_stationary::{circle_stationary_points, circle_stationary_points_near};
 use super::constraint::{circle_crossings, FeasibleSet};
 use super::decision_line::DecisionLine;
 use super::objective::Objective;
@@ -57,9 +57,24 @@ fn line_crossing(l1: &DecisionLine, l2: &DecisionLine) -> Option<Vec2> {
 
 /// The stationary points of J on the speed circle `|p - centre| = radius`: shift the frame to
 /// the circle's centre, where [`circle_stationary_points`] applies to the shifted target.
-fn speed_circle_stationary_points(objective: &Objective, centre: Vec2, radius: f64, out: &mut Vec<Vec2>) {
+fn speed_circle_stationary_points(
+    objective: &Objective,
+    centre: Vec2,
+    radius: f64,
+    near: Option<Near>,
+    out: &mut Vec<Vec2>,
+) {
     let shifted = Objective { target: objective.target - centre, ..*objective };
-    out.extend(circle_stationary_points(&shifted, radius).iter().map(|&q| q + centre));
+    out.extend(stationary_points_of(&shifted, radius, near).iter().map(|&q| q + centre));
+}
+
+/// J's stationary points on the circle `|p| = radius`, or with `near` those that can lie within
+/// `δ / 2` of its target ([`circle_stationary_points_near`]).
+fn stationary_points_of(objective: &Objective, radius: f64, near: Option<Near>) -> ScratchVec<Vec2> {
+    match near {
+        None => circle_stationary_points(objective, radius),
+        Some(n) => circle_stationary_points_near(objective, radius, n.delta),
+    }
 }
 
 /// The crossings of a line with the circle `|p - centre| = radius`.
@@ -168,8 +183,10 @@ fn near_target(objective: &Objective, omega: &FeasibleSet, constraints: &[Obstac
 /// crossing of two nearly parallel lines, whose error grows as `1 / |det|` (for `|det|` at
 /// least [`NEAR_PARALLEL_DET`] it is under `10⁻⁹ r`). Here every candidate on a curve within δ
 /// of the target, every crossing of nearly parallel lines and every separate point is computed
-/// as [`enumerate`] computes it and tested by its own J; a candidate only on curves farther
-/// than δ lies farther than `δ / 2` from the target. So those left out have J above
+/// as [`enumerate`] computes it and tested by its own J (of J's stationary points on a circle
+/// within δ, its minimiser there alone: every other lies more than `2δ` from the target,
+/// [`circle_stationary_points_near`]); a candidate only on curves farther than δ lies farther
+/// than `δ / 2` from the target. So those left out have J above
 /// [`OMITTED_COST`], and those listed come first in order of (J, y, index), in the same
 /// order.
 fn enumerate_near(
@@ -207,7 +224,9 @@ fn enumerate_in(
     let r = omega.radius;
     let lines = boundary_lines(omega, constraints);
     let on_circle = near.is_none_or(|n| n.circle(Vec2::ZERO, r));
-    let on_line = |i: usize| near.is_none_or(|n| n.line(&lines[i]));
+    // Which lines are near the target, each asked once (the pairs below ask of each line again).
+    let near_lines: ScratchVec<bool> = near.map(|n| lines.iter().map(|l| n.line(l)).collect()).unwrap_or_default();
+    let on_line = |i: usize| near.is_none() || near_lines[i];
 
     // Room for every candidate (at most 10 stationary points per circle, 2 boundary points
     // per constraint), so that the buffer is one a list as long left, not one grown here.
@@ -215,7 +234,7 @@ fn enumerate_in(
     let mut points = ScratchVec::with_capacity(34 + 5 * l + l * l.saturating_sub(1) / 2 + 2 * constraints.len());
     points.push(objective.target);
     if on_circle {
-        points.extend(circle_stationary_points(objective, r).iter().copied());
+        points.extend(stationary_points_of(objective, r, near).iter().copied());
     }
     for (i, l) in lines.iter().enumerate() {
         let on_l = on_line(i);
@@ -242,7 +261,7 @@ fn enumerate_in(
     if let Some((centre, speed_radius)) = speed_circle {
         let on_speed = near.is_none_or(|n| n.circle(centre, speed_radius));
         if on_speed {
-            speed_circle_stationary_points(objective, centre, speed_radius, &mut points);
+            speed_circle_stationary_points(objective, centre, speed_radius, near, &mut points);
         }
         for (i, l) in lines.iter().enumerate() {
             if on_speed || on_line(i) {
