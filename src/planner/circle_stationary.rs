@@ -216,7 +216,7 @@ mod tests {
 
     #[test]
     fn near_the_target_only_the_minimiser_is_within_the_weights_ratio_of_the_radius() {
-        // Targets on or beside circles of every size, weights from equal to a thousandfold
+        // Targets on or beside circles of every size, weights from equal to about thirtyfold
         // apart: where the near list is the minimiser alone, it is the full list's first point
         // bit for bit, and every other stationary point lies at least (w_min / w_max) r from
         // the target, the bound its doc comment proves (a bound three times as large fails).
