@@ -90,12 +90,13 @@ fn holder_least(cx: f64, cy: f64) -> f64 {
 /// secular function is monotone left and right of its two poles and convex between them, so
 /// each root is bracketed and found by safeguarded Newton steps to machine precision.
 pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVec<Vec2> {
-    stationary_points(objective, radius, None)
+    circle_stationary_points_near(objective, radius, None)
 }
 
-/// [`circle_stationary_points`] as far as those within `delta / 2` of J's target go: where the
-/// weights are unequal, the target off both axes and `(w_min / w_max) r > 2 delta`, J's minimiser
-/// on the circle alone (the root right of both poles, computed as there), else all of them.
+/// [`circle_stationary_points`] (`near_delta` `None`), or with `Some(delta)` as far as those
+/// within `delta / 2` of J's target go: where the weights are unequal, the target off both axes
+/// and `(w_min / w_max) r > 2 delta`, J's minimiser on the circle alone (the root right of both
+/// poles, computed as there), else all of them.
 ///
 /// Why no other stationary point lies within `delta / 2` of the target `t`. A stationary point
 /// is `q = p(μ)`, `q_i = w_i t_i / (w_i + μ)`, so `q_i - t_i = -μ q_i / w_i`. Every root but the
@@ -103,11 +104,11 @@ pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVe
 /// `|q - t|² = Σ (μ / w_i)² q_i² >= (w_min / w_max)² |q|²`: `|q - t| >= (w_min / w_max) r`,
 /// more than `2 delta`. Computed, each lies within rounding of that (machine precision), far
 /// below `delta`.
-pub(super) fn circle_stationary_points_near(objective: &Objective, radius: f64, delta: f64) -> ScratchVec<Vec2> {
-    stationary_points(objective, radius, Some(delta))
-}
-
-fn stationary_points(objective: &Objective, radius: f64, near_delta: Option<f64>) -> ScratchVec<Vec2> {
+pub(super) fn circle_stationary_points_near(
+    objective: &Objective,
+    radius: f64,
+    near_delta: Option<f64>,
+) -> ScratchVec<Vec2> {
     let (wx, wy) = (objective.weight_x, objective.weight_y);
     let (a, b) = (objective.target.x, objective.target.y);
     let r = radius;
@@ -231,7 +232,7 @@ mod tests {
             let obj = Objective { weight_x: wx, weight_y: wy, target };
             let delta = 1e-6 * r;
             let all = circle_stationary_points(&obj, r);
-            let near = circle_stationary_points_near(&obj, r, delta);
+            let near = circle_stationary_points_near(&obj, r, Some(delta));
             if near.len() == all.len() {
                 assert_eq!(&near[..], &all[..], "case {case}");
                 continue;

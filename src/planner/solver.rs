@@ -4,7 +4,7 @@
 //! [`solve`] tests the candidates in order of J and stops where the answer is certain;
 //! [`solve_by_full_enumeration`] tests them all (the reference it equals).
 
-use super::circle_stationary::{circle_stationary_points, circle_stationary_points_near};
+use super::circle_stationary::circle_stationary_points_near;
 use super::constraint::{circle_crossings, FeasibleSet};
 use super::decision_line::DecisionLine;
 use super::objective::Objective;
@@ -56,7 +56,7 @@ fn line_crossing(l1: &DecisionLine, l2: &DecisionLine) -> Option<Vec2> {
 }
 
 /// The stationary points of J on the speed circle `|p - centre| = radius`: shift the frame to
-/// the circle's centre, where [`circle_stationary_points`] applies to the shifted target.
+/// the circle's centre, where [`circle_stationary_points_near`] applies to the shifted target.
 fn speed_circle_stationary_points(
     objective: &Objective,
     centre: Vec2,
@@ -65,16 +65,7 @@ fn speed_circle_stationary_points(
     out: &mut Vec<Vec2>,
 ) {
     let shifted = Objective { target: objective.target - centre, ..*objective };
-    out.extend(stationary_points_of(&shifted, radius, near).iter().map(|&q| q + centre));
-}
-
-/// J's stationary points on the circle `|p| = radius`, or with `near` those that can lie within
-/// `δ / 2` of its target ([`circle_stationary_points_near`]).
-fn stationary_points_of(objective: &Objective, radius: f64, near: Option<Near>) -> ScratchVec<Vec2> {
-    match near {
-        None => circle_stationary_points(objective, radius),
-        Some(n) => circle_stationary_points_near(objective, radius, n.delta),
-    }
+    out.extend(circle_stationary_points_near(&shifted, radius, near.map(|n| n.delta)).iter().map(|&q| q + centre));
 }
 
 /// The crossings of a line with the circle `|p - centre| = radius`.
@@ -234,7 +225,7 @@ fn enumerate_in(
     let mut points = ScratchVec::with_capacity(34 + 5 * l + l * l.saturating_sub(1) / 2 + 2 * constraints.len());
     points.push(objective.target);
     if on_circle {
-        points.extend(stationary_points_of(objective, r, near).iter().copied());
+        points.extend(circle_stationary_points_near(objective, r, near.map(|n| n.delta)).iter().copied());
     }
     for (i, l) in lines.iter().enumerate() {
         let on_l = on_line(i);
@@ -342,11 +333,10 @@ pub struct Candidates<'a> {
     points: ScratchVec<Vec2>,
     costs: ScratchVec<f64>,
     known: ScratchVec<Known>,
-    /// The indices in order of (J, y, index), once asked for ([`Candidates::ordered`]).
-    order: ScratchVec<u32>,
-    /// Whether `order` holds the order (it is computed only when a visit in order of cost is
-    /// asked for: the solver's choice from `Ū_avoid` usually needs none, [`Candidates::sole_best_avoid`]).
-    ordered: bool,
+    /// The indices in order of (J, y, index), computed only when a visit in order of cost asks
+    /// for it ([`Candidates::order`]): the solver's choice from `Ū_avoid` usually needs none
+    /// ([`Candidates::sole_best_avoid`]).
+    order: Option<ScratchVec<u32>>,
     constraints: &'a [ObstacleConstraint],
     /// While only the candidates near the target are listed ([`enumerate_near`]): what the
     /// enumeration of the rest needs, run when they are asked for ([`Candidates::complete`]).
@@ -600,26 +590,20 @@ impl<'a> Candidates<'a> {
         let costs: ScratchVec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
         let mut known = ScratchVec::new();
         known.resize(points.len(), Known::Nothing);
-        Candidates {
-            known,
-            points,
-            costs,
-            order: ScratchVec::new(),
-            ordered: false,
-            constraints,
-            partial: None,
-            avoid_ties: None,
-            recent: u32::MAX,
-        }
+        Candidates { known, points, costs, order: None, constraints, partial: None, avoid_ties: None, recent: u32::MAX }
     }
 
-    /// Puts the candidates in order of (J, y, index), where they are not yet.
+    /// The indices in order of (J, y, index), put in order where they are not yet.
     #[inline]
-    fn ordered(&mut self) {
-        if !self.ordered {
-            self.order = cost_order(&self.costs, &self.points);
-            self.ordered = true;
-        }
+    fn order(&mut self) -> &[u32] {
+        let (costs, points) = (&self.costs, &self.points);
+        self.order.get_or_insert_with(|| cost_order(costs, points))
+    }
+
+    /// Candidate `i`'s key in the order of (J, y, index).
+    #[inline]
+    fn order_key(&self, i: usize) -> (i64, i64, usize) {
+        (total_order_key(self.costs[i]), total_order_key(self.points[i].y), i)
     }
 
     /// Lists every candidate where only those near the target were ([`enumerate_near`]); the
@@ -641,18 +625,16 @@ impl<'a> Candidates<'a> {
     /// beyond them lists the rest.
     #[inline]
     pub fn nth_by_cost(&mut self, k: usize) -> Option<usize> {
-        self.ordered();
-        if k >= self.order.len() {
+        if k >= self.listed() {
             self.complete();
         }
-        self.order.get(k).map(|&i| i as usize)
+        self.order().get(k).map(|&i| i as usize)
     }
 
     /// The `k`-th listed candidate in order of (J, y, index), the rest not listed if they are
     /// not ([`Candidates::nth_by_cost`] lists them).
     pub fn listed_by_cost(&mut self, k: usize) -> Option<usize> {
-        self.ordered();
-        self.order.get(k).map(|&i| i as usize)
+        self.order().get(k).map(|&i| i as usize)
     }
 
     /// How many candidates are listed (all of them, unless only those near the target are).
@@ -817,8 +799,7 @@ impl<'a> Candidates<'a> {
         if ties.is_empty() || !ties.iter().all(|&i| within_tie_window(least, self.costs[i])) {
             return ties.iter().all(|&i| admits(i));
         }
-        let key = |i: usize| (total_order_key(self.costs[i]), total_order_key(self.points[i].y), i);
-        if !ties.iter().copied().min_by_key(|&i| key(i)).is_some_and(&mut admits) {
+        if !ties.iter().copied().min_by_key(|&i| self.order_key(i)).is_some_and(&mut admits) {
             return false;
         }
         let mut kept: Option<usize> = None;
@@ -875,19 +856,18 @@ impl<'a> Candidates<'a> {
         if self.is_partial() || n >= MANY_COPIES {
             return None;
         }
-        let key = |c: &Self, i: usize| (total_order_key(c.costs[i]), total_order_key(c.points[i].y), i);
         let mut first: Option<usize> = None;
         for i in 0..n {
             // A candidate after the first found so far cannot be the first: its class is not
             // needed.
-            if first.is_none_or(|b| key(self, i) < key(self, b)) && self.is_avoid(i) {
+            if first.is_none_or(|b| self.order_key(i) < self.order_key(b)) && self.is_avoid(i) {
                 first = Some(i);
             }
         }
         let mut members = ScratchVec::new();
         let Some(a) = first else { return Some((None, members)) };
-        let (m, after) = (self.costs[a], key(self, a));
-        if (0..n).any(|i| within_tie_window(m, self.costs[i]) && key(self, i) > after) {
+        let (m, after) = (self.costs[a], self.order_key(a));
+        if (0..n).any(|i| within_tie_window(m, self.costs[i]) && self.order_key(i) > after) {
             return None;
         }
         members.push(a);
@@ -899,9 +879,8 @@ impl<'a> Candidates<'a> {
         let mut members: ScratchVec<usize> = ScratchVec::new();
         let mut top: Option<f64> = None;
         let mut k = 0;
-        self.ordered();
         loop {
-            if k == self.order.len() && self.is_partial() {
+            if k == self.listed() && self.is_partial() {
                 if top.is_some() {
                     break;
                 }
