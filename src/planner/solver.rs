@@ -1160,9 +1160,15 @@ mod tests {
                     (full.set, bits(full.point, full.cost)),
                     "{target}"
                 );
+                // Asked for a rank beyond those listed, it lists every candidate and answers from
+                // their order of cost.
+                let mut asked = fast.candidates.clone();
+                let beyond = asked.nth_by_cost(listed);
                 // Asked for more, it lists every candidate: the full enumeration's, in its order.
                 let all = fast.candidates.len();
                 assert!(!fast.candidates.is_partial() && all == full.candidates.len() && all > listed);
+                assert!(beyond.is_some(), "{target}: rank {listed} of {all}");
+                assert_eq!(beyond, fast.candidates.nth_by_cost(listed), "{target}");
                 for (i, c) in full.candidates.iter().enumerate() {
                     assert_eq!(fast.candidates.point(i), c.0);
                 }
