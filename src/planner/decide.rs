@@ -8,7 +8,7 @@ use super::decision_line::DangerousBand;
 use super::fallback::{FallbackSearch, Hazard, Manoeuvre};
 use super::guard::Guard;
 use super::mutual_stop::MutualStop;
-use super::objective::{goal_guidance, GoalTerms, Objective};
+use super::objective::{goal_guidance_with, Directions, GoalTerms, Objective};
 use super::obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
 use super::psi_bound::psi_bound;
 use super::record::{CandidateRecord, DecisionRecord, GoalRecord, GuardRecord, ObstacleRecord, WeightsRecord};
@@ -127,7 +127,7 @@ fn decision_space_with(perception: &Perception, params: &PlannerParams, full: bo
     let t1 = params.period_s;
     let amax = perception.max_accel_mps2;
     let radius = constraint_circle_radius(t1, amax);
-    let to_goal = pass_right(perception.goal - perception.position, perception, params);
+    let (to_goal, goal_rad) = pass_right(perception.goal - perception.position, perception, params);
     let actual_speed = perception.velocity.length();
     let virtual_velocity = actual_speed < VIRTUAL_SPEED_THRESHOLD_MPS;
     let v = if virtual_velocity { to_goal.normalize_or(Vec2::X) * radius } else { perception.velocity };
@@ -140,7 +140,8 @@ fn decision_space_with(perception: &Perception, params: &PlannerParams, full: bo
     // robot in sight the robot keeps the distance demand, and its momentum round obstacles.
     let demand =
         if perception.obstacles.iter().any(|o| o.is_robot) { params.speed_demand } else { SpeedDemand::Distance };
-    let goal = goal_guidance(to_goal, v, perception.max_speed_mps, radius, demand);
+    let directions = Directions { goal_rad, heading_rad: heading };
+    let goal = goal_guidance_with(to_goal, v, directions, perception.max_speed_mps, radius, demand);
     let objective = Objective::new(params.k1, params.k2, &goal);
     // The speed limit in the decision frame of the planning velocity (the virtual one at rest,
     // as for the paper's cap): centre `(-Vr, 0)` of the exact disc, or `Vmax - Vr` of (29b).
@@ -498,10 +499,12 @@ pub fn decide_with(perception: &Perception, params: &PlannerParams, detail: Deta
 /// fixed turn there changed ordinary crossings (fig11's four robots zig-zagged). Near the goal
 /// the robot in the way is often one at its own goal beside it, and turning round it kept
 /// robots circling their goals (ring_8_s1p5).
-fn pass_right(to_goal: Vec2, perception: &Perception, params: &PlannerParams) -> Vec2 {
+///
+/// Also `angle_of` of the direction returned, where it was computed (it is the same vector).
+fn pass_right(to_goal: Vec2, perception: &Perception, params: &PlannerParams) -> (Vec2, Option<f64>) {
     let distance = to_goal.length();
     if params.pass_right_rad == 0.0 || distance == 0.0 {
-        return to_goal;
+        return (to_goal, None);
     }
     let g = angle_of(to_goal);
     let in_the_way = perception
@@ -509,13 +512,13 @@ fn pass_right(to_goal: Vec2, perception: &Perception, params: &PlannerParams) ->
         .iter()
         .any(|o| o.is_robot && crate::geometry::wrap_angle(g - o.cone_center_rad).abs() < o.cone_half_width_rad);
     if !in_the_way {
-        return to_goal;
+        return (to_goal, Some(g));
     }
     let slow = (1.0 - perception.velocity.length() / perception.max_speed_mps).max(0.0);
     let far =
         if params.pass_right_near_goal_m > 0.0 { (distance / params.pass_right_near_goal_m).min(1.0) } else { 1.0 };
     let (s, c) = (-params.pass_right_rad * slow * far).sin_cos();
-    Vec2::new(c * to_goal.x - s * to_goal.y, s * to_goal.x + c * to_goal.y)
+    (Vec2::new(c * to_goal.x - s * to_goal.y, s * to_goal.x + c * to_goal.y), None)
 }
 
 /// The passive-safety guard of this step (`None`: `planner.guard = "none"`, or nothing sensed).
