@@ -90,13 +90,13 @@ fn holder_least(cx: f64, cy: f64) -> f64 {
 /// secular function is monotone left and right of its two poles and convex between them, so
 /// each root is bracketed and found by safeguarded Newton steps to machine precision.
 pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVec<Vec2> {
-    circle_stationary_points_near(objective, radius, None)
+    circle_stationary_points_within(objective, radius, None)
 }
 
-/// [`circle_stationary_points`] (`near_delta` `None`), or with `Some(delta)` as far as those
-/// within `delta / 2` of J's target go: where the weights are unequal, the target off both axes
-/// and `(w_min / w_max) r > 2 delta`, J's minimiser on the circle alone (the root right of both
-/// poles, computed as there), else all of them.
+/// Every stationary point ([`circle_stationary_points`], `within_delta` `None`), or with
+/// `Some(delta)` as far as those within `delta / 2` of J's target go: where the weights are
+/// unequal, the target off both axes and `(w_min / w_max) r > 2 delta`, J's minimiser on the
+/// circle alone (the root right of both poles, computed as there), else all of them.
 ///
 /// Why no other stationary point lies within `delta / 2` of the target `t`. A stationary point
 /// is `q = p(μ)`, `q_i = w_i t_i / (w_i + μ)`, so `q_i - t_i = -μ q_i / w_i`. Every root but the
@@ -104,10 +104,10 @@ pub fn circle_stationary_points(objective: &Objective, radius: f64) -> ScratchVe
 /// `|q - t|² = Σ (μ / w_i)² q_i² >= (w_min / w_max)² |q|²`: `|q - t| >= (w_min / w_max) r`,
 /// more than `2 delta`. Computed, each lies within rounding of that (machine precision), far
 /// below `delta`.
-pub(super) fn circle_stationary_points_near(
+pub(super) fn circle_stationary_points_within(
     objective: &Objective,
     radius: f64,
-    near_delta: Option<f64>,
+    within_delta: Option<f64>,
 ) -> ScratchVec<Vec2> {
     let (wx, wy) = (objective.weight_x, objective.weight_y);
     let (a, b) = (objective.target.x, objective.target.y);
@@ -163,7 +163,7 @@ pub(super) fn circle_stationary_points_near(
     let lo = -k_lo + (SHY * c_lo.abs() / r).max(SHY * c_hi.abs() / r - delta);
     let hi = -k_lo + 2.0 * c_norm / r;
     out.push(point(convex_root(f, df, lo.min(hi), hi, true)));
-    if near_delta.is_some_and(|delta| k_lo / k_hi * r > 2.0 * delta) {
+    if within_delta.is_some_and(|delta| k_lo / k_hi * r > 2.0 * delta) {
         return out;
     }
     // Left of both poles: f rises from -r² to +∞.
@@ -232,7 +232,7 @@ mod tests {
             let obj = Objective { weight_x: wx, weight_y: wy, target };
             let delta = 1e-6 * r;
             let all = circle_stationary_points(&obj, r);
-            let near = circle_stationary_points_near(&obj, r, Some(delta));
+            let near = circle_stationary_points_within(&obj, r, Some(delta));
             if near.len() == all.len() {
                 assert_eq!(&near[..], &all[..], "case {case}");
                 continue;

@@ -8,7 +8,7 @@ use super::decision_line::DangerousBand;
 use super::fallback::{FallbackSearch, Hazard, Manoeuvre};
 use super::guard::Guard;
 use super::mutual_stop::MutualStop;
-use super::objective::{goal_guidance_with, Directions, GoalTerms, Objective};
+use super::objective::{goal_guidance_with, GoalTerms, Objective};
 use super::obstacle_constraint::{ExactCone, ObstacleConstraint, SafePart};
 use super::psi_bound::psi_bound;
 use super::record::{CandidateRecord, DecisionRecord, GoalRecord, GuardRecord, ObstacleRecord, WeightsRecord};
@@ -140,8 +140,7 @@ fn decision_space_with(perception: &Perception, params: &PlannerParams, full: bo
     // robot in sight the robot keeps the distance demand, and its momentum round obstacles.
     let demand =
         if perception.obstacles.iter().any(|o| o.is_robot) { params.speed_demand } else { SpeedDemand::Distance };
-    let directions = Directions { goal_rad, heading_rad: heading };
-    let goal = goal_guidance_with(to_goal, v, directions, perception.max_speed_mps, radius, demand);
+    let goal = goal_guidance_with(to_goal, v, goal_rad, heading, perception.max_speed_mps, radius, demand);
     let objective = Objective::new(params.k1, params.k2, &goal);
     // The speed limit in the decision frame of the planning velocity (the virtual one at rest,
     // as for the paper's cap): centre `(-Vr, 0)` of the exact disc, or `Vmax - Vr` of (29b).

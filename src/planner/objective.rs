@@ -38,33 +38,25 @@ pub fn goal_guidance(
     constraint_radius: f64,
     demand: SpeedDemand,
 ) -> GoalTerms {
-    let directions = Directions { goal_rad: None, heading_rad: angle_of(velocity) };
-    goal_guidance_with(to_goal, velocity, directions, max_speed_mps, constraint_radius, demand)
-}
-
-/// The angles [`goal_guidance_with`] takes from its caller, where it has them.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Directions {
-    /// `angle_of(to_goal)`, or `None`: computed where needed.
-    pub goal_rad: Option<f64>,
-    /// `angle_of(velocity)`.
-    pub heading_rad: f64,
+    goal_guidance_with(to_goal, velocity, None, angle_of(velocity), max_speed_mps, constraint_radius, demand)
 }
 
 /// [`goal_guidance`] with the angles of `to_goal` and `velocity` the caller has computed (the
-/// same values, so the same bits): the decision space has the heading `θr`, and the pass to the
-/// right the goal's direction where it leaves it as it is.
+/// same values, so the same bits): `heading_rad` is `angle_of(velocity)`, the heading `θr` of
+/// the decision space, and `goal_rad` is `angle_of(to_goal)` where the pass to the right left
+/// the goal's direction as it is (`None`: computed here).
 pub(super) fn goal_guidance_with(
     to_goal: Vec2,
     velocity: Vec2,
-    directions: Directions,
+    goal_rad: Option<f64>,
+    heading_rad: f64,
     max_speed_mps: f64,
     constraint_radius: f64,
     demand: SpeedDemand,
 ) -> GoalTerms {
     let speed = velocity.length();
     let gamma_d_rad = if to_goal.length_squared() > 0.0 {
-        wrap_angle(directions.goal_rad.unwrap_or_else(|| angle_of(to_goal)) - directions.heading_rad)
+        wrap_angle(goal_rad.unwrap_or_else(|| angle_of(to_goal)) - heading_rad)
     } else {
         0.0
     };

@@ -4,7 +4,7 @@
 //! [`solve`] tests the candidates in order of J and stops where the answer is certain;
 //! [`solve_by_full_enumeration`] tests them all (the reference it equals).
 
-use super::circle_stationary::circle_stationary_points_near;
+use super::circle_stationary::circle_stationary_points_within;
 use super::constraint::{circle_crossings, FeasibleSet};
 use super::decision_line::DecisionLine;
 use super::objective::Objective;
@@ -56,7 +56,7 @@ fn line_crossing(l1: &DecisionLine, l2: &DecisionLine) -> Option<Vec2> {
 }
 
 /// The stationary points of J on the speed circle `|p - centre| = radius`: shift the frame to
-/// the circle's centre, where [`circle_stationary_points_near`] applies to the shifted target.
+/// the circle's centre, where [`circle_stationary_points_within`] applies to the shifted target.
 fn speed_circle_stationary_points(
     objective: &Objective,
     centre: Vec2,
@@ -65,7 +65,7 @@ fn speed_circle_stationary_points(
     out: &mut Vec<Vec2>,
 ) {
     let shifted = Objective { target: objective.target - centre, ..*objective };
-    out.extend(circle_stationary_points_near(&shifted, radius, near.map(|n| n.delta)).iter().map(|&q| q + centre));
+    out.extend(circle_stationary_points_within(&shifted, radius, near.map(|n| n.delta)).iter().map(|&q| q + centre));
 }
 
 /// The crossings of a line with the circle `|p - centre| = radius`.
@@ -176,7 +176,7 @@ fn near_target(objective: &Objective, omega: &FeasibleSet, constraints: &[Obstac
 /// of the target, every crossing of nearly parallel lines and every separate point is computed
 /// as [`enumerate`] computes it and tested by its own J (of J's stationary points on a circle
 /// within δ, its minimiser there alone: every other lies more than `2δ` from the target,
-/// [`circle_stationary_points_near`]); a candidate only on curves farther than δ lies farther
+/// [`circle_stationary_points_within`]); a candidate only on curves farther than δ lies farther
 /// than `δ / 2` from the target. So those left out have J above
 /// [`OMITTED_COST`], and those listed come first in order of (J, y, index), in the same
 /// order.
@@ -225,7 +225,7 @@ fn enumerate_in(
     let mut points = ScratchVec::with_capacity(34 + 5 * l + l * l.saturating_sub(1) / 2 + 2 * constraints.len());
     points.push(objective.target);
     if on_circle {
-        points.extend(circle_stationary_points_near(objective, r, near.map(|n| n.delta)).iter().copied());
+        points.extend(circle_stationary_points_within(objective, r, near.map(|n| n.delta)).iter().copied());
     }
     for (i, l) in lines.iter().enumerate() {
         let on_l = on_line(i);
