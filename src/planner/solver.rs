@@ -349,6 +349,10 @@ pub struct Candidates<'a> {
     /// point once per pair of lines crossing there, and many lines cross at one point where
     /// the other robots move with this one), has the same class.
     recent: u32,
+    /// Where the order grouped the copies of each point ([`cost_order_by_point`]): `recent`
+    /// for each group, in its place (in the order the copies of a point are apart where the
+    /// signs of its zeros differ, and in enumeration order they are apart).
+    copies: Option<Copies>,
 }
 
 /// From this many candidates on, the last class computed (and the guard's last answer) is kept
@@ -383,13 +387,27 @@ fn within_tie_window(top: f64, j: f64) -> bool {
 /// (J equal, or in one aligned block of `2^b` units in its last place, `2^b` the least power
 /// of two above the number of candidates) is then put in order of the whole (J, y, index). Runs of unequal high bits are already in order of J, so the whole list is.
 /// From [`MANY_COPIES`] candidates on, where copies of a point are many, it orders the
-/// distinct points instead ([`cost_order_by_point`]): the same order.
-fn cost_order(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
+/// distinct points instead ([`cost_order_by_point`]): the same order, and with it `copies`,
+/// the candidates grouped by their point.
+fn cost_order(costs: &[f64], points: &[Vec2], copies: &mut Option<Copies>) -> ScratchVec<u32> {
     if costs.len() >= MANY_COPIES {
-        cost_order_by_point(costs, points)
+        let (order, found) = cost_order_by_point(costs, points);
+        *copies = found;
+        order
     } else {
         cost_order_sorted(costs, points)
     }
+}
+
+/// The candidates grouped by their point and J, bit for bit ([`cost_order_by_point`]): copies
+/// of a point have the same class (a function of the point), so what is known of one is known
+/// of every copy ([`Candidates::recall`]).
+#[derive(Debug, Clone)]
+struct Copies {
+    /// Each candidate's group.
+    group: ScratchVec<u32>,
+    /// Each group's candidate whose class was asked for last (`u32::MAX`: none yet).
+    latest: ScratchVec<u32>,
 }
 
 /// [`cost_order`] by one sort of every candidate.
@@ -451,11 +469,11 @@ crate::scratch::pooled!(Slot);
 /// or in the sign of a zero x) are next to one another in the groups' order, and their
 /// chains are merged by index (each chain is in order of index).
 #[inline(never)]
-fn cost_order_by_point(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
+fn cost_order_by_point(costs: &[f64], points: &[Vec2]) -> (ScratchVec<u32>, Option<Copies>) {
     const NONE: u32 = u32::MAX;
     let n = costs.len();
     if u32::try_from(n).map_or(true, |n| n == NONE) {
-        return cost_order_sorted(costs, points);
+        return (cost_order_sorted(costs, points), None);
     }
     let bits = |i: usize| (points[i].x.to_bits(), points[i].y.to_bits(), costs[i].to_bits());
     let mask = (2 * n).next_power_of_two() - 1;
@@ -466,10 +484,11 @@ fn cost_order_by_point(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
     let (table, rest) = work.split_at_mut(mask + 1);
     let (first, rest) = rest.split_at_mut(n);
     let (last, next) = rest.split_at_mut(n);
+    let mut group: ScratchVec<u32> = ScratchVec::with_capacity(n);
     let mut count = 0;
     for i in 0..n {
         if i == COPIES_PROBE && 8 * (i - count) < i {
-            return cost_order_sorted(costs, points);
+            return (cost_order_sorted(costs, points), None);
         }
         let b = bits(i);
         let mut slot = (point_hash(b.0, b.1, b.2) >> 32) as usize & mask;
@@ -479,19 +498,21 @@ fn cost_order_by_point(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
                 table[slot] = Slot(count as u32);
                 first[count] = Slot(i as u32);
                 last[count] = Slot(i as u32);
+                group.push(count as u32);
                 count += 1;
                 break;
             }
             if bits(first[g].0 as usize) == b {
                 next[last[g].0 as usize] = Slot(i as u32);
                 last[g] = Slot(i as u32);
+                group.push(g as u32);
                 break;
             }
             slot = (slot + 1) & mask;
         }
     }
     if count == n {
-        return cost_order_sorted(costs, points);
+        return (cost_order_sorted(costs, points), None);
     }
     let at = |g: usize| first[g].0 as usize;
     let group_costs: ScratchVec<f64> = (0..count).map(|g| costs[at(g)]).collect();
@@ -532,7 +553,9 @@ fn cost_order_by_point(costs: &[f64], points: &[Vec2]) -> ScratchVec<u32> {
         }
         k = end;
     }
-    order
+    let mut latest = ScratchVec::new();
+    latest.resize(count, NONE);
+    (order, Some(Copies { group, latest }))
 }
 
 /// Runs longer than this are put in order through one integer per candidate ([`order_runs`]).
@@ -590,14 +613,24 @@ impl<'a> Candidates<'a> {
         let costs: ScratchVec<f64> = points.iter().map(|&p| objective.eval(p)).collect();
         let mut known = ScratchVec::new();
         known.resize(points.len(), Known::Nothing);
-        Candidates { known, points, costs, order: None, constraints, partial: None, avoid_ties: None, recent: u32::MAX }
+        Candidates {
+            known,
+            points,
+            costs,
+            order: None,
+            constraints,
+            partial: None,
+            avoid_ties: None,
+            recent: u32::MAX,
+            copies: None,
+        }
     }
 
     /// The indices in order of (J, y, index), put in order where they are not yet.
     #[inline]
     fn order(&mut self) -> &[u32] {
-        let (costs, points) = (&self.costs, &self.points);
-        self.order.get_or_insert_with(|| cost_order(costs, points))
+        let (costs, points, copies) = (&self.costs, &self.points, &mut self.copies);
+        self.order.get_or_insert_with(|| cost_order(costs, points, copies))
     }
 
     /// Candidate `i`'s key in the order of (J, y, index).
@@ -670,12 +703,21 @@ impl<'a> Candidates<'a> {
         self.costs[i]
     }
 
-    /// What is known of the class of the candidate computed last, where it lies at `p` (bit for
-    /// bit) and there are many candidates; `i` becomes the one computed last.
+    /// Where there are many candidates, what is known of the class of the candidate asked for
+    /// last among `i`'s copies where they are grouped, else of the candidate asked for last
+    /// where it lies at `p` (bit for bit); `i` becomes the one asked for last.
+    ///
+    /// Of a group, that is all that is known: every call is followed by computing what the
+    /// caller asks for and it does not give, so the candidate asked for last knows what the one
+    /// before it knew and what has been computed since (by induction, what any copy knows).
     #[inline]
     fn recall(&mut self, i: usize, p: Vec2) -> Known {
         if self.points.len() < MANY_CANDIDATES {
             return Known::Nothing;
+        }
+        if let Some(c) = &mut self.copies {
+            let last = std::mem::replace(&mut c.latest[c.group[i] as usize], i as u32);
+            return self.known.get(last as usize).copied().unwrap_or(Known::Nothing);
         }
         let last = std::mem::replace(&mut self.recent, i as u32) as usize;
         match self.points.get(last) {
@@ -1023,7 +1065,11 @@ mod tests {
             let costs: Vec<f64> =
                 (0..n).map(|_| f64::from_bits(bases[next(6) as usize].to_bits() + next(70) * (next(3) / 2))).collect();
             let points: Vec<Vec2> = (0..n).map(|_| Vec2::new(0.0, [-0.5, -0.0, 0.0, 0.25][next(4) as usize])).collect();
-            assert_eq!(&cost_order(&costs, &points)[..], &reference_order(&costs, &points)[..], "{n} candidates");
+            assert_eq!(
+                &cost_order(&costs, &points, &mut None)[..],
+                &reference_order(&costs, &points)[..],
+                "{n} candidates"
+            );
         }
     }
 
@@ -1035,6 +1081,54 @@ mod tests {
             costs[a].total_cmp(&costs[b]).then(points[a].y.total_cmp(&points[b].y)).then(a.cmp(&b))
         });
         expected
+    }
+
+    #[test]
+    fn where_the_copies_of_each_point_are_grouped_every_class_asked_for_is_its_own() {
+        // Many candidates drawn from a few points, with both signs of each zero (copies of
+        // a point apart in the order, and apart in enumeration order), so that the order
+        // groups them; then classes and halves of classes asked for in random order, each
+        // against the classification of its point alone.
+        let mut next = uniform(0x2f6b_0e1d_9c3a_5b47);
+        let mut seen = [0usize; 3];
+        for case in 0..60 {
+            let constraints: Vec<ObstacleConstraint> = (0..2 + case % 4)
+                .map(|_| {
+                    let alpha = (2.0 * next() - 1.0) * 3.1;
+                    let (speed, plus, minus) = (0.03 * next(), 0.1 + next(), -0.1 - next());
+                    let direction = Vec2::new(alpha.cos(), alpha.sin());
+                    ObstacleConstraint {
+                        band: DangerousBand::new(alpha, speed, plus, minus),
+                        cone: (next() < 0.5).then(|| crate::planner::ExactCone::new(alpha, speed, plus, minus)),
+                        safe: Some(SafePart { direction, bound: 0.04 * next() - 0.02, brake_point: None }),
+                        mutual: None,
+                    }
+                })
+                .collect();
+            let zeros = [Vec2::ZERO, Vec2::new(-0.0, 0.0), Vec2::new(0.0, -0.0), Vec2::new(-0.0, -0.0)];
+            let mut distinct: Vec<Vec2> = zeros.to_vec();
+            for _ in 0..8 {
+                let q = Vec2::new(0.1 * next() - 0.05, 0.1 * next() - 0.05);
+                distinct.extend([q, Vec2::new(q.x, 0.0), Vec2::new(q.x, -0.0)]);
+            }
+            let points: ScratchVec<Vec2> =
+                (0..300 + 40 * case).map(|_| distinct[(next() * distinct.len() as f64) as usize]).collect();
+            let objective = obj(Vec2::new(0.02, 0.01));
+            let mut candidates = Candidates::new(&objective, points.clone(), &constraints);
+            candidates.nth_by_cost(0);
+            assert!(candidates.copies.is_some(), "case {case}: the copies are grouped");
+            for _ in 0..3 * points.len() {
+                let i = (next() * points.len() as f64) as usize;
+                let expected = classify(&constraints, points[i]);
+                seen[expected.map_or(2, |s| usize::from(s == DecisionSet::Safe))] += 1;
+                if next() < 0.5 {
+                    assert_eq!(candidates.is_avoid(i), expected == Some(DecisionSet::Avoid), "case {case}, {i}");
+                } else {
+                    assert_eq!(candidates.class(i), expected, "case {case}, candidate {i}");
+                }
+            }
+        }
+        assert!(seen.iter().all(|&n| n >= 1000), "avoid, safe, neither: {seen:?}");
     }
 
     #[test]
@@ -1062,8 +1156,8 @@ mod tests {
                     })
                     .collect();
                 let expected = reference_order(&costs, &points);
-                assert_eq!(&cost_order_by_point(&costs, &points)[..], &expected[..], "{n} candidates, case {case}");
-                assert_eq!(&cost_order(&costs, &points)[..], &expected[..], "{n} candidates, case {case}");
+                assert_eq!(&cost_order_by_point(&costs, &points).0[..], &expected[..], "{n} candidates, case {case}");
+                assert_eq!(&cost_order(&costs, &points, &mut None)[..], &expected[..], "{n} candidates, case {case}");
             }
         }
     }
