@@ -309,20 +309,43 @@ fn size_arg(text: &str) -> std::result::Result<(u32, u32), String> {
 /// command's product).
 static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
-/// `println!` unless `--quiet`.
+/// `println!` unless `--quiet`, without its panic where stdout cannot be written ([`say_line`]).
 macro_rules! say {
     ($($arg:tt)*) => {
         if !crate::QUIET.load(std::sync::atomic::Ordering::Relaxed) {
-            println!($($arg)*);
+            crate::say_line(format_args!($($arg)*));
         }
     };
 }
 
-/// `eprintln!` unless `--quiet` (for notes that are not errors).
+/// Writes one line of a command's report to stdout. Where stdout cannot be written (a reader
+/// that has gone: `bdmp check scenarios/*.toml | head -1`), the line is lost and the command
+/// goes on: its products are its files, each written whole or not at all, and its errors go
+/// to stderr. (`println!` panicked there.)
+fn say_line(line: std::fmt::Arguments) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stdout().lock(), "{line}");
+}
+
+/// `eprintln!` without its panic where stderr cannot be written ([`tell_line`]).
+macro_rules! tell {
+    ($($arg:tt)*) => {
+        crate::tell_line(format_args!($($arg)*))
+    };
+}
+
+/// Writes one line to stderr, lost where stderr cannot be written (`bdmp run ... 2>&1 | head
+/// -1`): the exit status still says whether the command failed.
+fn tell_line(line: std::fmt::Arguments) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
+}
+
+/// [`tell!`] unless `--quiet` (for notes that are not errors).
 macro_rules! note {
     ($($arg:tt)*) => {
         if !crate::QUIET.load(std::sync::atomic::Ordering::Relaxed) {
-            eprintln!($($arg)*);
+            tell!($($arg)*);
         }
     };
 }
@@ -376,12 +399,12 @@ fn main() -> ExitCode {
         quiet_headless_driver();
     }
     if let Err(e) = bdmp::interrupt::install_handler() {
-        eprintln!("warning: Ctrl-C will not stop cleanly ({e})");
+        tell!("warning: Ctrl-C will not stop cleanly ({e})");
     }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            tell!("error: {e:#}");
             if bdmp::interrupt::requested() {
                 ExitCode::from(bdmp::interrupt::EXIT_STATUS)
             } else {
@@ -664,7 +687,11 @@ fn decide_command(
     };
     let out = bdmp::frame::plan_at(&s, at).with_context(|| format!("running {} to {at} s", scenario.display()))?;
     let record = &out.decisions[index].record;
-    println!("{}", serde_json::to_string_pretty(record)?);
+    {
+        use std::io::Write;
+        writeln!(std::io::stdout().lock(), "{}", serde_json::to_string_pretty(record)?)
+            .context("writing the decision record to stdout; fix: send it to a file (> record.json) or to a reader that takes all of it")?;
+    }
     if let Some(path) = png {
         let (w, h) = size.unwrap_or((s.render.size[1], s.render.size[1]));
         let mut renderer = open_renderer(backend)?;
@@ -703,7 +730,7 @@ fn figures_command(
     say!("wrote {} ({:.2} s wall time)", report.summary_path.display(), report.wall_time_s);
     let failures = report.unexpected_failures();
     for c in &failures {
-        eprintln!("FAIL {} {}: {}", c.scene, c.claim, c.measured);
+        tell!("FAIL {} {}: {}", c.scene, c.claim, c.measured);
     }
     if !failures.is_empty() {
         bail!("{} claims failed (see {})", failures.len(), report.summary_path.display());
@@ -864,7 +891,7 @@ fn check_command(scenarios: &[PathBuf]) -> Result<()> {
         match load_file(path) {
             Ok(s) => say!("{}: ok ({} robots, {} obstacles)", path.display(), s.robots.len(), s.obstacles.len()),
             Err(e) => {
-                eprintln!("{e}");
+                tell!("{e}");
                 failed += 1;
             }
         }

@@ -184,3 +184,51 @@ fn quiet_prints_nothing_and_a_contact_is_said_plainly() {
     assert!(metrics["robots"][0]["final_distance_to_goal_m"].as_f64().expect("number") > 4.0);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `bdmp` with stdout a pipe whose reader has gone (as `bdmp check ... | head -1` once
+/// `head` has its line).
+fn bdmp_into_a_closed_pipe(args: &[&str]) -> std::process::Output {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    Command::new(env!("CARGO_BIN_EXE_bdmp")).args(args).stdout(writer).output().expect("bdmp runs")
+}
+
+#[test]
+fn a_reader_gone_from_stdout_or_stderr_loses_the_lines_not_the_run() {
+    // The report lines are lost and the command finishes (it panicked with exit 101).
+    let (a, b) = (scene("head_on"), scene("gap"));
+    let out = bdmp_into_a_closed_pipe(&["check", &a, &b]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "check still checks both: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let dir = temp_dir("closed-pipe");
+    let out = bdmp_into_a_closed_pipe(&["run", &b, "--no-render", "--out", dir.to_str().expect("utf-8")]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "run still runs: {stderr}");
+    assert!(dir.join("metrics.json").is_file() && dir.join("trajectory.csv").is_file(), "its files are written");
+    let _ = std::fs::remove_dir_all(&dir);
+    // `decide`'s record is its product: not written, it is an error that says so.
+    let out = bdmp_into_a_closed_pipe(&["decide", &a]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("error: writing the decision record to stdout") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+    // With stderr gone as well (`2>&1 | head -1`), the exit status still tells a bad file.
+    let bad = temp_dir("closed-pipes.toml");
+    std::fs::write(&bad, "[[robots]]\nname = 3\n").expect("a bad scenario");
+    let closed = || {
+        let (reader, writer) = std::io::pipe().expect("a pipe");
+        drop(reader);
+        writer
+    };
+    let status = Command::new(env!("CARGO_BIN_EXE_bdmp"))
+        .args(["check", &a, bad.to_str().expect("utf-8")])
+        .stdout(closed())
+        .stderr(closed())
+        .status()
+        .expect("bdmp runs");
+    assert_eq!(status.code(), Some(1), "the bad file fails the check, without a panic (101)");
+    let _ = std::fs::remove_file(&bad);
+}
