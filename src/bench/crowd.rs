@@ -46,7 +46,7 @@ pub fn decide_perception(n: usize, robots: bool) -> crate::model::Perception {
 /// around it within sensor range (golden angle bearings, 0.9-1.45 m away, radius 0.05 m), all
 /// moving with it east at 0.4 m/s or, `at_rest`, all at rest. Every relative velocity is zero,
 /// so the decision lines of every robot cross at one point, and the candidates are the
-/// crossings of every pair: about 2000 at 32 robots, most of them copies of a few points (as a
+/// crossings of every pair: about 2300 at 32 robots, most of them copies of a few points (as a
 /// group crossing a scene starts, or moves together).
 pub fn flock_perception(n: usize, at_rest: bool) -> crate::model::Perception {
     use crate::geometry::unit;
