@@ -349,9 +349,9 @@ pub struct Candidates<'a> {
     /// point once per pair of lines crossing there, and many lines cross at one point where
     /// the other robots move with this one), has the same class.
     recent: u32,
-    /// Where the order grouped the copies of each point ([`cost_order_by_point`]): `recent`
-    /// for each group, in its place (in the order the copies of a point are apart where the
-    /// signs of its zeros differ, and in enumeration order they are apart).
+    /// Where the order grouped the candidates by point ([`cost_order_by_point`]): in place of
+    /// `recent`, the copy asked for last of each group (the copies of a point are apart in
+    /// enumeration order, and in the order where the signs of the point's zeros differ).
     copies: Option<Copies>,
 }
 
