@@ -32,6 +32,17 @@ fn unknown_key() {
 }
 
 #[test]
+fn a_missing_key_is_placed_where_it_is_missing() {
+    // From the top level: not the first key's problem, and the fix says where the key goes.
+    let p = problems("duration_s = 5.0\n[[robots]]\nname = \"R1\"\nstart = [0.0, 0.0]\ngoal = [5.0, 0.0]\n");
+    assert_eq!(p.len(), 1, "{p:?}");
+    assert!(p[0].key.is_empty() && p[0].message.contains("missing field `name`"), "{}", p[0]);
+    assert!(p[0].to_string().contains("`(document)`") && p[0].hint.contains("above the first [table]"), "{}", p[0]);
+    // From a table: that table.
+    one(&ROBOT.replace("name = \"R1\"\n", ""), "robots[0]", 2, "missing field `name`");
+}
+
+#[test]
 fn wrong_type() {
     one(&format!("{ROBOT}radius_m = \"big\"\n"), "robots[0].radius_m", 6, "invalid type");
 }

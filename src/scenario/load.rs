@@ -41,9 +41,18 @@ pub fn parse_str(source: &str, file: &Path) -> Result<Scenario, ScenarioError> {
         Err(e) => {
             let offset = e.span().map_or(0, |s| s.start);
             let (line, column) = line_column(source, offset);
-            let key = path_string(&index.path_at(offset));
             let message = e.message().trim().to_string();
-            let hint = hint_for(&message);
+            // A key missing from the top level comes with an empty span at the start: it is
+            // not the first key's problem (that key was named here), and below a header the
+            // key would belong to that table.
+            let top_level = e.span().is_some_and(|s| s.is_empty() && s.start == 0);
+            let (key, hint) = if top_level && message.contains("missing field") {
+                let hint = "add the missing key at the top of the file, above the first [table] or [[table]] header \
+                            (a key below a header belongs to that table)";
+                (String::new(), hint.to_string())
+            } else {
+                (path_string(&index.path_at(offset)), hint_for(&message))
+            };
             return Err(invalid(file, vec![Problem { key, line, column, message, hint }]));
         }
     };
