@@ -309,36 +309,29 @@ fn size_arg(text: &str) -> std::result::Result<(u32, u32), String> {
 /// command's product).
 static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
-/// `println!` unless `--quiet`, without its panic where stdout cannot be written ([`say_line`]).
+/// `println!` unless `--quiet`, without its panic where stdout cannot be written ([`write_line`]).
 macro_rules! say {
     ($($arg:tt)*) => {
         if !crate::QUIET.load(std::sync::atomic::Ordering::Relaxed) {
-            crate::say_line(format_args!($($arg)*));
+            crate::write_line(std::io::stdout().lock(), format_args!($($arg)*));
         }
     };
 }
 
-/// Writes one line of a command's report to stdout. Where stdout cannot be written (a reader
-/// that has gone: `bdmp check scenarios/*.toml | head -1`), the line is lost and the command
-/// goes on: its products are its files, each written whole or not at all, and its errors go
-/// to stderr. (`println!` panicked there.)
-fn say_line(line: std::fmt::Arguments) {
-    use std::io::Write;
-    let _ = writeln!(std::io::stdout().lock(), "{line}");
+/// Writes one line of a report (stdout) or a note or error (stderr). Where the stream cannot be
+/// written (a reader that has gone: `bdmp check scenarios/*.toml | head -1`, or `2>&1 | head
+/// -1`), the line is lost and the command goes on: its products are its files, each written
+/// whole or not at all, and its exit status still says whether it failed. (`println!` and
+/// `eprintln!` panicked there.)
+fn write_line(mut out: impl std::io::Write, line: std::fmt::Arguments) {
+    let _ = writeln!(out, "{line}");
 }
 
-/// `eprintln!` without its panic where stderr cannot be written ([`tell_line`]).
+/// `eprintln!` without its panic where stderr cannot be written ([`write_line`]).
 macro_rules! tell {
     ($($arg:tt)*) => {
-        crate::tell_line(format_args!($($arg)*))
+        crate::write_line(std::io::stderr().lock(), format_args!($($arg)*))
     };
-}
-
-/// Writes one line to stderr, lost where stderr cannot be written (`bdmp run ... 2>&1 | head
-/// -1`): the exit status still says whether the command failed.
-fn tell_line(line: std::fmt::Arguments) {
-    use std::io::Write;
-    let _ = writeln!(std::io::stderr().lock(), "{line}");
 }
 
 /// [`tell!`] unless `--quiet` (for notes that are not errors).

@@ -185,12 +185,16 @@ fn quiet_prints_nothing_and_a_contact_is_said_plainly() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `bdmp` with stdout a pipe whose reader has gone (as `bdmp check ... | head -1` once
-/// `head` has its line).
-fn bdmp_into_a_closed_pipe(args: &[&str]) -> std::process::Output {
+/// A pipe whose reader has gone (as `bdmp check ... | head -1` once `head` has its line).
+fn closed_pipe() -> std::io::PipeWriter {
     let (reader, writer) = std::io::pipe().expect("a pipe");
     drop(reader);
-    Command::new(env!("CARGO_BIN_EXE_bdmp")).args(args).stdout(writer).output().expect("bdmp runs")
+    writer
+}
+
+/// `bdmp` with stdout a [`closed_pipe`].
+fn bdmp_into_a_closed_pipe(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_bdmp")).args(args).stdout(closed_pipe()).output().expect("bdmp runs")
 }
 
 #[test]
@@ -218,15 +222,10 @@ fn a_reader_gone_from_stdout_or_stderr_loses_the_lines_not_the_run() {
     // With stderr gone as well (`2>&1 | head -1`), the exit status still tells a bad file.
     let bad = temp_dir("closed-pipes.toml");
     std::fs::write(&bad, "[[robots]]\nname = 3\n").expect("a bad scenario");
-    let closed = || {
-        let (reader, writer) = std::io::pipe().expect("a pipe");
-        drop(reader);
-        writer
-    };
     let status = Command::new(env!("CARGO_BIN_EXE_bdmp"))
         .args(["check", &a, bad.to_str().expect("utf-8")])
-        .stdout(closed())
-        .stderr(closed())
+        .stdout(closed_pipe())
+        .stderr(closed_pipe())
         .status()
         .expect("bdmp runs");
     assert_eq!(status.code(), Some(1), "the bad file fails the check, without a panic (101)");
