@@ -8,7 +8,7 @@ use bdmp::render::compose::{decision_scene, Palette};
 use bdmp::render::gpu::{BackendChoice, Renderer};
 use bdmp::render::output::{write_png_atomic, FigureFormat};
 use bdmp::render::run::{parse_size, resolve_focus, PictureOptions, RunPictures};
-use bdmp::scenario::load_file;
+use bdmp::scenario::{load_file, Shown};
 use bdmp::sim::Simulation;
 use bdmp::video::{FrameRate, VideoWriter};
 use clap::{Parser, Subcommand};
@@ -661,11 +661,12 @@ fn decide_command(
 ) -> Result<()> {
     let s = load_file(scenario)?;
     if !at.is_finite() || at < 0.0 {
-        bail!("--at {at} is not a time in seconds; fix: give 0 or a positive number");
+        bail!("--at {} is not a time in seconds; fix: give 0 or a positive number", Shown(at));
     }
     if at > s.duration_s {
         bail!(
-            "--at {at} s is past the end of {} (duration_s = {} s); fix: give a time from 0 to {} s",
+            "--at {} s is past the end of {} (duration_s = {} s); fix: give a time from 0 to {} s",
+            Shown(at),
             scenario.display(),
             s.duration_s,
             s.duration_s
@@ -678,7 +679,8 @@ fn decide_command(
         })?,
         None => 0,
     };
-    let out = bdmp::frame::plan_at(&s, at).with_context(|| format!("running {} to {at} s", scenario.display()))?;
+    let out =
+        bdmp::frame::plan_at(&s, at).with_context(|| format!("running {} to {} s", scenario.display(), Shown(at)))?;
     let record = &out.decisions[index].record;
     {
         use std::io::Write;
@@ -916,7 +918,9 @@ fn video_command(
 ) -> Result<()> {
     let (rate, source) = match (fps, period) {
         (Some(fps), _) => (FrameRate::new(fps)?, "--fps".to_string()),
-        (None, Some(period_s)) => (FrameRate::real_time(period_s)?, format!("real time: --period {period_s} s")),
+        (None, Some(period_s)) => {
+            (FrameRate::real_time(period_s)?, format!("real time: --period {} s", Shown(period_s)))
+        }
         (None, None) => bdmp::video::real_time_rate(frames_dir).unwrap_or((
             FrameRate::PAPER_REAL_TIME,
             "default: real time for T1 = 0.1 s (no metrics.json beside the folder)".to_string(),

@@ -8,7 +8,7 @@ mod locate;
 mod model;
 mod validate;
 
-pub use error::{Problem, ScenarioError};
+pub use error::{Problem, ScenarioError, Shown};
 pub use load::{load_file, parse_bytes, parse_str};
 pub use model::{
     ApfParams, ControlParams, DwaParams, Fallback, GuardMode, LowSpeedModel, ObstacleSpec, OnContact, OrcaParams,

@@ -1,6 +1,6 @@
 //! Validation of a parsed scenario: sizes, limits, finiteness, shapes, names, placements.
 
-use super::error::Problem;
+use super::error::{Problem, Shown};
 use super::limits::*;
 use super::locate::{path_string, Seg, SourceIndex};
 use super::model::{Scenario, ShapeSpec};
@@ -49,7 +49,7 @@ impl Checker<'_, '_> {
 
     fn non_negative(&mut self, path: Vec<Seg>, v: f64) {
         if self.finite(path.clone(), v) && v < 0.0 {
-            self.report(path, format!("must not be negative, got {v}"), "give a value of 0 or more");
+            self.report(path, format!("must not be negative, got {}", Shown(v)), "give a value of 0 or more");
         }
     }
 
@@ -75,7 +75,7 @@ impl Checker<'_, '_> {
             return false;
         }
         if v <= 0.0 {
-            self.report(path, format!("must be greater than 0, got {v}"), "give a positive value");
+            self.report(path, format!("must be greater than 0, got {}", Shown(v)), "give a positive value");
             return false;
         }
         self.at_most(path, v, max, unit)
@@ -87,7 +87,7 @@ impl Checker<'_, '_> {
             return false;
         }
         if v < 0.0 {
-            self.report(path, format!("must not be negative, got {v}"), "give a value of 0 or more");
+            self.report(path, format!("must not be negative, got {}", Shown(v)), "give a value of 0 or more");
             return false;
         }
         self.at_most(path, v, max, unit)
@@ -97,8 +97,8 @@ impl Checker<'_, '_> {
         if v > max {
             self.report(
                 path,
-                format!("{v} {unit} is above the limit of {max} {unit}"),
-                format!("give at most {max} {unit}"),
+                format!("{} {unit} is above the limit of {} {unit}", Shown(v), Shown(max)),
+                format!("give at most {} {unit}", Shown(max)),
             );
             return false;
         }
@@ -157,7 +157,7 @@ pub(crate) fn validate(s: &Scenario, index: &SourceIndex<'_>) -> Vec<Problem> {
     if p.dead_band_rad.is_finite() && p.dead_band_rad >= 0.5 {
         c.report(
             key(&["planner", "dead_band_rad"]),
-            format!("{} rad is not a small dead band", p.dead_band_rad),
+            format!("{} rad is not a small dead band", Shown(p.dead_band_rad)),
             "use a value below 0.5 rad (the paper's δ is small, default 0.02)",
         );
     }
@@ -220,7 +220,7 @@ fn check_times(c: &mut Checker<'_, '_>, s: &Scenario) {
     if period_ok && p.period_s < MIN_PERIOD_S {
         c.report(
             key(&["planner", "period_s"]),
-            format!("a period of {} s is shorter than the limit of {MIN_PERIOD_S} s", p.period_s),
+            format!("a period of {} s is shorter than the limit of {MIN_PERIOD_S} s", Shown(p.period_s)),
             format!("give at least {MIN_PERIOD_S} s (the paper's T1 is 0.1 s)"),
         );
     }
@@ -318,7 +318,7 @@ fn check_paper_style(c: &mut Checker<'_, '_>, s: &Scenario) {
     if dpi_ok && !(MIN_DPI..=MAX_DPI).contains(&r.dpi) {
         c.report(
             key(&["render", "dpi"]),
-            format!("{} dpi is out of range", r.dpi),
+            format!("{} dpi is out of range", Shown(r.dpi)),
             format!("give {MIN_DPI} to {MAX_DPI} pixels per inch (300 for print)"),
         );
     }
@@ -326,7 +326,7 @@ fn check_paper_style(c: &mut Checker<'_, '_>, s: &Scenario) {
         if c.finite(key(&["render", "font_size_pt"]), pt) && !(MIN_FONT_PT..=MAX_FONT_PT).contains(&pt) {
             c.report(
                 key(&["render", "font_size_pt"]),
-                format!("{pt} pt is out of range"),
+                format!("{} pt is out of range", Shown(pt)),
                 format!("give {MIN_FONT_PT} to {MAX_FONT_PT} pt (8 to 10 pt for a paper)"),
             );
         }
@@ -335,7 +335,7 @@ fn check_paper_style(c: &mut Checker<'_, '_>, s: &Scenario) {
     if c.finite(key(&["render", "line_width_scale"]), scale) && !(MIN_LINE_SCALE..=MAX_LINE_SCALE).contains(&scale) {
         c.report(
             key(&["render", "line_width_scale"]),
-            format!("line width scale {scale} is out of range"),
+            format!("line width scale {} is out of range", Shown(scale)),
             format!("give {MIN_LINE_SCALE} to {MAX_LINE_SCALE} (1 draws the default widths)"),
         );
     }
@@ -431,7 +431,7 @@ fn check_robots(c: &mut Checker<'_, '_>, s: &Scenario) {
         if v_ok && vmax_ok && speed > r.max_speed_mps {
             c.report(
                 item("robots", i, "velocity"),
-                format!("initial speed {speed} m/s exceeds max_speed_mps {}", r.max_speed_mps),
+                format!("initial speed {} m/s exceeds max_speed_mps {}", Shown(speed), Shown(r.max_speed_mps)),
                 "start slower than the robot's Vmax",
             );
         }
@@ -507,7 +507,7 @@ fn mass(c: &mut Checker<'_, '_>, path: Vec<Seg>, m: f64) -> bool {
     if m < MIN_MASS_KG {
         c.report(
             path,
-            format!("{m} kg is below the limit of {MIN_MASS_KG} kg"),
+            format!("{} kg is below the limit of {MIN_MASS_KG} kg", Shown(m)),
             format!("give at least {MIN_MASS_KG} kg"),
         );
         return false;

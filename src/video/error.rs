@@ -1,5 +1,6 @@
 //! Why a video could not be written, and how to fix it.
 
+use crate::scenario::Shown;
 use std::path::PathBuf;
 
 /// Why a video could not be written. Every message says what, where and how to fix it; no
@@ -16,15 +17,19 @@ pub enum VideoError {
         path: PathBuf,
     },
     /// The frame rate is not a positive number.
-    #[error("frame rate {fps} is not a positive number of frames per second; fix: give --fps a value such as 10")]
+    #[error(
+        "frame rate {} is not a positive number of frames per second; fix: give --fps a value such as 10",
+        Shown(*.fps)
+    )]
     BadFrameRate {
         /// What was given.
         fps: f64,
     },
     /// The frame rate is positive but above what any player shows.
     #[error(
-        "frame rate {fps} frames/s is above the limit of {max} frames/s; fix: give --fps at most {max} (for real \
-         time at a short period, draw fewer frames with --every)"
+        "frame rate {} frames/s is above the limit of {max} frames/s; fix: give --fps at most {max} (for real \
+         time at a short period, draw fewer frames with --every)",
+        Shown(*.fps)
     )]
     FrameRateTooHigh {
         /// What was given.
