@@ -9,6 +9,7 @@ use bdmp::bench::ring_crowd;
 use bdmp::model::PlannerKind;
 use bdmp::planner::Detail;
 use bdmp::sim::Simulation;
+use std::io::Write;
 use std::time::Instant;
 
 fn peak_rss_kib() -> Option<u64> {
@@ -66,7 +67,9 @@ fn main() {
     // The final states' exact bits: the same for every thread count and every run.
     let digest = sim.state_digest();
     let per_us = wall_s * 1e6 / (periods as f64 * n as f64);
-    println!(
+    // Lost, not a panic, where stdout's reader has gone (`| head -c 0`).
+    let _ = writeln!(
+        std::io::stdout(),
         "planner {kind:?}  robots {n}  periods {periods}  threads {}  setup {setup_s:.2} s  wall {wall_s:.2} s  {per_us:.2} us/robot-period  peak {:.1} MiB  digest {:#018x}",
         sim.threads(),
         peak_rss_kib().map_or(f64::NAN, |k| k as f64 / 1024.0),

@@ -11,6 +11,7 @@
 use bdmp::bench::ring_crowd;
 use bdmp::planner::Detail;
 use bdmp::sim::Simulation;
+use std::io::Write;
 use std::time::Instant;
 
 const USAGE: &str = "usage: crowd_threads N SECONDS [BLOCK]";
@@ -69,7 +70,9 @@ fn main() {
     let digests: Vec<u64> = sims.iter().map(Simulation::state_digest).collect();
     ratios.sort_by(f64::total_cmp);
     let per_us = |s: f64| s * 1e6 / (periods as f64 * n as f64);
-    println!(
+    // Lost, not a panic, where stdout's reader has gone (`| head -c 0`).
+    let _ = writeln!(
+        std::io::stdout(),
         "robots {n}  periods {periods} in {round} blocks of {block}  one thread {:.2} s ({:.2} us/robot-period)  two threads {:.2} s ({:.2} us/robot-period)  two against one {:.3}x  per block: median {:.3}x, range {:.3}-{:.3}x  digests {:#018x} {:#018x}",
         total[0],
         per_us(total[0]),

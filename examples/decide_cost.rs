@@ -9,6 +9,7 @@
 use bdmp::bench::{decide_perception, flock_perception};
 use bdmp::planner::{decide_with, Detail};
 use bdmp::scenario::PlannerParams;
+use std::io::Write;
 
 fn main() {
     let arg = |i: usize, d: usize| std::env::args().nth(i).and_then(|s| s.parse().ok()).unwrap_or(d);
@@ -30,6 +31,7 @@ fn main() {
         last = Some(decide_with(std::hint::black_box(&p), &params, detail));
     }
     if let Some(d) = last {
-        println!("{n} {what} {:?} {:?}", d.set, d.record.decision);
+        // Lost, not a panic, where stdout's reader has gone (`| head -c 0`).
+        let _ = writeln!(std::io::stdout(), "{n} {what} {:?} {:?}", d.set, d.record.decision);
     }
 }
