@@ -320,24 +320,14 @@ fn decide_past_the_duration_names_it() {
     assert!(err.contains("--at 1e300 s is past the end") && err.len() < 300, "{err}");
 }
 
-#[cfg(feature = "cli")]
 #[test]
 fn a_huge_or_tiny_number_in_a_scenario_is_said_in_a_few_digits() {
-    let dir = std::env::temp_dir().join(format!("bdmp_shown_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/single_disc.toml"))
-        .expect("single_disc.toml");
-    let text = text.replacen("duration_s = 40.0", "duration_s = 1e300", 1);
-    assert!(text.contains("duration_s = 1e300"), "the scene's duration is replaced");
-    let path = dir.join("huge.toml");
-    std::fs::write(&path, format!("{text}\n[planner]\nperiod_s = -1e-300\n")).expect("write");
-    let out = bdmp(&["check", path.to_str().expect("utf-8")]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("`duration_s`: 1e300 s is above the limit of 1000000 s"), "{err}");
-    assert!(err.contains("`planner.period_s`: must be greater than 0, got -1e-300"), "{err}");
-    assert!(err.lines().all(|l| l.len() < 300), "no line of hundreds of digits: {err}");
-    std::fs::remove_dir_all(&dir).expect("clean up");
+    one(&format!("duration_s = 1e300\n{ROBOT}"), "duration_s", 1, "1e300 s is above the limit of 1000000 s");
+    let src = format!("{ROBOT}[planner]\nperiod_s = -1e-300\n");
+    one(&src, "planner.period_s", 7, "must be greater than 0, got -1e-300");
+    for p in problems(&format!("duration_s = 1e300\n{src}")) {
+        assert!(p.to_string().len() < 300, "no line of hundreds of digits: {p}");
+    }
 }
 
 #[cfg(feature = "cli")]
