@@ -129,7 +129,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (
             "200 short segs",
             vec![Item::Line {
-                points: (0..200).map(|i| [0.005 * i as f64, 0.5 + 0.1 * ((i as f64) * 0.3).sin()]).collect(),
+                points: (0..200).map(|i| [0.005 * i as f64, 0.5 + 0.1 * bdmp::math::sin((i as f64) * 0.3)]).collect(),
                 width_px: 1.5,
                 color: Rgba::BLACK,
                 dash: None,

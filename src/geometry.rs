@@ -53,12 +53,12 @@ pub fn floor_clamped(x: f64) -> i64 {
 
 /// The angle of a vector from the x axis, in (-π, π].
 pub fn angle_of(v: Vec2) -> f64 {
-    v.y.atan2(v.x)
+    crate::math::atan2(v.y, v.x)
 }
 
 /// The unit vector at an angle from the x axis.
 pub fn unit(angle_rad: f64) -> Vec2 {
-    let (s, c) = angle_rad.sin_cos();
+    let (s, c) = crate::math::sin_cos(angle_rad);
     Vec2::new(c, s)
 }
 

@@ -5,7 +5,11 @@
 //! shapes and their motion, [`sensing`] turns the world into what one robot perceives,
 //! [`planner`] is the paper's method (a pure function from a perception to a decision),
 //! [`dynamics`] is the robot model and its tracking controller, and [`sim`] advances it all and
-//! measures the outcome. None of these modules knows about rendering.
+//! measures the outcome. None of these modules knows about rendering. Their transcendental
+//! functions come from [`math`] (plain Rust), so their trajectories do not depend on the
+//! platform's C library.
+
+#![cfg_attr(test, allow(clippy::disallowed_methods))]
 
 pub mod baselines;
 pub mod bench;
@@ -14,6 +18,7 @@ pub mod dynamics;
 pub mod frame;
 pub mod geometry;
 pub mod interrupt;
+pub mod math;
 pub mod model;
 pub mod output;
 pub mod paper;

@@ -226,7 +226,7 @@ fn counts_beyond_the_limits_are_located_and_quick() {
     let pts: Vec<String> = (0..n)
         .map(|k| {
             let a = std::f64::consts::TAU * k as f64 / n as f64;
-            format!("[{:.6}, {:.6}]", 10.0 + 3.0 * a.cos(), 3.0 * a.sin())
+            format!("[{:.6}, {:.6}]", 10.0 + 3.0 * bdmp::math::cos(a), 3.0 * bdmp::math::sin(a))
         })
         .collect();
     let src = format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ polygon = [{}] }}\n", pts.join(", "));
@@ -235,7 +235,7 @@ fn counts_beyond_the_limits_are_located_and_quick() {
     let pts: Vec<String> = (0..4000)
         .map(|k| {
             let a = std::f64::consts::TAU * k as f64 / 4000.0;
-            format!("[{:.6}, {:.6}]", 10.0 + 3.0 * a.cos(), 3.0 * a.sin())
+            format!("[{:.6}, {:.6}]", 10.0 + 3.0 * bdmp::math::cos(a), 3.0 * bdmp::math::sin(a))
         })
         .collect();
     let src = format!("{ROBOT}[[obstacles]]\nname = \"O\"\nshape = {{ polygon = [{}] }}\n", pts.join(", "));

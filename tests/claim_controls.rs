@@ -83,7 +83,7 @@ fn no_chattering_fails_on_a_zig_zag_record() {
     let mut bad = good.clone();
     for (k, sample) in bad.tracks[0].samples.iter_mut().enumerate() {
         let turn = if k % 2 == 0 { 0.06_f64 } else { -0.06 };
-        let (sin, cos) = turn.sin_cos();
+        let (sin, cos) = bdmp::math::sin_cos(turn);
         let v = sample.velocity;
         sample.velocity = bdmp::Vec2::new(v.x * cos - v.y * sin, v.x * sin + v.y * cos);
     }

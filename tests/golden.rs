@@ -391,7 +391,7 @@ fn figure_crowd_36() {
         assert!(kept.len() <= MAX_SNAPSHOTS, "{}: {} snapshots", r.name, kept.len());
         for pair in kept.windows(2) {
             let (a, b) = (pair[0].position, pair[1].position);
-            assert!((a[0] - b[0]).hypot(a[1] - b[1]) >= SNAPSHOT_SPACING * 2.0 * r.radius_m, "{}", r.name);
+            assert!(bdmp::math::hypot(a[0] - b[0], a[1] - b[1]) >= SNAPSHOT_SPACING * 2.0 * r.radius_m, "{}", r.name);
         }
     }
     check("figure_crowd_36", &figure_scene(&figure, 640, 400).expect("composes"));

@@ -6,6 +6,7 @@ use std::path::Path;
 
 /// The layers, bottom first. A module may use only modules of earlier rows.
 const LAYERS: &[&[&str]] = &[
+    &["math"],
     &["geometry", "digest", "interrupt", "scratch", "test_support"],
     &["model"],
     &["world", "dynamics"],

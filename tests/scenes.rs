@@ -147,14 +147,18 @@ fn runs_are_bit_identical() {
 /// vectors (a whole circle's nearest point and tangents in closed form, `e(γi)`, `e(αi)` and the
 /// cone's rays from the velocities, not from `sin_cos` of their angles): no coordinate moved by
 /// more than 2.9e-14 (accelerations 2.9e-13), and the facts above hold (15.35 s each, R1 down
-/// to y = -0.412 m, 0.051 m, no emergency).
+/// to y = -0.412 m, 0.051 m, no emergency). Re-pinned for the transcendental functions of the
+/// libm crate (`bdmp::math`) in place of the platform C library's (glibc's here): no coordinate
+/// moved by more than 6.7e-15 (velocities 1.1e-14, accelerations 8.5e-14), and the facts above
+/// hold (15.35 s each, R1 down to y = -0.412 m, 0.051 m, no emergency; it was
+/// 0xad86_3ac8_9d2f_731f).
 #[test]
 fn numeric_golden_head_on() {
     let d = digest_of("head_on");
     assert_eq!(d, HEAD_ON_DIGEST, "trajectory digest changed: {d:#018x}");
 }
 
-const HEAD_ON_DIGEST: u64 = 0xad86_3ac8_9d2f_731f;
+const HEAD_ON_DIGEST: u64 = 0x18b1_c8e2_6851_38ac;
 
 /// `planner.speed_limit = "paper"` is the planner as it was before the exact speed disc, bit for
 /// bit, but for the start rule at rest (README choice 5), which came after it: pinned with both
@@ -165,7 +169,10 @@ const HEAD_ON_DIGEST: u64 = 0xad86_3ac8_9d2f_731f;
 /// 15.57 and 16.26 s, clearance 0.0516 m, no emergency, as before (0xa296_3900_9789_10f3).
 /// Re-pinned for directions kept as vectors (as `numeric_golden_head_on`): no coordinate moved
 /// by more than 9.5e-10, and the facts hold (15.57 and 16.26 s, 0.0516 m, no emergency;
-/// it was 0x86ca_a706_4e2e_5430).
+/// it was 0x86ca_a706_4e2e_5430). Re-pinned for the libm crate's functions (as
+/// `numeric_golden_head_on`): no coordinate moved by more than 2.2e-16 (velocities 1.9e-15,
+/// accelerations 2.0e-14), and the facts hold (15.57 and 16.26 s, 0.0516 m, no emergency; it
+/// was 0x57da_d527_12a9_060a).
 #[test]
 fn numeric_golden_head_on_paper_speed_cap() {
     let mut s = scenario("head_on");
@@ -174,7 +181,7 @@ fn numeric_golden_head_on_paper_speed_cap() {
     s.planner.speed_demand = SpeedDemand::Distance;
     s.planner.pass_right_rad = 0.0;
     let d = digest_of_scenario("head_on_paper", &s);
-    assert_eq!(d, 0x57da_d527_12a9_060a, "trajectory digest changed: {d:#018x}");
+    assert_eq!(d, 0x9af7_c5c2_5e90_2467, "trajectory digest changed: {d:#018x}");
 }
 
 /// What the tracking may add to Vmax with the exact speed disc. With an exact model the

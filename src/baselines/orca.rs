@@ -28,7 +28,7 @@ fn chain(e: &SensedElement) -> Vec<Vec2> {
     match e {
         SensedElement::Segment { a, b } => vec![*a, *b],
         SensedElement::Arc { center, radius_m, start_rad, span_rad, .. } => {
-            let step = 2.0 * (1.0 - CHORD_ERROR_M / radius_m.max(CHORD_ERROR_M)).clamp(-1.0, 1.0).acos();
+            let step = 2.0 * crate::math::acos((1.0 - CHORD_ERROR_M / radius_m.max(CHORD_ERROR_M)).clamp(-1.0, 1.0));
             let pieces = (span_rad / step.max(1e-3)).ceil().clamp(1.0, 4096.0) as usize;
             (0..=pieces)
                 .map(|k| *center + crate::geometry::unit(start_rad + span_rad * k as f64 / pieces as f64) * *radius_m)

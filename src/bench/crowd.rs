@@ -14,7 +14,7 @@ pub fn ring_crowd(n: usize) -> Scenario {
     s.robots = (0..n.max(1))
         .map(|i| {
             let a = i as f64 * std::f64::consts::TAU / n.max(1) as f64;
-            let (sin, cos) = a.sin_cos();
+            let (sin, cos) = crate::math::sin_cos(a);
             let mut r = template.clone();
             r.name = format!("R{i}");
             r.start = [radius * cos, radius * sin];

@@ -66,7 +66,7 @@ fn disc(out: &mut String, name: &str, center: [f64; 2], radius: f64, velocity: O
 }
 
 fn rotate(p: [f64; 2], a: f64) -> [f64; 2] {
-    let (s, c) = a.sin_cos();
+    let (s, c) = crate::math::sin_cos(a);
     [c * p[0] - s * p[1], s * p[0] + c * p[1]]
 }
 
@@ -87,7 +87,7 @@ pub fn case_text(family: &str, seed: u64) -> Option<(String, u32)> {
             header(&mut out, &name, &format!("{n} robots on a ring {:.2} m apart, to the antipode", spacing), 90.0);
             for k in 0..n {
                 let a = turn + TAU * k as f64 / n as f64;
-                let p = [radius * a.cos(), radius * a.sin()];
+                let p = [radius * crate::math::cos(a), radius * crate::math::sin(a)];
                 robot(&mut out, &format!("R{}", k + 1), p, [-p[0], -p[1]]);
             }
         }
@@ -104,7 +104,7 @@ pub fn case_text(family: &str, seed: u64) -> Option<(String, u32)> {
             robot(&mut out, "R1", [-4.0, 0.0], [4.0, 0.0]);
             for k in 0..5 {
                 let a = rng.uniform(0.0, TAU);
-                let p = [3.0 * a.cos(), 3.0 * a.sin()];
+                let p = [3.0 * crate::math::cos(a), 3.0 * crate::math::sin(a)];
                 let _ = writeln!(
                     out,
                     "[[obstacles]]\nname = \"M{}\"\nshape = {{ circle = {{ radius_m = 0.3 }} }}\nposition = [{:.4}, {:.4}]\npath = {{ waypoints = [[{:.4}, {:.4}]], speed_mps = 0.35, mode = \"once\" }}\n",

@@ -184,7 +184,7 @@ pub fn run_case(family: &str, seed: u64, planner: PlannerKind) -> Result<Row, Be
         .iter()
         .zip(&s.robots)
         .map(|(r, spec)| {
-            r.path_length_m / ((spec.goal[0] - spec.start[0]).hypot(spec.goal[1] - spec.start[1])).max(1e-9)
+            r.path_length_m / crate::math::hypot(spec.goal[0] - spec.start[0], spec.goal[1] - spec.start[1]).max(1e-9)
         })
         .sum::<f64>()
         / n;

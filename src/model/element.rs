@@ -167,7 +167,7 @@ impl SensedElement {
         let mut hi = f64::NEG_INFINITY;
         let mut cap = |p: Vec2| {
             let o = wrap_angle(angle_of(p) - reference);
-            let w = (rho / p.length()).min(1.0).asin();
+            let w = crate::math::asin((rho / p.length()).min(1.0));
             lo = lo.min(o - w);
             hi = hi.max(o + w);
         };
@@ -191,7 +191,7 @@ impl SensedElement {
                     // at the circle's angles `ψ ∓ β` about the centre (ψ = φ + π the bearing of
                     // the robot, `β = acos((R + ρ) / d) = π/2 - w`). A whole circle is just
                     // that cone; an arc keeps a tangent only where it touches the arc.
-                    let w = (big / d).asin();
+                    let w = crate::math::asin(big / d);
                     if span_rad >= TAU {
                         lo = lo.min(-w);
                         hi = hi.max(w);
@@ -199,7 +199,7 @@ impl SensedElement {
                         // The bearing `nearest` found, `angle_of(-center)`.
                         let psi = nearest.bearing_rad.unwrap_or_else(|| angle_of(-center));
                         let phi = angle_of(center);
-                        let beta = (big / d).acos();
+                        let beta = crate::math::acos(big / d);
                         for side in [-1.0, 1.0] {
                             if Self::arc_contains_angle(start_rad, span_rad, psi + side * beta) {
                                 let o = wrap_angle(phi - side * w - reference);

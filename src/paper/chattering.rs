@@ -26,7 +26,7 @@ pub fn heading_reversals(track: &RobotTrack, until_s: f64) -> u32 {
         .iter()
         .take_while(|s| s.time_s < until_s)
         .filter(|s| s.velocity.length() > MIN_HEADING_SPEED_MPS)
-        .map(|s| s.velocity.y.atan2(s.velocity.x));
+        .map(|s| crate::math::atan2(s.velocity.y, s.velocity.x));
     let Some(first) = headings.next() else { return 0 };
     // Unwrapped heading; `hi`/`lo` the extreme since the last reversal; `direction` +1 turning
     // left, -1 right, 0 not yet known.

@@ -81,7 +81,7 @@ fn newton_bracketed(g: impl Fn(f64) -> f64, dg: impl Fn(f64) -> f64, mut lo: f64
 /// `(|cx|^(2/3) + |cy|^(2/3))³`: times `1 / (wx - wy)²`, the least value of
 /// `(cx / (wx + μ))² + (cy / (wy + μ))²` between its poles (Hölder's inequality).
 fn holder_least(cx: f64, cy: f64) -> f64 {
-    (cx.abs().cbrt().powi(2) + cy.abs().cbrt().powi(2)).powi(3)
+    (crate::math::cbrt(cx.abs()).powi(2) + crate::math::cbrt(cy.abs()).powi(2)).powi(3)
 }
 
 /// Every stationary point of `J` restricted to the circle `|p| = radius` (up to four, plus

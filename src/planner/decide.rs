@@ -516,7 +516,7 @@ fn pass_right(to_goal: Vec2, perception: &Perception, params: &PlannerParams) ->
     let slow = (1.0 - perception.velocity.length() / perception.max_speed_mps).max(0.0);
     let far =
         if params.pass_right_near_goal_m > 0.0 { (distance / params.pass_right_near_goal_m).min(1.0) } else { 1.0 };
-    let (s, c) = (-params.pass_right_rad * slow * far).sin_cos();
+    let (s, c) = crate::math::sin_cos(-params.pass_right_rad * slow * far);
     (Vec2::new(c * to_goal.x - s * to_goal.y, s * to_goal.x + c * to_goal.y), None)
 }
 

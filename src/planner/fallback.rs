@@ -927,7 +927,7 @@ fn lattice_directions() -> &'static [Vec2; LATTICE_DIRECTIONS] {
     DIRECTIONS.get_or_init(|| {
         std::array::from_fn(|k| {
             let a = std::f64::consts::TAU * k as f64 / LATTICE_DIRECTIONS as f64;
-            Vec2::new(a.cos(), a.sin())
+            Vec2::new(crate::math::cos(a), crate::math::sin(a))
         })
     })
 }

@@ -27,7 +27,7 @@ pub struct GoalTerms {
 /// other, went 90 m at Vmax away from both goals (blocks_4x9); and slowing down only part of
 /// the way left robots creeping backwards at a speed where the demand and the speed balance.
 pub(super) fn heading_factor(gamma_d_rad: f64) -> f64 {
-    (1.0 + 2.0 * gamma_d_rad.cos()).clamp(0.0, 1.0)
+    (1.0 + 2.0 * crate::math::cos(gamma_d_rad)).clamp(0.0, 1.0)
 }
 
 /// GG-dynamics (9)-(10) as used by BDMP: the goal as a special obstacle with `V = Vr`, `α = 0`.

@@ -332,7 +332,7 @@ fn circle(out: &mut String, c: [f64; 2], r: f64, attributes: &str) {
 /// `lower.rs` builds them.
 fn arrow(out: &mut String, from: [f64; 2], to: [f64; 2], width_px: f32, head_px: f32, color: Rgba) {
     let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
-    let length = dx.hypot(dy);
+    let length = crate::math::hypot(dx, dy);
     if length <= 1e-6 || color.0[3] == 0 {
         return;
     }
@@ -413,7 +413,7 @@ fn half_planes(out: &mut String, map: &WorldToPixel, planes: &[([f64; 2], f64)],
         let a = [normal[0] / map.px_per_unit_x, -normal[1] / map.px_per_unit_y];
         let b = offset
             - (normal[1] * map.origin_px_y / map.px_per_unit_y - normal[0] * map.origin_px_x / map.px_per_unit_x);
-        if a[0].hypot(a[1]) <= 1e-300 {
+        if crate::math::hypot(a[0], a[1]) <= 1e-300 {
             if offset < 0.0 {
                 return;
             }
@@ -487,7 +487,7 @@ fn marker(out: &mut String, c: [f64; 2], kind: MarkerKind, size_px: f32, color: 
                 .map(|i| {
                     let angle = -PI / 2.0 + i as f64 * TAU / 10.0;
                     let r = if i % 2 == 0 { half } else { half * STAR_INNER };
-                    [c[0] + r * angle.cos(), c[1] + r * angle.sin()]
+                    [c[0] + r * crate::math::cos(angle), c[1] + r * crate::math::sin(angle)]
                 })
                 .collect();
             let _ = writeln!(out, "<path d=\"{}\"{fill}/>", path_data(&points, true));

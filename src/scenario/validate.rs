@@ -488,7 +488,7 @@ fn velocity(c: &mut Checker<'_, '_>, path: Vec<Seg>, v: [f64; 2]) -> bool {
         c.report(path, format!("velocity {v:?} has a non-finite component"), "give finite components [vx, vy] in m/s");
         return false;
     }
-    let speed = v[0].hypot(v[1]);
+    let speed = crate::math::hypot(v[0], v[1]);
     if speed > MAX_SPEED_MPS {
         c.report(
             path,

@@ -50,7 +50,7 @@ fn clip_circle(center: Vec2, radius_m: f64, range_m: f64) -> Option<SensedElemen
     }
     // Law of cosines: the boundary points at distance `range_m` from the sensor.
     let cos_beta = ((d * d + radius_m * radius_m - range_m * range_m) / (2.0 * d * radius_m)).clamp(-1.0, 1.0);
-    let beta = cos_beta.acos();
+    let beta = crate::math::acos(cos_beta);
     let toward = angle_of(-center);
     Some(SensedElement::arc(center, radius_m, toward - beta, 2.0 * beta))
 }

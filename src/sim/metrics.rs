@@ -123,7 +123,7 @@ impl TimingHistogram {
     /// Counts one sample (µs; below the range it counts in the first bin, above in the last).
     pub fn add(&mut self, us: f64) {
         let last = self.bins.len() - 1;
-        let k = if us > SMALLEST_US { ((us / SMALLEST_US).log10() * BINS_PER_DECADE) as usize } else { 0 };
+        let k = if us > SMALLEST_US { (crate::math::log10(us / SMALLEST_US) * BINS_PER_DECADE) as usize } else { 0 };
         self.bins[k.min(last)] += 1;
         self.count += 1;
     }
@@ -145,7 +145,7 @@ impl TimingHistogram {
                     seen > rank
                 })
                 .unwrap_or(self.bins.len() - 1);
-            SMALLEST_US * 10f64.powf((k as f64 + 0.5) / BINS_PER_DECADE)
+            SMALLEST_US * crate::math::powf(10.0, (k as f64 + 0.5) / BINS_PER_DECADE)
         };
         DecideTiming { median: at(0.5), p99: at(0.99) }
     }

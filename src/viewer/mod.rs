@@ -519,7 +519,7 @@ impl App {
             .robots
             .iter()
             .enumerate()
-            .map(|(i, r)| (i, (r.position[0] - p[0]).hypot(r.position[1] - p[1]), r.radius_m))
+            .map(|(i, r)| (i, bdmp::math::hypot(r.position[0] - p[0], r.position[1] - p[1]), r.radius_m))
             .filter(|(_, d, radius)| *d <= radius.max(8.0 / scale.px_per_unit_x))
             .min_by(|a, b| a.1.total_cmp(&b.1));
         if let Some((i, _, _)) = pick {
@@ -641,7 +641,7 @@ impl App {
                         }
                     }
                     Some(Press::World { at, dragged }) => {
-                        let far = (x - at.0).hypot(y - at.1) > 4.0;
+                        let far = bdmp::math::hypot(x - at.0, y - at.1) > 4.0;
                         if let (true, Some(m)) = (dragged || far, self.drawn.as_ref().and_then(|d| d.world)) {
                             let (ex, ey) = (dx / m.px_per_unit_x, dy / m.px_per_unit_y);
                             let v = self.player.view;
@@ -672,7 +672,7 @@ impl App {
             }
             Input::Wheel(lines) => {
                 if let Some(at) = self.world_at(self.cursor) {
-                    self.player.zoom(0.85_f64.powf(lines), at);
+                    self.player.zoom(bdmp::math::powf(0.85, lines), at);
                     self.changed();
                 }
             }

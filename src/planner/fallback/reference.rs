@@ -177,7 +177,7 @@ fn candidates(omega: &FeasibleSet, braking: Vec2, extra: &[Vec2]) -> Vec<Vec2> {
         let r = omega.radius * ring as f64 / LATTICE_RINGS as f64;
         for k in 0..LATTICE_DIRECTIONS {
             let a = std::f64::consts::TAU * k as f64 / LATTICE_DIRECTIONS as f64;
-            out.push(Vec2::new(a.cos(), a.sin()) * r);
+            out.push(Vec2::new(crate::math::cos(a), crate::math::sin(a)) * r);
         }
     }
     out.retain(|p| p.is_finite() && omega.contains(*p));

@@ -81,7 +81,7 @@ fn hsl(hue: f64, s: f64, l: f64) -> Rgba {
 /// where the robot ended, at most [`MAX_SNAPSHOTS`] (evenly picked from those).
 pub fn spaced_snapshots(robot: &FigureRobot) -> Vec<&Snapshot> {
     let spacing = SNAPSHOT_SPACING * 2.0 * robot.radius_m;
-    let far = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]) >= spacing;
+    let far = |a: [f64; 2], b: [f64; 2]| crate::math::hypot(a[0] - b[0], a[1] - b[1]) >= spacing;
     let end = robot.trajectory.last().copied().unwrap_or(robot.start);
     let mut kept: Vec<&Snapshot> = Vec::new();
     let mut last = robot.start;

@@ -37,7 +37,7 @@ pub(crate) fn set_name(set: DecisionSet) -> &'static str {
 }
 
 fn unit(angle: f64) -> [f64; 2] {
-    [angle.cos(), angle.sin()]
+    [crate::math::cos(angle), crate::math::sin(angle)]
 }
 
 fn lerp(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
@@ -48,7 +48,7 @@ fn lerp(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
 /// or the exact cone (docs/METHOD.md section 6b) split into wedges of at most 90 degrees.
 fn dangerous_region(o: &ObstacleRecord, window: &[[f64; 2]], reach: f64) -> Vec<Vec<[f64; 2]>> {
     if o.model == "cone" {
-        let apex = [-o.dl_speed_mps * o.alpha_rad.cos(), -o.dl_speed_mps * o.alpha_rad.sin()];
+        let apex = [-o.dl_speed_mps * crate::math::cos(o.alpha_rad), -o.dl_speed_mps * crate::math::sin(o.alpha_rad)];
         let (lo, hi) = (o.alpha_rad + o.dl_gamma_minus_rad, o.alpha_rad + o.dl_gamma_plus_rad);
         if hi - lo >= 2.0 * PI {
             return vec![window.to_vec()];
@@ -61,7 +61,7 @@ fn dangerous_region(o: &ObstacleRecord, window: &[[f64; 2]], reach: f64) -> Vec<
                 let [u0, u1] = [unit(a0), unit(a1)];
                 let mid = unit(0.5 * (a0 + a1));
                 // Far enough that the wedge covers the window; the middle point keeps it convex.
-                let far = reach / (0.5 * (a1 - a0)).cos().max(0.2);
+                let far = reach / crate::math::cos(0.5 * (a1 - a0)).max(0.2);
                 let wedge = [
                     apex,
                     [apex[0] + reach * u0[0], apex[1] + reach * u0[1]],
@@ -98,7 +98,7 @@ type LabelledLine = (&'static str, [f64; 2], [f64; 2], [f64; 2]);
 fn decision_lines(o: &ObstacleRecord, window: (f64, f64, f64, f64)) -> Vec<LabelledLine> {
     let mut out = Vec::new();
     if o.model == "cone" {
-        let apex = [-o.dl_speed_mps * o.alpha_rad.cos(), -o.dl_speed_mps * o.alpha_rad.sin()];
+        let apex = [-o.dl_speed_mps * crate::math::cos(o.alpha_rad), -o.dl_speed_mps * crate::math::sin(o.alpha_rad)];
         if o.dl_gamma_plus_rad - o.dl_gamma_minus_rad >= 2.0 * PI {
             return out;
         }
@@ -422,7 +422,7 @@ fn baseline_items(
             // the DP towards it (cut at the panel's edge) and a cross on it if it is in view.
             let own = change(*chosen);
             let dp = record.decision;
-            if (own[0] - dp[0]).hypot(own[1] - dp[1]) > 1e-9 * record.constraint_radius.max(1e-12) {
+            if crate::math::hypot(own[0] - dp[0], own[1] - dp[1]) > 1e-9 * record.constraint_radius.max(1e-12) {
                 if let Some((a, b)) = clip_segment(dp, own, visible) {
                     items.push(Item::Line {
                         points: vec![a, b],
@@ -471,7 +471,7 @@ fn baseline_items(
             // the constraint circle's edge.
             let forces =
                 [(*attractive, GOAL_COLOR), (*repulsive, Rgba::rgb(200, 120, 0)), (*total, Rgba::rgb(30, 90, 200))];
-            let biggest = forces.iter().map(|(f, _)| f[0].hypot(f[1])).fold(0.0, f64::max);
+            let biggest = forces.iter().map(|(f, _)| crate::math::hypot(f[0], f[1])).fold(0.0, f64::max);
             if biggest > 0.0 {
                 let k = record.constraint_radius / biggest;
                 for (f, color) in forces {

@@ -76,7 +76,10 @@ pub fn world_panel(
             let length = frame.sensor_range_m.max(o.distance_m * 1.15);
             for (gamma, sign) in [(o.gamma_plus_rad, "+"), (o.gamma_minus_rad, "-")] {
                 let angle = d.heading_rad + o.alpha_rad + gamma;
-                let end = [f.position[0] + length * angle.cos(), f.position[1] + length * angle.sin()];
+                let end = [
+                    f.position[0] + length * crate::math::cos(angle),
+                    f.position[1] + length * crate::math::sin(angle),
+                ];
                 items.push(Item::Line {
                     points: vec![f.position, end],
                     width_px: layout.thin_px,

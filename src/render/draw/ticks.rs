@@ -8,7 +8,7 @@ pub(crate) fn nice_step(lo: f64, hi: f64, max_ticks: usize) -> Option<f64> {
         return None;
     }
     let max_ticks = max_ticks.max(2) as f64;
-    let mut magnitude = 10f64.powf((span / max_ticks).log10().floor() - 1.0);
+    let mut magnitude = crate::math::powf(10.0, crate::math::log10(span / max_ticks).floor() - 1.0);
     for _ in 0..40 {
         for m in [1.0, 2.0, 5.0] {
             let step = m * magnitude;
@@ -41,7 +41,8 @@ pub fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Vec<f64> {
 
 /// The label of tick `value` for ticks spaced by `step`: just enough decimals, no `-0`.
 pub(crate) fn tick_label(value: f64, step: f64) -> String {
-    let decimals = if step > 0.0 && step.is_finite() { (-step.log10().floor()).max(0.0) as usize } else { 0 };
+    let decimals =
+        if step > 0.0 && step.is_finite() { (-crate::math::log10(step).floor()).max(0.0) as usize } else { 0 };
     let text = format!("{value:.decimals$}");
     if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
         text.trim_start_matches('-').to_string()

@@ -528,13 +528,16 @@ impl Lowerer<'_> {
             // whole bounding square of fragments: draw either as a polygon (triangles and a
             // thin outline), with at most 0.1 px between the polygon and the true circle.
             let sagitta_px = 0.1f64;
-            let vertices = (std::f64::consts::PI / (1.0 - sagitta_px / f64::from(radius_px).max(1.0)).acos())
+            let vertices = (std::f64::consts::PI / crate::math::acos(1.0 - sagitta_px / f64::from(radius_px).max(1.0)))
                 .ceil()
                 .clamp(ELLIPSE_VERTICES as f64, 1024.0) as usize;
             let points: Vec<[f32; 2]> = (0..vertices)
                 .map(|i| {
                     let angle = std::f64::consts::TAU * i as f64 / vertices as f64;
-                    map.map_f32([center[0] + radius * angle.cos(), center[1] + radius * angle.sin()])
+                    map.map_f32([
+                        center[0] + radius * crate::math::cos(angle),
+                        center[1] + radius * crate::math::sin(angle),
+                    ])
                 })
                 .collect();
             if let Some(color) = fill {
