@@ -42,12 +42,6 @@ pub fn cos(x: f64) -> f64 {
     libm::cos(x)
 }
 
-/// `tan x`.
-#[inline]
-pub fn tan(x: f64) -> f64 {
-    libm::tan(x)
-}
-
 /// `asin x`, in `[-π/2, π/2]` (NaN outside `[-1, 1]`).
 #[inline]
 pub fn asin(x: f64) -> f64 {
@@ -58,12 +52,6 @@ pub fn asin(x: f64) -> f64 {
 #[inline]
 pub fn acos(x: f64) -> f64 {
     libm::acos(x)
-}
-
-/// `atan x`, in `[-π/2, π/2]`.
-#[inline]
-pub fn atan(x: f64) -> f64 {
-    libm::atan(x)
 }
 
 /// The real cube root.
@@ -82,18 +70,6 @@ pub fn hypot(x: f64, y: f64) -> f64 {
 #[inline]
 pub fn powf(x: f64, y: f64) -> f64 {
     libm::pow(x, y)
-}
-
-/// `e^x`.
-#[inline]
-pub fn exp(x: f64) -> f64 {
-    libm::exp(x)
-}
-
-/// The natural logarithm.
-#[inline]
-pub fn ln(x: f64) -> f64 {
-    libm::log(x)
 }
 
 /// The base-10 logarithm.
@@ -116,13 +92,7 @@ mod tests {
         // An independent implementation (the C library's) as the check: both are within about
         // an ulp of the true value, so they are within two of each other. Controls fail it: `sin`
         // 4 ulps off (times `1 + 4 ε`), `acos` plus 3e-16 (346 ulps near 0).
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_support::uniform(17);
         let mut worst = [0u64; 10];
         for _ in 0..20_000 {
             let (y, x) = ((next() - 0.5) * 20.0, (next() - 0.5) * 20.0);
@@ -171,8 +141,5 @@ mod tests {
         assert_eq!(hypot(3.0, 4.0), 5.0);
         assert_eq!(log10(1000.0), 3.0);
         assert_eq!(powf(2.0, 10.0), 1024.0);
-        assert_eq!((exp(0.0), ln(1.0)), (1.0, 0.0));
-        assert_eq!(tan(0.0), 0.0);
-        assert_eq!(atan(1.0), std::f64::consts::FRAC_PI_4);
     }
 }

@@ -6,8 +6,9 @@ use std::path::Path;
 
 /// The layers, bottom first. A module may use only modules of earlier rows.
 const LAYERS: &[&[&str]] = &[
+    &["test_support"],
     &["math"],
-    &["geometry", "digest", "interrupt", "scratch", "test_support"],
+    &["geometry", "digest", "interrupt", "scratch"],
     &["model"],
     &["world", "dynamics"],
     &["sensing"],
