@@ -112,19 +112,30 @@ const BINS_PER_DECADE: f64 = 231.0; // 10^(1/231) = 1.0100
 const SMALLEST_US: f64 = 1e-3;
 /// Decades covered, from [`SMALLEST_US`].
 const DECADES: f64 = 12.0;
+/// The last bin (the bins are `0..=BINS`).
+const BINS: usize = (BINS_PER_DECADE * DECADES) as usize;
 
 impl Default for TimingHistogram {
     fn default() -> Self {
-        TimingHistogram { bins: vec![0; (BINS_PER_DECADE * DECADES) as usize + 1], count: 0 }
+        TimingHistogram { bins: vec![0; BINS + 1], count: 0 }
     }
 }
 
 impl TimingHistogram {
     /// Counts one sample (µs; below the range it counts in the first bin, above in the last).
     pub fn add(&mut self, us: f64) {
-        let last = self.bins.len() - 1;
+        self.add_to_bin(Self::bin_of(us));
+    }
+
+    /// The bin sample `us` counts in ([`TimingHistogram::add`]).
+    pub fn bin_of(us: f64) -> u32 {
         let k = if us > SMALLEST_US { (crate::math::log10(us / SMALLEST_US) * BINS_PER_DECADE) as usize } else { 0 };
-        self.bins[k.min(last)] += 1;
+        k.min(BINS) as u32
+    }
+
+    /// Counts one sample in bin `k` (from [`TimingHistogram::bin_of`]).
+    pub fn add_to_bin(&mut self, k: u32) {
+        self.bins[k as usize] += 1;
         self.count += 1;
     }
 

@@ -357,6 +357,33 @@ pub(crate) fn fill_in_order<T: Send>(pool: &Pool, items: &mut [T], f: &(dyn Fn(u
     pool.run(&job);
 }
 
+/// [`fill_in_order`], and what `f` returns for each item appended to `out` in item order:
+/// each thread writes each of its items' results in place, so nothing is moved after the job
+/// (a crowd's decisions are a few hundred bytes each). `out` is cleared first.
+pub(crate) fn fill_and_collect<T: Send, U: Send>(
+    pool: &Pool,
+    items: &mut [T],
+    out: &mut Vec<U>,
+    f: &(dyn Fn(usize, &mut T) -> U + Sync),
+) {
+    let count = items.len();
+    out.clear();
+    out.reserve(count);
+    let results = Items(out.as_mut_ptr());
+    let results = &results;
+    fill_in_order(pool, items, &|i, item| {
+        let u = f(i, item);
+        // SAFETY: `i < count <= capacity`, and `fill_in_order` calls this once for each `i`,
+        // so each slot of the spare capacity is written once, by one thread; `out` is borrowed
+        // mutably until the job has returned.
+        unsafe { results.0.add(i).write(u) }
+    });
+    // SAFETY: `fill_in_order` returned, not unwound (a panic in any thread is raised by
+    // `Pool::run`, and then the results written are leaked, never read), so it called `f` for
+    // every item: slots `0..count` are written.
+    unsafe { out.set_len(count) }
+}
+
 /// Takes chunks from `next` until none of the `count` items is left, calling `f` on each item.
 fn fill_chunks<T: Send>(next: &AtomicUsize, count: usize, base: &Items<T>, f: &(dyn Fn(usize, &mut T) + Sync)) {
     loop {
@@ -390,6 +417,41 @@ mod tests {
                 assert_eq!(items, (0..count).map(|i| i * 3 + 1).collect::<Vec<_>>(), "{threads} threads, {count}");
             }
         }
+    }
+
+    #[test]
+    fn fill_and_collect_appends_every_result_once_in_item_order() {
+        for threads in [1, 2, 3] {
+            let pool = Pool::new(threads);
+            for count in [0, 1, CHUNK + 1, 20 * CHUNK + 5] {
+                let mut items = vec![0usize; count];
+                // Left over from an earlier period: cleared, not appended to.
+                let mut out = vec![String::from("stale")];
+                fill_and_collect(&pool, &mut items, &mut out, &|i, x| {
+                    *x = i + 1;
+                    format!("r{i}")
+                });
+                assert_eq!(items, (1..=count).collect::<Vec<_>>(), "{threads} threads, {count}");
+                assert_eq!(out, (0..count).map(|i| format!("r{i}")).collect::<Vec<_>>(), "{threads} threads, {count}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_panic_while_collecting_reaches_the_caller_and_leaves_the_list_empty() {
+        let pool = Pool::new(2);
+        let mut out = vec![String::from("stale")];
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            let mut items = vec![0usize; 64 * CHUNK];
+            fill_and_collect(&pool, &mut items, &mut out, &|i, _| {
+                if i == 40 * CHUNK {
+                    panic!("fails on {i}");
+                }
+                format!("r{i}")
+            });
+        }));
+        assert!(r.is_err(), "the panic is raised in the caller");
+        assert!(out.is_empty(), "no result is in the list, however many were written");
     }
 
     #[test]

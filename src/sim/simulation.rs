@@ -67,15 +67,7 @@ pub struct PeriodOutput {
     pub decisions: ScratchVec<Decision>,
 }
 
-crate::scratch::pooled!(
-    PlantState,
-    Decision,
-    Option<(Decision, f64)>,
-    (Vec2, Vec2),
-    Reference,
-    RobotBody,
-    crate::model::PlannerKind
-);
+crate::scratch::pooled!(PlantState, Decision, (Vec2, Vec2), Reference, RobotBody, crate::model::PlannerKind);
 
 #[derive(Debug, Clone, Default)]
 struct Accumulator {
@@ -375,13 +367,17 @@ impl Simulation {
                 list_perception_top_up();
                 super::pool::Lease::new(self.threads)
             });
-            // Each robot's plan into its own slot, in place: nothing allocated per chunk.
-            let mut planned: ScratchVec<Option<(Decision, f64)>> = ScratchVec::new();
-            planned.resize_with(count, || None);
-            super::pool::fill_in_order(pool, &mut planned, &|i, slot| *slot = Some(plan_one(i)));
-            for (d, us) in planned.iter_mut().filter_map(Option::take) {
-                self.decide_us.add(us);
-                decisions.push(d);
+            // Each robot's plan written in place, and its time's bin beside it: nothing
+            // allocated per chunk, nothing moved after the job.
+            let mut bins: ScratchVec<u32> = ScratchVec::new();
+            bins.resize(count, 0);
+            super::pool::fill_and_collect(pool, &mut bins, &mut decisions, &|i, bin| {
+                let (d, us) = plan_one(i);
+                *bin = TimingHistogram::bin_of(us);
+                d
+            });
+            for &k in bins.iter() {
+                self.decide_us.add_to_bin(k);
             }
         } else {
             for (d, us) in (0..count).map(plan_one) {
@@ -424,11 +420,13 @@ impl Simulation {
         }
         let t1 = self.scenario.planner.period_s;
         let t0 = out.time_s;
-        for (i, d) in out.decisions.iter().enumerate() {
-            let r = &mut self.robots[i];
+        for ((r, d), &halted) in self.robots.iter_mut().zip(&out.decisions).zip(&self.halted) {
             // A halted robot plans (its record shows what it saw) but does not move.
-            r.planned_accel = if self.halted[i] { Vec2::ZERO } else { d.acceleration };
-            let a = &mut self.acc[i];
+            r.planned_accel = if halted { Vec2::ZERO } else { d.acceleration };
+        }
+        let decisions = &out.decisions;
+        let account = |i: usize, a: &mut Accumulator| {
+            let d = &decisions[i];
             if d.set == DecisionSet::Emergency {
                 a.emergency_steps += 1;
             }
@@ -438,7 +436,11 @@ impl Simulation {
             }
             a.last_accel = Some(d.acceleration);
             a.turn_signs.observe(d.record.decision[1], d.record.constraint_radius);
-        }
+        };
+        // Per robot: on the planning threads where the crowd has them.
+        let count = decisions.len();
+        let pool = self.pool.as_deref().filter(|_| count >= PARALLEL_MIN_ROBOTS && self.threads > 1);
+        for_each_robot(pool, &mut self.acc, &account);
         let references: ScratchVec<Reference> =
             self.robots.iter().map(|r| Reference { start: r.state, acceleration: r.planned_accel }).collect();
         // `plan` indexed the scene of now.
