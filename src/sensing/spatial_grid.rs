@@ -8,25 +8,44 @@ use crate::Vec2;
 #[derive(Debug, Clone, Default)]
 pub struct SpatialGrid {
     cell_m: f64,
-    /// `(cell key, item)` for every cell an item's bounds overlap, grouped by cell (each cell's
-    /// run in the cell table, its entries in the order made).
+    /// `(cell key, item)` for every cell an item's bounds overlap, grouped by block (in the
+    /// order each block was first met), within a block by cell ([`cell_in_block`]), each cell's
+    /// entries in the order made. Items made in an order that follows space (a crowd's robots,
+    /// mostly) leave the entries of nearby cells near in memory, so a query's cells, and the
+    /// next query's, are mostly in the cache already.
     entries: Vec<(i64, usize)>,
     /// The entries as made, before [`SpatialGrid::group_by_cell`] (kept for its buffer).
     made: Vec<(i64, usize)>,
     large: Vec<usize>,
-    /// Each occupied cell's run of `entries`, by cell key: an open-addressing table (linear
-    /// probing, a power of two at least twice the entries), so that a query looks a cell up in
-    /// constant time instead of searching the entries.
-    cells: Vec<CellRun>,
+    /// The occupied blocks of `BLOCK x BLOCK` cells, by block key: an open-addressing table
+    /// (linear probing, a power of two at least twice the entries), so that a query looks a
+    /// block up in constant time instead of searching the entries, once for all its cells there.
+    blocks: Vec<BlockSlot>,
+    /// For block `b` (its [`BlockSlot::index`]), `runs[b * RUN + c]..runs[b * RUN + c + 1]` are
+    /// the entries of its cell `c`.
+    runs: Vec<u32>,
+    /// Working lists of [`SpatialGrid::group_by_cell`] (kept for their buffers): each entry
+    /// made, its cell's run; each run's next place.
+    place: Vec<u32>,
+    cursor: Vec<u32>,
 }
 
-/// One slot of [`SpatialGrid`]'s cell table: the cell's key and its run `entries[start..end]`
-/// (`end == 0`: an empty slot; an occupied cell's run is never empty).
-#[derive(Debug, Clone, Copy, Default)]
-struct CellRun {
+/// Cells per side of a block: `1 << BLOCK_SHIFT`.
+const BLOCK_SHIFT: u32 = 2;
+const BLOCK: i64 = 1 << BLOCK_SHIFT;
+/// Offsets per block in [`SpatialGrid::runs`]: one more than its cells.
+const RUN: usize = (BLOCK * BLOCK) as usize + 1;
+
+/// One slot of [`SpatialGrid`]'s block table: the block's key and its index in the runs
+/// (`u32::MAX`: an empty slot).
+#[derive(Debug, Clone, Copy)]
+struct BlockSlot {
     key: i64,
-    start: u32,
-    end: u32,
+    index: u32,
+}
+
+impl BlockSlot {
+    const EMPTY: BlockSlot = BlockSlot { key: 0, index: u32::MAX };
 }
 
 /// The first slot to probe for `key` in a table of `mask + 1` slots.
@@ -43,6 +62,16 @@ fn cell_key(ix: i64, iy: i64) -> i64 {
 /// The cell of a key (cell indices are clamped to ±1e9, within `i32`).
 fn cell_of_key(key: i64) -> (i64, i64) {
     (key >> 32, i64::from(key as i32))
+}
+
+/// The block of a cell (`>>` rounds towards minus infinity: every cell is in exactly one).
+fn block_of(ix: i64, iy: i64) -> (i64, i64) {
+    (ix >> BLOCK_SHIFT, iy >> BLOCK_SHIFT)
+}
+
+/// A cell's place in its block, row by row: the cells of one `ix` are consecutive.
+fn cell_in_block(ix: i64, iy: i64) -> usize {
+    (((ix & (BLOCK - 1)) * BLOCK) | (iy & (BLOCK - 1))) as usize
 }
 
 impl SpatialGrid {
@@ -75,69 +104,80 @@ impl SpatialGrid {
         grid.group_by_cell();
     }
 
-    /// The slot of cell `key` in a table of `mask + 1` slots: its own, or the empty one where
+    /// The slot of block `key` in a table of `mask + 1` slots: its own, or the empty one where
     /// it would go.
-    fn slot_for(cells: &[CellRun], key: i64, mask: usize) -> usize {
+    fn slot_for(blocks: &[BlockSlot], key: i64, mask: usize) -> usize {
         let mut slot = slot_of(key, mask);
-        while cells[slot].end != 0 && cells[slot].key != key {
+        while blocks[slot].index != u32::MAX && blocks[slot].key != key {
             slot = (slot + 1) & mask;
         }
         slot
     }
 
-    /// Groups the entries made by cell, a counting sort through the cell table, and leaves the
-    /// table with each cell's run: the cells in the table's slot order, each cell's entries in
-    /// the order made (so the same items give the same grid). Without a table (no entries, or
-    /// more than a `u32` counts) the entries stay as made, and queries scan them.
+    /// Groups the entries made by block and cell, a counting sort through the block table, and
+    /// leaves the table and the runs of each block's cells: the blocks in the order first met,
+    /// each cell's entries in the order made (so the same items give the same grid). Without a
+    /// table (no entries, or more than a `u32` counts) the entries stay as made, and queries
+    /// scan them.
     fn group_by_cell(&mut self) {
-        self.cells.clear();
+        self.blocks.clear();
+        self.runs.clear();
+        self.place.clear();
         let n = self.made.len();
-        if n == 0 || u32::try_from(n).is_err() {
+        if n == 0 || u32::try_from(n).is_err() || u32::try_from(n.saturating_mul(RUN)).is_err() {
             std::mem::swap(&mut self.entries, &mut self.made);
             return;
         }
         let mask = (2 * n).next_power_of_two() - 1;
-        self.cells.resize(mask + 1, CellRun::default());
-        // Each cell's count, in `end` (a slot of count 0 is empty).
+        self.blocks.resize(mask + 1, BlockSlot::EMPTY);
+        // Each entry's run (its block met first gets the next runs), and each run's count in
+        // the offset after its own.
         for &(key, _) in &self.made {
-            let slot = Self::slot_for(&self.cells, key, mask);
-            self.cells[slot].key = key;
-            self.cells[slot].end += 1;
+            let (ix, iy) = cell_of_key(key);
+            let (bx, by) = block_of(ix, iy);
+            let block = cell_key(bx, by);
+            let slot = Self::slot_for(&self.blocks, block, mask);
+            if self.blocks[slot].index == u32::MAX {
+                self.blocks[slot] = BlockSlot { key: block, index: (self.runs.len() / RUN) as u32 };
+                self.runs.resize(self.runs.len() + RUN, 0);
+            }
+            let run = self.blocks[slot].index as usize * RUN + cell_in_block(ix, iy);
+            self.runs[run + 1] += 1;
+            self.place.push(run as u32);
         }
-        // Each run's place, in slot order: `end` its end, `start` the next entry's place.
+        // Counts to offsets, block after block: a block's first offset is where the previous
+        // block's last cell ends.
         let mut at = 0;
-        for run in self.cells.iter_mut().filter(|r| r.end != 0) {
-            run.start = at;
-            at += run.end;
-            run.end = at;
+        for block in self.runs.chunks_exact_mut(RUN) {
+            block[0] = at;
+            for offset in &mut block[1..] {
+                at += *offset;
+                *offset = at;
+            }
         }
+        self.cursor.clear();
+        self.cursor.extend_from_slice(&self.runs);
         self.entries.clear();
         self.entries.resize(n, (0, 0));
-        for &e in &self.made {
-            let slot = Self::slot_for(&self.cells, e.0, mask);
-            let place = &mut self.cells[slot].start;
-            self.entries[*place as usize] = e;
-            *place += 1;
-        }
-        // Every `start` is now its run's end, which is the next run's start: put them back.
-        let mut at = 0;
-        for run in self.cells.iter_mut().filter(|r| r.end != 0) {
-            run.start = at;
-            at = run.end;
+        for (&e, &run) in self.made.iter().zip(&self.place) {
+            let next = &mut self.cursor[run as usize];
+            self.entries[*next as usize] = e;
+            *next += 1;
         }
     }
 
-    /// The entries of the cell `key` (none where it holds no item).
-    fn cell_entries(&self, key: i64) -> &[(i64, usize)] {
-        let mask = self.cells.len() - 1;
+    /// The runs of block `key` (none where it holds no item).
+    fn block_runs(&self, key: i64) -> Option<&[u32]> {
+        let mask = self.blocks.len() - 1;
         let mut slot = slot_of(key, mask);
         loop {
-            let run = self.cells[slot];
-            if run.end == 0 {
-                return &[];
+            let b = self.blocks[slot];
+            if b.index == u32::MAX {
+                return None;
             }
-            if run.key == key {
-                return &self.entries[run.start as usize..run.end as usize];
+            if b.key == key {
+                let first = b.index as usize * RUN;
+                return Some(&self.runs[first..first + RUN]);
             }
             slot = (slot + 1) & mask;
         }
@@ -159,12 +199,19 @@ impl SpatialGrid {
     /// As [`SpatialGrid::query`], into `out` (cleared first), so that a caller can reuse one
     /// buffer.
     pub fn query_into(&self, center: Vec2, radius_m: f64, out: &mut Vec<usize>) {
+        out.clear();
+        if self.entries.is_empty() {
+            // No item in any cell (a scene without obstacles): only the large ones.
+            out.extend_from_slice(&self.large);
+            out.sort_unstable();
+            out.dedup();
+            return;
+        }
         let (x0, y0) = self.cell_of(center - Vec2::splat(radius_m));
         let (x1, y1) = self.cell_of(center + Vec2::splat(radius_m));
-        out.clear();
         out.extend_from_slice(&self.large);
         let cells = (x1 - x0 + 1).saturating_mul(y1 - y0 + 1);
-        if cells > self.entries.len() as i64 || self.cells.is_empty() {
+        if cells > self.entries.len() as i64 || self.blocks.is_empty() {
             // More cells than entries (a large radius): one pass over the entries costs less,
             // so a query never costs more than O(entries) whatever the radius. (Without a cell
             // table, too.)
@@ -178,10 +225,19 @@ impl SpatialGrid {
                     .map(|e| e.1),
             );
         } else {
-            // Each cell of the box looked up in the table.
-            for ix in x0..=x1 {
-                for iy in y0..=y1 {
-                    out.extend(self.cell_entries(cell_key(ix, iy)).iter().map(|e| e.1));
+            // Each block of the box looked up in the table, then its cells within the box: for
+            // each `ix`, the cells `y0..=y1` there are one run of entries.
+            let ((bx0, by0), (bx1, by1)) = (block_of(x0, y0), block_of(x1, y1));
+            for bx in bx0..=bx1 {
+                for by in by0..=by1 {
+                    let Some(runs) = self.block_runs(cell_key(bx, by)) else { continue };
+                    let (ox, oy) = (bx * BLOCK, by * BLOCK);
+                    let (cy0, cy1) = ((y0 - oy).max(0), (y1 - oy).min(BLOCK - 1));
+                    for cx in (x0 - ox).max(0)..=(x1 - ox).min(BLOCK - 1) {
+                        let (first, last) = (cell_in_block(cx, cy0), cell_in_block(cx, cy1));
+                        let run = &self.entries[runs[first] as usize..runs[last + 1] as usize];
+                        out.extend(run.iter().map(|e| e.1));
+                    }
                 }
             }
         }
