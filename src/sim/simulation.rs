@@ -439,7 +439,7 @@ impl Simulation {
         };
         // Per robot: on the planning threads where the crowd has them.
         let count = decisions.len();
-        let pool = self.pool.as_deref().filter(|_| count >= PARALLEL_MIN_ROBOTS && self.threads > 1);
+        let pool = crowd_pool(&self.pool, self.threads, count);
         for_each_robot(pool, &mut self.acc, &account);
         let references: ScratchVec<Reference> =
             self.robots.iter().map(|r| Reference { start: r.state, acceleration: r.planned_accel }).collect();
@@ -515,7 +515,7 @@ impl Simulation {
         let (k2, k3) = (self.scenario.control.velocity_gain_per_s, self.scenario.control.position_gain_per_s2);
         let count = self.robots.len();
         let m = self.obstacles.len();
-        let pool = self.pool.as_deref().filter(|_| count >= PARALLEL_MIN_ROBOTS && self.threads > 1);
+        let pool = crowd_pool(&self.pool, self.threads, count);
         let (robots, halted, obstacles) = (&self.robots, &self.halted, &self.obstacles);
         self.tracks.resize_with(count, Track::default);
         let integrate = |i: usize, track: &mut Track| {
@@ -708,12 +708,7 @@ impl Simulation {
         // Room for a dense crowd from the start, so that the lists seldom grow later.
         self.near.resize_with(robots.len(), || (Vec::with_capacity(NEAR_ROOM), Vec::with_capacity(NEAR_ROOM)));
         // Per robot and pure: on the planning threads where the crowd has them.
-        match &self.pool {
-            Some(pool) if robots.len() >= PARALLEL_MIN_ROBOTS => {
-                super::pool::fill_in_order(pool, &mut self.near, &near)
-            }
-            _ => self.near.iter_mut().enumerate().for_each(|(i, n)| near(i, n)),
-        }
+        for_each_robot(crowd_pool(&self.pool, self.threads, robots.len()), &mut self.near, &near);
     }
 
     /// Updates the metrics at time `t_s`, the obstacles at `states` (after a control step from
@@ -781,6 +776,12 @@ impl Simulation {
             decide_time_us: self.decide_us.timing(),
         }
     }
+}
+
+/// The pool that runs a pass over a crowd of `count` robots planned on `threads` threads: none
+/// for a crowd too small to share out, or one thread.
+fn crowd_pool(pool: &Option<super::pool::Lease>, threads: usize, count: usize) -> Option<&super::pool::Pool> {
+    pool.as_deref().filter(|_| count >= PARALLEL_MIN_ROBOTS && threads > 1)
 }
 
 /// `f(i, &mut items[i])` for every robot `i`: on the pool's threads where there is one.
